@@ -1,0 +1,160 @@
+//! Flow fields of the small-amplitude model: the potentials of eq. phi-i-after-min with the
+//! coefficients of eq. am-sol, and their gradients.
+//!
+//! $$\phi_i = a_0\,(y \pm L_y/2) + 2\sum_{m=1}^{M} a_m \cos(\pi m x)\sinh[\pi m (y \pm L_y/2)],$$
+//! $+$ in the lower part ($-L_y/2 \le y < 0$), $-$ in the upper part, with
+//! $a_0 = \sum_k W(k,0)\dot A_k$ and
+//! $a_m = \frac{2}{\pi m}\frac{\sinh(\pi m L_y/2)}{\sinh(\pi m L_y)}\sum_k W(k,m)\dot A_k
+//!      = \frac{b_m}{\cosh(\pi m L_y/2)}$, $b_m = \frac{1}{\pi m}\sum_k W(k,m)\dot A_k$.
+//!
+//! Overflow-free: only $b_m$ is stored, and $\sinh(\pi m s)/\cosh(\pi m L_y/2)$ (with
+//! $|s| \le L_y/2$) is evaluated as
+//! $\mathrm{sgn}(s)\,e^{\pi m(|s| - L_y/2)}\,(1 - e^{-2\pi m|s|})/(1 + e^{-\pi m L_y})$, so any
+//! $L_y$ and $M$ work.
+
+use fluttering_derive::Coefficients;
+use std::f64::consts::PI;
+
+/// Which part of the chamber a point is in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    /// $0 < y \le L_y/2$, potential $\phi_u$.
+    Upper,
+    /// $-L_y/2 \le y < 0$, potential $\phi_d$.
+    Lower,
+}
+
+/// The potential-flow coefficients for one sheet velocity $\dot A$ (eq. am-sol).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Flow {
+    ly: f64,
+    a0: f64,
+    /// $b_m$, $m = 1..M$ (index `m - 1`).
+    b: Vec<f64>,
+}
+
+/// $\sinh(\pi m s)/\cosh(\pi m L_y/2)$ and $\cosh(\pi m s)/\cosh(\pi m L_y/2)$ for $|s| \le L_y/2$.
+fn hyperbolic_ratios(m: usize, s: f64, ly: f64) -> (f64, f64) {
+    let k = PI * m as f64;
+    let base = (k * (s.abs() - ly / 2.0)).exp() / (1.0 + (-k * ly).exp());
+    let decay = (-2.0 * k * s.abs()).exp();
+    let sinh = -(-2.0 * k * s.abs()).exp_m1() * base;
+    (s.signum() * sinh, (1.0 + decay) * base)
+}
+
+impl Flow {
+    /// Coefficients for sheet velocities `adot` ($\dot A_1..\dot A_N$) with the truncation's M
+    /// fluid modes. `adot` shorter than N is padded with zeros; longer is truncated.
+    pub fn new(coefficients: &Coefficients, ly: f64, adot: &[f64]) -> Flow {
+        let t = coefficients.truncation();
+        let projection = |m: usize| -> f64 {
+            adot.iter()
+                .take(t.sheet_modes())
+                .enumerate()
+                .map(|(i, v)| coefficients.w(i + 1, m) * v)
+                .sum()
+        };
+        Flow {
+            ly,
+            a0: projection(0),
+            b: (1..=t.fluid_modes())
+                .map(|m| projection(m) / (PI * m as f64))
+                .collect(),
+        }
+    }
+
+    /// $a_0$ (eq. am-sol-1): the uniform through-flow velocity.
+    pub fn a0(&self) -> f64 {
+        self.a0
+    }
+
+    /// $a_m = -c_m$ for $m = 1..M$ (eq. am-sol-2). Underflows to 0 where
+    /// $\cosh(\pi m L_y/2)$ overflows; the fields never use it.
+    pub fn a(&self, m: usize) -> f64 {
+        let k = PI * m as f64;
+        self.b[m - 1] / (k * self.ly / 2.0).cosh()
+    }
+
+    fn s(&self, y: f64, side: Side) -> f64 {
+        match side {
+            Side::Lower => y + self.ly / 2.0,
+            Side::Upper => y - self.ly / 2.0,
+        }
+    }
+
+    /// $\phi_i(x, y)$ on `side`.
+    pub fn potential(&self, x: f64, y: f64, side: Side) -> f64 {
+        let s = self.s(y, side);
+        let mut phi = self.a0 * s;
+        for (j, b) in self.b.iter().enumerate() {
+            let m = j + 1;
+            let (sh, _) = hyperbolic_ratios(m, s, self.ly);
+            phi += 2.0 * b * (PI * m as f64 * x).cos() * sh;
+        }
+        phi
+    }
+
+    /// $\nabla\phi_i(x, y)$ on `side`.
+    pub fn velocity(&self, x: f64, y: f64, side: Side) -> [f64; 2] {
+        let s = self.s(y, side);
+        let (mut u, mut v) = (0.0, self.a0);
+        for (j, b) in self.b.iter().enumerate() {
+            let m = j + 1;
+            let k = PI * m as f64;
+            let (sh, ch) = hyperbolic_ratios(m, s, self.ly);
+            u -= 2.0 * b * k * (k * x).sin() * sh;
+            v += 2.0 * b * k * (k * x).cos() * ch;
+        }
+        [u, v]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fluttering_derive::Truncation;
+
+    fn flow(n: usize, ly: f64) -> Flow {
+        let c = Coefficients::new(Truncation::new(n).unwrap());
+        let adot: Vec<f64> = (0..n).map(|i| 1.0 / (1.0 + i as f64)).collect();
+        Flow::new(&c, ly, &adot)
+    }
+
+    #[test]
+    fn matches_the_printed_hyperbolic_form() {
+        let f = flow(6, 1.3);
+        let (x, y) = (0.37, -0.21);
+        let s = y + 1.3 / 2.0;
+        let mut phi = f.a0() * s;
+        for m in 1..6 {
+            phi += 2.0 * f.a(m) * (PI * m as f64 * x).cos() * (PI * m as f64 * s).sinh();
+        }
+        assert!((f.potential(x, y, Side::Lower) - phi).abs() < 1e-13);
+    }
+
+    #[test]
+    fn wall_conditions_phi_zero_and_no_tangential_velocity() {
+        // MAT-4: phi_i = 0 and d(phi)/dx = 0 on y = +-L_y/2 (eq. phi-i-after-min).
+        for ly in [0.5, 2.0, 5.0, 300.0] {
+            let f = flow(12, ly);
+            for x in [0.0, 0.13, 0.5, 0.77] {
+                assert_eq!(f.potential(x, -ly / 2.0, Side::Lower), 0.0);
+                assert_eq!(f.potential(x, ly / 2.0, Side::Upper), 0.0);
+                assert!(f.velocity(x, ly / 2.0, Side::Upper)[0].abs() < 1e-300);
+                let (vu, vd) = (
+                    f.velocity(x, ly / 2.0, Side::Upper),
+                    f.velocity(x, -ly / 2.0, Side::Lower),
+                );
+                assert!((vu[1] - vd[1]).abs() <= 1e-15 * vu[1].abs().max(1.0));
+            }
+        }
+    }
+
+    #[test]
+    fn no_overflow_for_tall_chambers_and_many_modes() {
+        let f = flow(200, 50.0);
+        let v = f.velocity(0.3, -1e-3, Side::Lower);
+        assert!(v[0].is_finite() && v[1].is_finite());
+        assert_eq!(f.a(150), 0.0);
+    }
+}

@@ -1,0 +1,23 @@
+//! # fluttering-runtime
+//!
+//! The small-amplitude model of *Fluttering induced flow in a closed chamber* for any
+//! truncation: modal matrices (eq. TVC-matrices), flow fields (eq. phi-i-after-min), and the
+//! build-time constants of the default truncation ([`modal`]).
+//!
+//! Data flows one way: validated parameters ([`Chamber`], [`Truncation`]) ->
+//! [`matrices::ModalMatrices`] -> solvers -> derived quantities.
+
+pub mod error;
+pub mod fields;
+pub mod matrices;
+pub mod modal;
+mod params;
+
+pub use error::Error;
+pub use fluttering_derive::{Coefficients, Truncation};
+/// The linear-algebra crate of the public API (matrices are `nalgebra::DMatrix`).
+pub use nalgebra;
+pub use params::Chamber;
+
+#[cfg(test)]
+mod generated_tests;

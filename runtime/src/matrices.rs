@@ -1,0 +1,236 @@
+//! The modal matrices T, V, C of eq. TVC-matrices for any truncation, at run time.
+//!
+//! $$T = \tfrac14 I + \frac{G(L_y)}{\lambda},\qquad G_{nk} = \frac{L_y}{2} W(n,0)W(k,0) + \sum_{m=1}^{M} \frac{2}{\pi m}\tanh\frac{\pi m L_y}{2}\, W(n,m)W(k,m),$$
+//! $V = \mathrm{diag}(\pi^4 n^4/4)$, $C = \mathrm{diag}(\pi^2 n^2/4)$. The coefficients come
+//! from `fluttering-derive` (the same exact values the build-time constants hold). $G$ does not
+//! depend on $\lambda$, so a sweep in $\lambda$ builds it once per $L_y$.
+//!
+//! ```
+//! use fluttering_runtime::{matrices::ModalMatrices, Chamber, Truncation};
+//! let m = ModalMatrices::new(Truncation::new(2)?, Chamber::new(100.0, 2.0)?);
+//! // N = 2: T_11 = 1/4 + 2 L_y/(pi^2 lambda), the added mass of growth-rate-2nd-app.
+//! let t11 = 0.25 + 2.0 * 2.0 / (std::f64::consts::PI.powi(2) * 100.0);
+//! assert!((m.t()[(0, 0)] - t11).abs() < 1e-15);
+//! # Ok::<(), fluttering_runtime::Error>(())
+//! ```
+
+use crate::{Chamber, Truncation};
+use fluttering_derive::Coefficients;
+use nalgebra::{DMatrix, DVector};
+use std::f64::consts::PI;
+
+/// Parity of a sheet mode $n$: T couples only modes of equal parity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Parity {
+    /// $n = 1, 3, 5, \dots$ (symmetric about $x = 1/2$).
+    Odd,
+    /// $n = 2, 4, 6, \dots$ (antisymmetric about $x = 1/2$).
+    Even,
+}
+
+impl Parity {
+    /// The parity of mode `n`.
+    pub fn of(n: usize) -> Parity {
+        if n % 2 == 1 {
+            Parity::Odd
+        } else {
+            Parity::Even
+        }
+    }
+
+    /// Zero-based indices `n - 1` of the modes of this parity among `1..=n_modes`.
+    pub fn indices(self, n_modes: usize) -> impl Iterator<Item = usize> {
+        let first = match self {
+            Parity::Odd => 0,
+            Parity::Even => 1,
+        };
+        (first..n_modes).step_by(2)
+    }
+}
+
+/// Weight of the rank-one fluid piece of mode `m` in $G(L_y)$: $L_y/2$ for $m = 0$ and
+/// $d_m \tanh(\pi m L_y/2)$ for $m \ge 1$.
+pub fn fluid_piece_weight(coefficients: &Coefficients, m: usize, ly: f64) -> f64 {
+    if m == 0 {
+        fluttering_derive::uniform_flow_weight().to_f64() * ly
+    } else {
+        coefficients.fluid_weights()[m - 1] * (PI * m as f64 * ly / 2.0).tanh()
+    }
+}
+
+/// The lambda-independent added mass $G(L_y)$ of one truncation, so $T = \frac14 I + G/\lambda$.
+#[derive(Clone, Debug)]
+pub struct AddedMass {
+    coefficients: Coefficients,
+    ly: f64,
+    g: DMatrix<f64>,
+}
+
+impl AddedMass {
+    /// Assemble $G(L_y)$ from the rank-one pieces, one parity block per fluid mode:
+    /// O(N^2 M / 4) work.
+    pub fn new(coefficients: Coefficients, ly: f64) -> AddedMass {
+        let t = coefficients.truncation();
+        let (n, m_max) = (t.sheet_modes(), t.fluid_modes());
+        let mut g = DMatrix::zeros(n, n);
+        for m in 0..=m_max {
+            let weight = fluid_piece_weight(&coefficients, m, ly);
+            // W(n, m) != 0 only for n + m odd, i.e. index n - 1 of the parity of m.
+            let parity = if m % 2 == 0 {
+                Parity::Odd
+            } else {
+                Parity::Even
+            };
+            for i in parity.indices(n) {
+                let wi = weight * coefficients.w(i + 1, m);
+                for k in (i..n).step_by(2) {
+                    g[(i, k)] += wi * coefficients.w(k + 1, m);
+                }
+            }
+        }
+        // Exactly symmetric: the lower triangle is the upper one.
+        g.fill_lower_triangle_with_upper_triangle();
+        AddedMass {
+            coefficients,
+            ly,
+            g,
+        }
+    }
+
+    /// $G(L_y)$.
+    pub fn g(&self) -> &DMatrix<f64> {
+        &self.g
+    }
+
+    /// $L_y$ it was built for.
+    pub fn ly(&self) -> f64 {
+        self.ly
+    }
+
+    /// The coefficient tables it was built from.
+    pub fn coefficients(&self) -> &Coefficients {
+        &self.coefficients
+    }
+
+    /// $T(\lambda) = \frac14 I + G/\lambda$ (eq. TVC-matrices-1).
+    pub fn mass_matrix(&self, lambda: f64) -> DMatrix<f64> {
+        let sheet = fluttering_derive::sheet_mass().to_f64();
+        let mut t = &self.g / lambda;
+        for i in 0..t.nrows() {
+            t[(i, i)] += sheet;
+        }
+        t
+    }
+}
+
+/// T, V and C for one truncation and chamber.
+#[derive(Clone, Debug)]
+pub struct ModalMatrices {
+    truncation: Truncation,
+    chamber: Chamber,
+    t: DMatrix<f64>,
+    v: DVector<f64>,
+    c: DVector<f64>,
+}
+
+impl ModalMatrices {
+    /// Build T, V, C (eq. TVC-matrices).
+    pub fn new(truncation: Truncation, chamber: Chamber) -> ModalMatrices {
+        let added = AddedMass::new(Coefficients::new(truncation), chamber.ly());
+        ModalMatrices::from_added_mass(&added, chamber)
+    }
+
+    /// Build T, V, C reusing an added mass already assembled for `chamber.ly()`.
+    pub fn from_added_mass(added: &AddedMass, chamber: Chamber) -> ModalMatrices {
+        let coefficients = added.coefficients();
+        ModalMatrices {
+            truncation: coefficients.truncation(),
+            chamber,
+            t: added.mass_matrix(chamber.lambda()),
+            v: DVector::from_column_slice(coefficients.v()),
+            c: DVector::from_column_slice(coefficients.c()),
+        }
+    }
+
+    /// The truncation.
+    pub fn truncation(&self) -> Truncation {
+        self.truncation
+    }
+
+    /// The chamber parameters.
+    pub fn chamber(&self) -> Chamber {
+        self.chamber
+    }
+
+    /// The mass matrix T (symmetric positive definite).
+    pub fn t(&self) -> &DMatrix<f64> {
+        &self.t
+    }
+
+    /// Diagonal of the stiffness V.
+    pub fn v(&self) -> &DVector<f64> {
+        &self.v
+    }
+
+    /// Diagonal of the constraint matrix C.
+    pub fn c(&self) -> &DVector<f64> {
+        &self.c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// T_nk summed term by term exactly as printed in eq. TVC-matrices-1, from the exact pieces.
+    fn t_as_printed(tr: Truncation, lambda: f64, ly: f64) -> DMatrix<f64> {
+        let n = tr.sheet_modes();
+        DMatrix::from_fn(n, n, |i, k| {
+            let (a, b) = (i + 1, k + 1);
+            let mut t = if a == b { 0.25 } else { 0.0 };
+            t += ly / lambda * fluttering_derive::t_uniform_piece(a, b).to_f64();
+            for m in 1..=tr.fluid_modes() {
+                t += (PI * m as f64 * ly / 2.0).tanh() / lambda
+                    * fluttering_derive::t_fluid_piece(m, a, b).to_f64();
+            }
+            t
+        })
+    }
+
+    #[test]
+    fn rank_one_assembly_equals_the_printed_sum() {
+        for (n, m, lambda, ly) in [
+            (2, 1, 0.1, 2.0),
+            (8, 7, 1e-3, 0.5),
+            (33, 32, 10.0, 5.0),
+            (5, 40, 1.0, 1.0),
+        ] {
+            let tr = Truncation::with_fluid_modes(n, m).unwrap();
+            let t = ModalMatrices::new(tr, Chamber::new(lambda, ly).unwrap())
+                .t()
+                .clone();
+            let reference = t_as_printed(tr, lambda, ly);
+            let scale = reference.amax();
+            assert!((&t - &reference).amax() <= 1e-14 * scale, "N={n} M={m}");
+            assert_eq!(t, t.transpose());
+        }
+    }
+
+    #[test]
+    fn n2_closed_forms() {
+        // N = 2: T = diag(1/4 + 2 L_y/(pi^2 lambda), 1/4 + 32 tanh(pi L_y/2)/(9 pi^3 lambda)),
+        // the added masses of growth-rate-2nd-app and omega-1st-mode-N2 (times 4).
+        let (lambda, ly) = (0.3, 1.7);
+        let m = ModalMatrices::new(
+            Truncation::new(2).unwrap(),
+            Chamber::new(lambda, ly).unwrap(),
+        );
+        let t = m.t();
+        let t11 = 0.25 * (1.0 + 8.0 * ly / (PI * PI * lambda));
+        let t22 = 0.25 * (1.0 + 128.0 * (PI * ly / 2.0).tanh() / (9.0 * PI.powi(3) * lambda));
+        assert!((t[(0, 0)] - t11).abs() < 1e-15 * t11);
+        assert!((t[(1, 1)] - t22).abs() < 1e-15 * t22);
+        assert_eq!(t[(0, 1)], 0.0);
+    }
+}

@@ -1,0 +1,83 @@
+//! `fluttering`: the command-line interface. Argument parsing and output formatting only; the
+//! physics lives in `fluttering-runtime`.
+
+mod commands;
+mod output;
+
+use clap::{Parser, Subcommand};
+use output::Format;
+use std::io::Write;
+use std::process::ExitCode;
+
+/// Fluttering induced flow in a closed chamber: verified small-amplitude model.
+#[derive(Parser, Debug)]
+#[command(
+    name = "fluttering",
+    version,
+    about,
+    args_conflicts_with_subcommands = true
+)]
+struct Cli {
+    /// Output format.
+    #[arg(long, global = true, value_enum, default_value_t = Format::Table)]
+    format: Format,
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// The modal matrices W, T, V, C of one truncation (eq. TVC-matrices).
+    #[command(allow_negative_numbers = true)]
+    Matrices(commands::matrices::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Some(Command::Matrices(args)) => commands::matrices::run(args, cli.format),
+        None => {
+            eprintln!(
+                "error: the claims registry is not built yet; try `fluttering matrices --n 8`"
+            );
+            return ExitCode::from(1);
+        }
+    };
+    match result {
+        Ok(text) => {
+            let mut out = std::io::stdout().lock();
+            // A closed pipe (e.g. `| head`) is not an error worth a panic.
+            let _ = out.write_all(text.as_bytes());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {}", flagged(&e));
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// The error in one line, led by the flag it concerns.
+fn flagged(e: &fluttering_runtime::Error) -> String {
+    use fluttering_derive::Error as Derive;
+    use fluttering_runtime::Error;
+    let flag = match e {
+        Error::Parameter { name, .. } => match *name {
+            "lambda" => "--lambda",
+            "L_y" => "--ly",
+            "Delta" => "--delta",
+            "v_du(0)" => "--v0",
+            "v0_ratio" => "--v0-ratio",
+            _ => "",
+        },
+        Error::Truncation(Derive::SheetModes { .. }) => "--n",
+        Error::Truncation(Derive::FluidModes { .. }) => "--fluid-modes",
+        Error::Truncation(Derive::TooLarge { .. }) => "--n",
+        _ => "",
+    };
+    if flag.is_empty() {
+        e.to_string()
+    } else {
+        format!("{flag}: {e}")
+    }
+}
