@@ -11,13 +11,14 @@ pub mod error;
 pub mod fields;
 pub mod matrices;
 pub mod modal;
+pub mod statics;
 mod params;
 
 pub use error::Error;
 pub use fluttering_derive::{Coefficients, Truncation};
 /// The linear-algebra crate of the public API (matrices are `nalgebra::DMatrix`).
 pub use nalgebra;
-pub use params::Chamber;
+pub use params::{Chamber, Excess, InitialVolume, SMALL_AMPLITUDE_DELTA_LIMIT};
 
 #[cfg(test)]
 mod generated_tests;

@@ -39,6 +39,89 @@ impl Chamber {
     }
 }
 
+/// Above this excess length the small-amplitude model is outside its range (results carry a
+/// warning).
+pub const SMALL_AMPLITUDE_DELTA_LIMIT: f64 = 0.1;
+
+/// The normalized excess length $\Delta = 1 - L_x$, in $(0, 1)$.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Excess(f64);
+
+impl Excess {
+    /// `0 < delta < 1`.
+    pub fn new(delta: f64) -> Result<Excess, Error> {
+        if delta.is_finite() && delta > 0.0 && delta < 1.0 {
+            Ok(Excess(delta))
+        } else {
+            Err(Error::parameter("Delta", delta, "in (0, 1)"))
+        }
+    }
+
+    /// $\Delta$.
+    pub fn get(&self) -> f64 {
+        self.0
+    }
+
+    /// A warning when $\Delta$ exceeds [`SMALL_AMPLITUDE_DELTA_LIMIT`].
+    pub fn warning(&self) -> Option<String> {
+        (self.0 > SMALL_AMPLITUDE_DELTA_LIMIT).then(|| {
+            format!(
+                "Delta = {} is above {SMALL_AMPLITUDE_DELTA_LIMIT}: the small-amplitude model is outside its range",
+                self.0
+            )
+        })
+    }
+}
+
+/// The initial volume difference $v_{du}(0)$, in $[0, \sqrt{2\Delta/3})$ (the hinged sheet's
+/// largest enclosed volume).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InitialVolume {
+    delta: Excess,
+    v0: f64,
+}
+
+impl InitialVolume {
+    /// $v_{du}(0)$ itself.
+    pub fn new(delta: Excess, v0: f64) -> Result<InitialVolume, Error> {
+        let limit = (2.0 * delta.get() / 3.0).sqrt();
+        if v0.is_finite() && (0.0..limit).contains(&v0) {
+            Ok(InitialVolume { delta, v0 })
+        } else {
+            Err(Error::parameter(
+                "v_du(0)",
+                v0,
+                format!("in [0, sqrt(2 Delta/3)) = [0, {limit})"),
+            ))
+        }
+    }
+
+    /// $v_{du}(0) = r\,v_{du}^{cr}$, with $0 \le r < \sqrt{2\Delta/3}/v_{du}^{cr} = 1.0174$.
+    pub fn from_ratio(delta: Excess, ratio: f64) -> Result<InitialVolume, Error> {
+        let vcr = crate::statics::v_critical(delta.get());
+        let limit = (2.0 * delta.get() / 3.0).sqrt() / vcr;
+        if ratio.is_finite() && (0.0..limit).contains(&ratio) {
+            InitialVolume::new(delta, ratio * vcr)
+        } else {
+            Err(Error::parameter(
+                "v0_ratio",
+                ratio,
+                format!("in [0, sqrt(2 Delta/3)/v_du^cr) = [0, {limit})"),
+            ))
+        }
+    }
+
+    /// $v_{du}(0)$.
+    pub fn get(&self) -> f64 {
+        self.v0
+    }
+
+    /// The excess length it was validated against.
+    pub fn delta(&self) -> Excess {
+        self.delta
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -52,5 +135,23 @@ mod tests {
             assert!(e.to_string().starts_with("L_y = "), "{e}");
         }
         assert!(Chamber::new(1e-12, 1e6).is_ok());
+    }
+
+    #[test]
+    fn excess_and_volume_ranges() {
+        for bad in [0.0, 1.0, -0.1, f64::NAN] {
+            assert!(Excess::new(bad).unwrap_err().to_string().starts_with("Delta = "));
+        }
+        let d = Excess::new(0.01).unwrap();
+        assert!(d.warning().is_none());
+        assert!(Excess::new(0.2).unwrap().warning().is_some());
+        let limit = (2.0f64 * 0.01 / 3.0).sqrt();
+        assert!(InitialVolume::new(d, limit).is_err());
+        assert!(InitialVolume::new(d, -1e-300).is_err());
+        assert!(InitialVolume::new(d, 0.0).is_ok());
+        let r_max = limit / crate::statics::v_critical(0.01);
+        assert!((r_max - 1.0174).abs() < 1e-4);
+        assert!(InitialVolume::from_ratio(d, r_max).is_err());
+        assert!(InitialVolume::from_ratio(d, 1.0).is_ok());
     }
 }
