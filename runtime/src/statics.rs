@@ -72,21 +72,44 @@ mod series {
     /// Radius below which the series are used.
     pub const RADIUS: f64 = 4.0;
 
-    /// $(-1)^k/(2k)!$ and $(-1)^k/(2k+1)!$: the Taylor coefficients of $\cos\sqrt z$ and
-    /// $\sin\sqrt z/\sqrt z$.
-    pub fn cos_sin_coefficients() -> ([f64; TERMS + 4], [f64; TERMS + 4]) {
-        let mut c = [0.0; TERMS + 4];
-        let mut s = [0.0; TERMS + 4];
-        let mut fact = 1.0; // (2k)!
-        for k in 0..TERMS + 4 {
-            if k > 0 {
-                fact *= (2 * k - 1) as f64 * (2 * k) as f64;
+    /// The Taylor coefficients, computed once.
+    pub struct Tables {
+        /// $(-1)^k/(2k)!$: $\cos\sqrt z$.
+        pub c: [f64; TERMS + 4],
+        /// $(-1)^k/(2k+1)!$: $\sin\sqrt z/\sqrt z$.
+        pub s: [f64; TERMS + 4],
+        /// $q(z) = ((3+z)C - 3S)/z^2$: $q_k = 3c_{k+2} + c_{k+1} - 3s_{k+2}$.
+        pub q: [f64; TERMS],
+        /// $r(z) = (6 + 4(6+z)C^2 - 30SC)/z^3$, from $C^2 = (1 + \cos 2u)/2$ and
+        /// $SC = \sin 2u/(2u)$.
+        pub r: [f64; TERMS],
+    }
+
+    pub fn tables() -> &'static Tables {
+        static TABLES: std::sync::OnceLock<Tables> = std::sync::OnceLock::new();
+        TABLES.get_or_init(|| {
+            let mut c = [0.0; TERMS + 4];
+            let mut s = [0.0; TERMS + 4];
+            let mut fact = 1.0; // (2k)!
+            for k in 0..TERMS + 4 {
+                if k > 0 {
+                    fact *= (2 * k - 1) as f64 * (2 * k) as f64;
+                }
+                let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+                c[k] = sign / fact;
+                s[k] = sign / (fact * (2 * k + 1) as f64);
             }
-            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
-            c[k] = sign / fact;
-            s[k] = sign / (fact * (2 * k + 1) as f64);
-        }
-        (c, s)
+            let pow4 = |k: usize| 4f64.powi(k as i32);
+            let c2 = |k: usize| (if k == 0 { 0.5 } else { 0.0 }) + 0.5 * c[k] * pow4(k);
+            let n = |k: usize| {
+                (if k == 0 { 6.0 } else { 0.0 }) + 24.0 * c2(k)
+                    + if k > 0 { 4.0 * c2(k - 1) } else { 0.0 }
+                    - 30.0 * s[k] * pow4(k)
+            };
+            let q = std::array::from_fn(|k| 3.0 * c[k + 2] + c[k + 1] - 3.0 * s[k + 2]);
+            let r = std::array::from_fn(|k| n(k + 3));
+            Tables { c, s, q, r }
+        })
     }
 
     pub fn horner(coefficients: &[f64], z: f64) -> f64 {
@@ -107,108 +130,99 @@ fn cos_sinc(z: f64) -> (f64, f64) {
     }
 }
 
-/// $q(z)$, and for $z < 0$ the scaled $q/\cosh\sqrt{-z}$ (flag `true`).
-fn q_function(z: f64) -> (f64, bool) {
-    if z.abs() <= series::RADIUS {
-        let (c, s) = series::cos_sin_coefficients();
-        let coeffs: Vec<f64> = (0..series::TERMS)
-            .map(|k| 3.0 * c[k + 2] + c[k + 1] - 3.0 * s[k + 2])
-            .collect();
-        (series::horner(&coeffs, z), false)
-    } else if z > 0.0 {
-        let (c, s) = cos_sinc(z);
-        (((3.0 + z) * c - 3.0 * s) / (z * z), false)
-    } else {
-        let k = (-z).sqrt();
-        (((3.0 + z) - 3.0 * k.tanh() / k) / (z * z), true)
-    }
+/// The symmetric-branch functions at one $z$: either plain ($|z| \le 4$ by series, $z > 4$
+/// directly) or, for $z < -4$, reduced so that nothing overflows: with $\kappa = \sqrt{-z}$,
+/// $t = \tanh\kappa/\kappa$, $q = \frac{C}{z}(1 + \frac{3 - 3t}{z})$ and
+/// $r = \frac{C^2}{z^2}(4 + \frac{6\,\mathrm{sech}^2\kappa + 24 - 30t}{z})$.
+#[derive(Clone, Copy, Debug)]
+enum Branchwise {
+    Plain { q: f64, r: f64, c: f64 },
+    Reduced { q: f64, r: f64 },
 }
 
-/// $r(z)$, and for $z < 0$ the scaled $r/\cosh^2\sqrt{-z}$ (flag `true`).
-fn r_function(z: f64) -> (f64, bool) {
+fn q_r(z: f64) -> Branchwise {
     if z.abs() <= series::RADIUS {
-        let (c, s) = series::cos_sin_coefficients();
-        let pow4 = |k: usize| 4f64.powi(k as i32);
-        let c2 = |k: usize| (if k == 0 { 0.5 } else { 0.0 }) + 0.5 * c[k] * pow4(k);
-        let n = |k: usize| {
-            (if k == 0 { 6.0 } else { 0.0 }) + 24.0 * c2(k)
-                + if k > 0 { 4.0 * c2(k - 1) } else { 0.0 }
-                - 30.0 * s[k] * pow4(k)
-        };
-        let coeffs: Vec<f64> = (0..series::TERMS).map(|k| n(k + 3)).collect();
-        (series::horner(&coeffs, z), false)
+        let t = series::tables();
+        Branchwise::Plain {
+            q: series::horner(&t.q, z),
+            r: series::horner(&t.r, z),
+            c: cos_sinc(z).0,
+        }
     } else if z > 0.0 {
         let (c, s) = cos_sinc(z);
-        ((6.0 + 4.0 * (6.0 + z) * c * c - 30.0 * s * c) / (z * z * z), false)
+        Branchwise::Plain {
+            q: ((3.0 + z) * c - 3.0 * s) / (z * z),
+            r: (6.0 + 4.0 * (6.0 + z) * c * c - 30.0 * s * c) / (z * z * z),
+            c,
+        }
     } else {
         let k = (-z).sqrt();
+        let t = k.tanh() / k;
         let sech = 1.0 / k.cosh();
-        (
-            (6.0 * sech * sech + 4.0 * (6.0 + z) - 30.0 * k.tanh() / k) / (z * z * z),
-            true,
-        )
+        Branchwise::Reduced {
+            q: 1.0 + (3.0 - 3.0 * t) / z,
+            r: 4.0 + (6.0 * sech * sech + 24.0 - 30.0 * t) / z,
+        }
     }
 }
 
 /// $v_{du}/\Delta^{1/2}$ on the symmetric branch at $z = F_x/4$ (eq. sym-branch-static-3).
 pub fn symmetric_volume(z: f64) -> f64 {
-    // The scaling by cosh (z < 0) cancels between q and sqrt(r).
-    let (q, _) = q_function(z);
-    let (r, _) = r_function(z);
-    -(2.0 * 2f64.sqrt() / 3f64.sqrt()) * q / r.sqrt()
+    let k = 2.0 * 2f64.sqrt() / 3f64.sqrt();
+    match q_r(z) {
+        Branchwise::Plain { q, r, .. } => -k * q / r.sqrt(),
+        // q/sqrt(r) = (q_red/z) |z| / sqrt(r_red) = -q_red/sqrt(r_red) for z < 0.
+        Branchwise::Reduced { q, r } => k * q / r.sqrt(),
+    }
 }
 
 /// $p_{ud}/\Delta^{1/2}$ on the symmetric branch at $z = F_x/4$ (eq. sym-branch-static-2).
 pub fn symmetric_pressure(z: f64) -> f64 {
-    let (r, scaled) = r_function(z);
-    let c = if scaled { 1.0 } else { cos_sinc(z).0 };
-    -16.0 * 6f64.sqrt() * c / r.sqrt()
-}
-
-/// $x(1-x)E(z,x)$, or for $z < -4$ the scaled $x(1-x)E/\cosh\sqrt{-z}$.
-fn shape_kernel(z: f64, x: f64) -> f64 {
-    let xc = x * (1.0 - x);
-    if z.abs() <= series::RADIUS {
-        let (c, s) = series::cos_sin_coefficients();
-        let (a, b) = (x * x, (1.0 - x) * (1.0 - x));
-        let mut sum = 0.0;
-        let mut zk = 1.0; // z^(k-1)
-        for k in 1..series::TERMS {
-            // P_k = sum_j s_j s_{k-j} a^j b^(k-j)
-            let mut p = 0.0;
-            let mut aj = 1.0;
-            for j in 0..=k {
-                p += s[j] * s[k - j] * aj * b.powi((k - j) as i32);
-                aj *= a;
-            }
-            sum += zk * (c[k] - p);
-            zk *= z;
-        }
-        xc * sum
-    } else if z > 0.0 {
-        let u = z.sqrt();
-        let (c, _) = cos_sinc(z);
-        (xc * c - (u * x).sin() * (u * (1.0 - x)).sin() / z) / z
-    } else {
-        let k = (-z).sqrt();
-        let a = (k * (1.0 - 2.0 * x)).abs();
-        // cosh(a)/cosh(k) without overflow (a <= k).
-        let rho = (a - k).exp() * (1.0 + (-2.0 * a).exp()) / (1.0 + (-2.0 * k).exp());
-        (xc + (1.0 - rho) / (2.0 * z)) / z
+    let k = -16.0 * 6f64.sqrt();
+    match q_r(z) {
+        Branchwise::Plain { r, c, .. } => k * c / r.sqrt(),
+        Branchwise::Reduced { r, .. } => k * z.abs() / r.sqrt(),
     }
 }
 
 /// $y(x)$ on the symmetric branch at $z = F_x/4$ (eq. sym-branch-static-1), for $\Delta$.
 pub fn symmetric_shape(delta: f64, z: f64, x: f64) -> f64 {
-    let (r, _) = r_function(z);
-    // kernel and r carry the same cosh scaling for z < -4 (r by cosh^2, under the root).
-    let kernel = shape_kernel(z, x);
-    let r = if z < -series::RADIUS {
-        r
-    } else {
-        r_function(z).0
-    };
-    -2.0 * 6f64.sqrt() * delta.sqrt() * kernel / r.sqrt()
+    let k = -2.0 * 6f64.sqrt() * delta.sqrt();
+    let xc = x * (1.0 - x);
+    match q_r(z) {
+        Branchwise::Plain { r, c, .. } => {
+            let kernel = if z.abs() <= series::RADIUS {
+                // x(1-x) E(z, x) = x(1-x) sum_k z^(k-1) (c_k - sum_j s_j s_(k-j) x^2j (1-x)^2(k-j)).
+                let (cc, s) = (&series::tables().c, &series::tables().s);
+                let (a, b) = (x * x, (1.0 - x) * (1.0 - x));
+                let mut sum = 0.0;
+                let mut zk = 1.0;
+                for kk in 1..series::TERMS {
+                    let mut p = 0.0;
+                    let mut aj = 1.0;
+                    for j in 0..=kk {
+                        p += s[j] * s[kk - j] * aj * b.powi((kk - j) as i32);
+                        aj *= a;
+                    }
+                    sum += zk * (cc[kk] - p);
+                    zk *= z;
+                }
+                xc * sum
+            } else {
+                let u = z.sqrt();
+                (xc * c - (u * x).sin() * (u * (1.0 - x)).sin() / z) / z
+            };
+            k * kernel / r.sqrt()
+        }
+        Branchwise::Reduced { r, .. } => {
+            // x(1-x)E/C = (x(1-x) + (1 - rho)/(2z))/z, rho = cosh(kappa(1-2x))/cosh(kappa),
+            // and sqrt(r)/C = sqrt(r_red)/|z|.
+            let kappa = (-z).sqrt();
+            let a = (kappa * (1.0 - 2.0 * x)).abs();
+            let rho = (a - kappa).exp() * (1.0 + (-2.0 * a).exp()) / (1.0 + (-2.0 * kappa).exp());
+            -k * (xc + (1.0 - rho) / (2.0 * z)) / r.sqrt()
+        }
+    }
 }
 
 /// Which static branch a state is on.
