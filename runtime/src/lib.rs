@@ -7,10 +7,13 @@
 //! Data flows one way: validated parameters ([`Chamber`], [`Truncation`]) ->
 //! [`matrices::ModalMatrices`] -> solvers -> derived quantities.
 
+mod dop853_tableau;
 pub mod error;
 pub mod fields;
+pub mod integrator;
 pub mod matrices;
 pub mod modal;
+pub mod stability;
 pub mod statics;
 mod params;
 

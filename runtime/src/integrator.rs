@@ -1,0 +1,371 @@
+//! DOP853: the explicit Runge-Kutta method of Dormand & Prince of order 8(5,3) with its
+//! 7th-order dense output and Hairer's step-size control (Hairer, Norsett & Wanner, Solving
+//! Ordinary Differential Equations I, sec. II.10, code `dop853.f`).
+//!
+//! Written here rather than taken from a crate because the dynamics need all of: the dense
+//! interpolant of every step (to locate events exactly), a state that can be projected back onto
+//! the constraint manifold between steps, and no allocation per step. `ode_solvers` 0.6 gives its
+//! Dop853 neither a continuous output nor a step-by-step interface and allocates per stage;
+//! `differential-equations` allocates with run-time-sized states. The tableau is in
+//! `dop853_tableau.rs`; the tests check the order and compare against `ode_solvers`' Dop853
+//! (its sparse output: in 0.6.2 its dense output at the final time returned a diverged value
+//! on the pendulum test below, another reason not to build on it). Systems are autonomous, so
+//! the stage nodes $c_i$ are not needed.
+
+use crate::dop853_tableau::{A, B, BHH, D, E};
+use crate::Error;
+
+/// An autonomous system $y' = f(y)$.
+pub trait System {
+    /// Writes $f(y)$ into `dy`.
+    fn rhs(&mut self, y: &[f64], dy: &mut [f64]);
+}
+
+/// Step-size control parameters (Hairer's defaults for DOP853).
+const SAFE: f64 = 0.9;
+const FAC_MIN: f64 = 0.333;
+const FAC_MAX: f64 = 6.0;
+const EXPO: f64 = 1.0 / 8.0;
+
+/// The integrator state: current point, last step's dense output, counters.
+#[derive(Clone, Debug)]
+pub struct Dop853 {
+    n: usize,
+    rtol: f64,
+    atol: f64,
+    max_steps: usize,
+    x: f64,
+    x_old: f64,
+    h: f64,
+    h_old: f64,
+    y: Vec<f64>,
+    ynew: Vec<f64>,
+    ytmp: Vec<f64>,
+    k: Vec<Vec<f64>>,
+    cont: Vec<Vec<f64>>,
+    fac_old: f64,
+    reject: bool,
+    /// Accepted steps.
+    pub steps: usize,
+    /// Rejected steps.
+    pub rejected: usize,
+    /// Right-hand-side evaluations.
+    pub evaluations: usize,
+}
+
+impl Dop853 {
+    /// Start at `(x0, y0)` with relative and absolute tolerances; at most `max_steps` accepted
+    /// steps in all (a bound against hangs).
+    pub fn new(
+        f: &mut impl System,
+        x0: f64,
+        y0: &[f64],
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+    ) -> Result<Dop853, Error> {
+        if !(rtol.is_finite() && rtol > 0.0 && atol.is_finite() && atol >= 0.0) {
+            return Err(Error::parameter("rtol", rtol, "finite and > 0 (atol >= 0)"));
+        }
+        let n = y0.len();
+        let mut s = Dop853 {
+            n,
+            rtol,
+            atol,
+            max_steps,
+            x: x0,
+            x_old: x0,
+            h: 0.0,
+            h_old: 0.0,
+            y: y0.to_vec(),
+            ynew: vec![0.0; n],
+            ytmp: vec![0.0; n],
+            k: vec![vec![0.0; n]; 16],
+            cont: vec![vec![0.0; n]; 8],
+            fac_old: 1e-4,
+            reject: false,
+            steps: 0,
+            rejected: 0,
+            evaluations: 0,
+        };
+        f.rhs(&s.y, &mut s.k[0]);
+        s.evaluations += 1;
+        if s.k[0].iter().chain(s.y.iter()).any(|v| !v.is_finite()) {
+            return Err(Error::Numerical {
+                what: "DOP853",
+                why: "non-finite initial state or derivative".into(),
+            });
+        }
+        s.h = s.initial_step(f);
+        s.cont[0].copy_from_slice(&s.y);
+        Ok(s)
+    }
+
+    fn scale(&self, a: f64, b: f64) -> f64 {
+        self.atol + self.rtol * a.abs().max(b.abs())
+    }
+
+    /// Hairer's initial step guess (`hinit` of dop853.f, order 8).
+    fn initial_step(&mut self, f: &mut impl System) -> f64 {
+        let (mut dnf, mut dny) = (0.0, 0.0);
+        for i in 0..self.n {
+            let sk = self.atol + self.rtol * self.y[i].abs();
+            dnf += (self.k[0][i] / sk).powi(2);
+            dny += (self.y[i] / sk).powi(2);
+        }
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf).sqrt() * 0.01
+        };
+        for i in 0..self.n {
+            self.ytmp[i] = self.y[i] + h * self.k[0][i];
+        }
+        let (k0, rest) = self.k.split_at_mut(1);
+        f.rhs(&self.ytmp, &mut rest[0]);
+        self.evaluations += 1;
+        let mut der2 = 0.0;
+        for i in 0..self.n {
+            let sk = self.atol + self.rtol * self.y[i].abs();
+            der2 += ((rest[0][i] - k0[0][i]) / sk).powi(2);
+        }
+        der2 = der2.sqrt() / h;
+        let der12 = der2.abs().max(dnf.sqrt());
+        let h1 = if der12 <= 1e-15 {
+            1e-6f64.max(h.abs() * 1e-3)
+        } else {
+            (0.01 / der12).powf(1.0 / 8.0)
+        };
+        h = (100.0 * h.abs()).min(h1);
+        h
+    }
+
+    /// Current time.
+    pub fn x(&self) -> f64 {
+        self.x
+    }
+
+    /// Start of the last accepted step.
+    pub fn x_old(&self) -> f64 {
+        self.x_old
+    }
+
+    /// Current state.
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// Take one accepted step, never beyond `x_limit` (> current x).
+    pub fn step(&mut self, f: &mut impl System, x_limit: f64) -> Result<(), Error> {
+        let n = self.n;
+        loop {
+            if self.steps >= self.max_steps {
+                return Err(Error::Numerical {
+                    what: "DOP853",
+                    why: format!("more than {} steps needed (at t = {})", self.max_steps, self.x),
+                });
+            }
+            let mut h = self.h;
+            if self.x + 1.01 * h >= x_limit {
+                h = x_limit - self.x;
+            }
+            if h <= 0.0 || 0.1 * h.abs() <= f64::EPSILON * self.x.abs() {
+                return Err(Error::Numerical {
+                    what: "DOP853",
+                    why: format!("step size underflow at t = {}", self.x),
+                });
+            }
+            // Stages 2..=12.
+            for s in 1..12 {
+                let row = A[s - 1];
+                for i in 0..n {
+                    let mut acc = 0.0;
+                    for (j, a) in row.iter().enumerate() {
+                        acc += a * self.k[j][i];
+                    }
+                    self.ytmp[i] = self.y[i] + h * acc;
+                }
+                f.rhs(&self.ytmp, &mut self.k[s]);
+            }
+            self.evaluations += 11;
+            // 8th-order solution and the two error estimates.
+            let (mut err, mut err2) = (0.0, 0.0);
+            for i in 0..n {
+                let mut bsum = 0.0;
+                let mut e5 = 0.0;
+                for j in 0..12 {
+                    bsum += B[j] * self.k[j][i];
+                    e5 += E[j] * self.k[j][i];
+                }
+                let e3 = bsum - BHH[0] * self.k[0][i] - BHH[1] * self.k[8][i] - BHH[2] * self.k[11][i];
+                self.ynew[i] = self.y[i] + h * bsum;
+                let sk = self.scale(self.y[i], self.ynew[i]);
+                err += (e5 / sk).powi(2);
+                err2 += (e3 / sk).powi(2);
+            }
+            let mut deno = err + 0.01 * err2;
+            if deno <= 0.0 {
+                deno = 1.0;
+            }
+            let err = h.abs() * err * (1.0 / (n as f64 * deno)).sqrt();
+            if !err.is_finite() {
+                self.h = h * FAC_MIN;
+                self.reject = true;
+                self.rejected += 1;
+                continue;
+            }
+            let fac11 = err.powf(EXPO);
+            let fac = (1.0 / FAC_MAX).max((1.0 / FAC_MIN).min(fac11 / SAFE));
+            let mut h_new = h / fac;
+            if err <= 1.0 {
+                self.fac_old = err.max(1e-4);
+                if self.reject {
+                    h_new = h_new.min(h);
+                }
+                self.reject = false;
+                // Stage 13 = f(y_new) (first stage of the next step), then the dense output.
+                f.rhs(&self.ynew, &mut self.k[12]);
+                self.evaluations += 1;
+                for i in 0..n {
+                    let ydiff = self.ynew[i] - self.y[i];
+                    let bspl = h * self.k[0][i] - ydiff;
+                    self.cont[0][i] = self.y[i];
+                    self.cont[1][i] = ydiff;
+                    self.cont[2][i] = bspl;
+                    self.cont[3][i] = ydiff - h * self.k[12][i] - bspl;
+                }
+                // Stages 14, 15, 16 for the dense output.
+                for s in 13..16 {
+                    let row = A[s - 1];
+                    for i in 0..n {
+                        let mut acc = 0.0;
+                        for (j, a) in row.iter().enumerate() {
+                            acc += a * self.k[j][i];
+                        }
+                        self.ytmp[i] = self.y[i] + h * acc;
+                    }
+                    f.rhs(&self.ytmp, &mut self.k[s]);
+                }
+                self.evaluations += 3;
+                for (r, d) in D.iter().enumerate() {
+                    for i in 0..n {
+                        let mut acc = 0.0;
+                        for (j, dj) in d.iter().enumerate() {
+                            acc += dj * self.k[j][i];
+                        }
+                        self.cont[4 + r][i] = h * acc;
+                    }
+                }
+                self.k.swap(0, 12);
+                std::mem::swap(&mut self.y, &mut self.ynew);
+                self.x_old = self.x;
+                self.x += h;
+                self.h_old = h;
+                self.h = h_new;
+                self.steps += 1;
+                return Ok(());
+            }
+            self.h = h / (1.0 / FAC_MIN).min(fac11 / SAFE);
+            self.reject = true;
+            self.rejected += 1;
+        }
+    }
+
+    /// The dense output of the last step at `x` in `[x_old, x]` (order 7).
+    pub fn dense(&self, x: f64, out: &mut [f64]) {
+        let s = if self.h_old == 0.0 {
+            0.0
+        } else {
+            (x - self.x_old) / self.h_old
+        };
+        let s1 = 1.0 - s;
+        let c = &self.cont;
+        for (i, o) in out.iter_mut().enumerate().take(self.n) {
+            let conpar = c[4][i] + s * (c[5][i] + s1 * (c[6][i] + s * c[7][i]));
+            *o = c[0][i] + s * (c[1][i] + s1 * (c[2][i] + s * (c[3][i] + s1 * conpar)));
+        }
+    }
+
+    /// Replace the current state (after a projection) and re-evaluate the first stage.
+    pub fn replace_state(&mut self, f: &mut impl System, y: &[f64]) {
+        self.y.copy_from_slice(y);
+        f.rhs(&self.y, &mut self.k[0]);
+        self.evaluations += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Oscillator;
+    impl System for Oscillator {
+        fn rhs(&mut self, y: &[f64], dy: &mut [f64]) {
+            dy[0] = y[1];
+            dy[1] = -y[0];
+        }
+    }
+
+    fn run(rtol: f64, until: f64) -> (Dop853, f64) {
+        let mut f = Oscillator;
+        let mut s = Dop853::new(&mut f, 0.0, &[1.0, 0.0], rtol, rtol * 1e-3, 1_000_000).unwrap();
+        let mut worst_dense = 0.0f64;
+        let mut buf = [0.0; 2];
+        while s.x() < until {
+            s.step(&mut f, until).unwrap();
+            let xm = 0.5 * (s.x_old() + s.x());
+            s.dense(xm, &mut buf);
+            worst_dense = worst_dense.max((buf[0] - xm.cos()).abs());
+        }
+        (s, worst_dense)
+    }
+
+    #[test]
+    fn accuracy_follows_the_tolerance() {
+        for rtol in [1e-6, 1e-9, 1e-12] {
+            let (s, dense) = run(rtol, 20.0);
+            let err = (s.y()[0] - 20f64.cos()).abs().max((s.y()[1] + 20f64.sin()).abs());
+            assert!(err < 200.0 * rtol, "rtol {rtol}: error {err:e}");
+            assert!(dense < 500.0 * rtol, "rtol {rtol}: dense error {dense:e}");
+            assert_eq!(s.x(), 20.0);
+        }
+    }
+
+    #[test]
+    fn eighth_order_with_fixed_steps_ratio() {
+        // Steps scale like rtol^(-1/8): 1000x tighter tolerance needs about 1000^(1/8) = 2.4x steps.
+        let (a, _) = run(1e-6, 50.0);
+        let (b, _) = run(1e-9, 50.0);
+        let ratio = b.steps as f64 / a.steps as f64;
+        assert!((1.8..3.2).contains(&ratio), "ratio {ratio}");
+    }
+
+    #[test]
+    fn agrees_with_ode_solvers_dop853() {
+        use ode_solvers::{Dop853 as Reference, System as RefSystem, Vector2};
+        struct Pendulum;
+        impl RefSystem<f64, Vector2<f64>> for Pendulum {
+            fn system(&self, _x: f64, y: &Vector2<f64>, dy: &mut Vector2<f64>) {
+                dy[0] = y[1];
+                dy[1] = -y[0].sin();
+            }
+        }
+        impl System for Pendulum {
+            fn rhs(&mut self, y: &[f64], dy: &mut [f64]) {
+                dy[0] = y[1];
+                dy[1] = -y[0].sin();
+            }
+        }
+        let mut r = Reference::new(Pendulum, 0.0, 10.0, 10.0, Vector2::new(2.5, 0.0), 1e-12, 1e-14);
+        r.set_output(ode_solvers::OutputType::Sparse);
+        r.integrate().unwrap();
+        let reference = r.y_out().last().unwrap();
+        let mut f = Pendulum;
+        let mut s = Dop853::new(&mut f, 0.0, &[2.5, 0.0], 1e-12, 1e-14, 100_000).unwrap();
+        while s.x() < 10.0 {
+            s.step(&mut f, 10.0).unwrap();
+        }
+        assert!((s.y()[0] - reference[0]).abs() < 1e-10);
+        assert!((s.y()[1] - reference[1]).abs() < 1e-10);
+    }
+}

@@ -1,0 +1,380 @@
+//! Linear stability about the first and second buckling modes (sec. early-time, eq. lin-eqn-app).
+//!
+//! About an equilibrium $(A^0, F^0)$ of eq. lin-eqn-app-epsilon0, perturbations
+//! $\bar A e^{\sigma t}$, $\bar F_x e^{\sigma t}$ solve
+//! $(\sigma^2 T + K)\bar A - c\,\bar F_x = 0$, $c^T\bar A = 0$, with $K = V - F^0 C$ and
+//! $c = C A^0$. On the constraint's tangent space $Z$ ($Z^T c = 0$, $Z^T Z = I$) this is the
+//! symmetric-definite pencil $Z^T K Z\,y = \mu\, Z^T T Z\,y$ with $\mu = -\sigma^2$; $\bar F_x$
+//! follows from the component along $c$.
+//!
+//! T couples only modes of equal parity and K, C are diagonal, so the pencil splits into the odd
+//! and even blocks whenever $c$ lies in one of them (true about either buckling mode). Each block
+//! is solved on its own (Cholesky of $T$, then a symmetric eigen-solve); nothing assumes which
+//! block carries the instability. By Sylvester's law of inertia the number of negative $\mu$ in a
+//! block equals the number of negative eigenvalues of its $Z^T K Z$, which lets a sweep for the
+//! growth rate skip blocks that cannot be unstable ([`growth_rate`]).
+
+use crate::fields::{Flow, Side};
+use crate::matrices::{ModalMatrices, Parity};
+use crate::{Error, Excess};
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// The base state of the linearization.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum About {
+    /// The first buckling mode $A^0 = (2\sqrt\Delta/\pi)e_1$, $F^0 = \pi^2$ (stable: report $\omega$).
+    First,
+    /// The second buckling mode $A^0 = (\sqrt\Delta/\pi)e_2$, $F^0 = 4\pi^2$ (unstable: report $\sigma$).
+    Second,
+}
+
+impl About {
+    /// The mode number $j$ of the base state.
+    pub fn mode(self) -> usize {
+        match self {
+            About::First => 1,
+            About::Second => 2,
+        }
+    }
+
+    /// $F^0 = \pi^2 j^2$.
+    pub fn fx(self) -> f64 {
+        let j = self.mode() as f64;
+        PI * PI * j * j
+    }
+
+    /// $A^0_n = \frac{2\sqrt\Delta}{\pi j}\delta_{nj}$: the buckled mode with $C A^0\cdot A^0 = \Delta$.
+    pub fn base_amplitudes(self, n: usize, delta: f64) -> Vec<f64> {
+        let j = self.mode();
+        (1..=n)
+            .map(|k| if k == j { 2.0 * delta.sqrt() / (PI * j as f64) } else { 0.0 })
+            .collect()
+    }
+
+    /// The point where eigenfunctions are normalized: $\hat y(1/2) = 1$ about the second
+    /// mode, $\hat y(1/4) = 1$ about the first (figures eigenfunctions-2nd-mode, sigma-1st-mode).
+    pub fn normalization_point(self) -> f64 {
+        match self {
+            About::First => 0.25,
+            About::Second => 0.5,
+        }
+    }
+}
+
+/// One eigenmode of the linearized problem.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Eigenmode {
+    /// $\mu = -\sigma^2$.
+    pub mu: f64,
+    /// $\sigma = \sqrt{-\mu}$ (real: growth; imaginary: oscillation $\sigma = i\omega$).
+    pub sigma: Complex64,
+    /// Parity of the modes it involves.
+    pub class: Parity,
+    /// $\bar A_n$, normalized as in the paper (see [`About::normalization_point`]); where the
+    /// eigenfunction vanishes there, normalized to unit largest amplitude instead.
+    pub amplitudes: Vec<f64>,
+    /// $\bar F_x$ for those amplitudes.
+    pub fx_bar: f64,
+}
+
+/// All eigenmodes about one base state, ascending in $\mu$ (largest growth rate first).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spectrum {
+    about: About,
+    modes: Vec<Eigenmode>,
+}
+
+/// The blocks of the pencil: index sets (0-based mode indices) and whether $c$ lies in them.
+fn blocks(c: &[f64]) -> Vec<(Option<Parity>, Vec<usize>)> {
+    let n = c.len();
+    let support = |p: Parity| p.indices(n).any(|i| c[i] != 0.0);
+    if support(Parity::Odd) && support(Parity::Even) {
+        vec![(None, (0..n).collect())]
+    } else {
+        [Parity::Odd, Parity::Even]
+            .into_iter()
+            .map(|p| (Some(p), p.indices(n).collect::<Vec<_>>()))
+            .filter(|(_, idx)| !idx.is_empty())
+            .collect()
+    }
+}
+
+/// Orthonormal basis of the complement of `v` (a Householder reflector's other columns);
+/// the identity when `v` is zero.
+fn tangent_basis(v: &DVector<f64>) -> DMatrix<f64> {
+    let n = v.len();
+    let norm = v.norm();
+    if norm == 0.0 {
+        return DMatrix::identity(n, n);
+    }
+    let k = v.iamax();
+    let mut w = v / norm;
+    w[k] += w[k].signum();
+    let h = DMatrix::identity(n, n) - &w * w.transpose() * (2.0 / w.norm_squared());
+    let cols: Vec<usize> = (0..n).filter(|&j| j != k).collect();
+    h.select_columns(&cols)
+}
+
+/// Solve one block: eigenpairs $(\mu, x)$ with $x$ in the block's full coordinates.
+fn solve_block(
+    t: &DMatrix<f64>,
+    k: &DVector<f64>,
+    c: &DVector<f64>,
+) -> Result<Vec<(f64, DVector<f64>)>, Error> {
+    let z = tangent_basis(c);
+    if z.ncols() == 0 {
+        return Ok(Vec::new());
+    }
+    let kr = z.transpose() * DMatrix::from_diagonal(k) * &z;
+    let tr = z.transpose() * t * &z;
+    let chol = tr.cholesky().ok_or_else(|| Error::Numerical {
+        what: "linear stability",
+        why: "the mass matrix T is not positive definite on the tangent space".into(),
+    })?;
+    let l = chol.l();
+    // M = L^-1 K_r L^-T
+    let linv_k = l
+        .solve_lower_triangular(&kr)
+        .ok_or_else(|| Error::Numerical {
+            what: "linear stability",
+            why: "singular Cholesky factor".into(),
+        })?;
+    let m = l
+        .solve_lower_triangular(&linv_k.transpose())
+        .ok_or_else(|| Error::Numerical {
+            what: "linear stability",
+            why: "singular Cholesky factor".into(),
+        })?;
+    let m = (&m + m.transpose()) * 0.5;
+    let eig = m.symmetric_eigen();
+    let lt = l.transpose();
+    let mut out = Vec::with_capacity(eig.eigenvalues.len());
+    for (i, &mu) in eig.eigenvalues.iter().enumerate() {
+        let y = eig.eigenvectors.column(i).into_owned();
+        let x_r = lt.solve_upper_triangular(&y).ok_or_else(|| Error::Numerical {
+            what: "linear stability",
+            why: "singular Cholesky factor".into(),
+        })?;
+        out.push((mu, &z * x_r));
+    }
+    Ok(out)
+}
+
+/// $\hat y(x) = \sum_n \bar A_n \sin(\pi n x)$.
+pub fn mode_shape(amplitudes: &[f64], x: f64) -> f64 {
+    amplitudes
+        .iter()
+        .enumerate()
+        .map(|(i, a)| a * (PI * (i + 1) as f64 * x).sin())
+        .sum()
+}
+
+impl Spectrum {
+    /// Every eigenmode of eq. lin-eqn-app about `about` for the matrices `m`, with $\bar F_x$
+    /// scaled for the excess length `delta` (the eigenvalues do not depend on it).
+    pub fn new(m: &ModalMatrices, about: About, delta: Excess) -> Result<Spectrum, Error> {
+        let n = m.truncation().sheet_modes();
+        if n < 2 {
+            return Err(Error::parameter("N", n as f64, ">= 2"));
+        }
+        let a0 = about.base_amplitudes(n, delta.get());
+        let c_full: Vec<f64> = (0..n).map(|i| m.c()[i] * a0[i]).collect();
+        let k_full: Vec<f64> = (0..n).map(|i| m.v()[i] - about.fx() * m.c()[i]).collect();
+        let mut modes = Vec::with_capacity(n);
+        for (parity, idx) in blocks(&c_full) {
+            let t = m.t().select_rows(&idx).select_columns(&idx);
+            let k = DVector::from_iterator(idx.len(), idx.iter().map(|&i| k_full[i]));
+            let c = DVector::from_iterator(idx.len(), idx.iter().map(|&i| c_full[i]));
+            for (mu, x) in solve_block(&t, &k, &c)? {
+                let mut amplitudes = vec![0.0; n];
+                for (j, &i) in idx.iter().enumerate() {
+                    amplitudes[i] = x[j];
+                }
+                let class = parity.unwrap_or_else(|| {
+                    let odd: f64 = Parity::Odd.indices(n).map(|i| amplitudes[i].powi(2)).sum();
+                    let even: f64 = Parity::Even.indices(n).map(|i| amplitudes[i].powi(2)).sum();
+                    if odd >= even { Parity::Odd } else { Parity::Even }
+                });
+                // Normalize: y_hat(x0) = 1, else unit largest amplitude.
+                let at = mode_shape(&amplitudes, about.normalization_point());
+                let largest = amplitudes.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+                let scale = if at.abs() > 1e-9 * largest {
+                    at
+                } else {
+                    let i = amplitudes
+                        .iter()
+                        .enumerate()
+                        .fold(0, |best, (i, a)| if a.abs() > amplitudes[best].abs() { i } else { best });
+                    amplitudes[i]
+                };
+                for a in amplitudes.iter_mut() {
+                    *a /= scale;
+                }
+                // F_bar from the component along c: c^T (K - mu T) x / c^T c.
+                let cc: f64 = c_full.iter().map(|c| c * c).sum();
+                let x = DVector::from_column_slice(&amplitudes);
+                let r = DVector::from_iterator(n, (0..n).map(|i| k_full[i] * amplitudes[i]))
+                    - m.t() * &x * mu;
+                let fx_bar = c_full.iter().zip(r.iter()).map(|(c, r)| c * r).sum::<f64>() / cc;
+                modes.push(Eigenmode {
+                    mu,
+                    sigma: Complex64::new(-mu, 0.0).sqrt(),
+                    class,
+                    amplitudes,
+                    fx_bar,
+                });
+            }
+        }
+        modes.sort_by(|a, b| a.mu.total_cmp(&b.mu));
+        Ok(Spectrum { about, modes })
+    }
+
+    /// The base state.
+    pub fn about(&self) -> About {
+        self.about
+    }
+
+    /// All modes, ascending in $\mu$.
+    pub fn modes(&self) -> &[Eigenmode] {
+        &self.modes
+    }
+
+    /// The mode the paper reports: the highest growth rate (smallest $\mu$) about the second
+    /// mode; the lowest frequency (smallest positive $\mu$) about the first.
+    pub fn principal(&self) -> Option<&Eigenmode> {
+        match self.about {
+            About::Second => self.modes.first(),
+            About::First => self.modes.iter().find(|m| m.mu > 0.0),
+        }
+    }
+}
+
+/// The compressibility $\beta = \hat v_{du}/\hat{\bar p}_{ud}$ of an eigenmode, from the fields:
+/// $\hat v_{du} = 2\int_0^1\hat y$, and $\hat{\bar p}_{ud} = \int_0^1 (\hat p_u - \hat p_d)(x, 0)\,dx$
+/// with $\hat p_i = -\sigma^2\hat\phi_i/\lambda = \mu\hat\phi_i/\lambda$ (eq. benuolli-kin-1; the
+/// reference pressure of eq. ref-pressure sits where $\phi_d \equiv 0$, so $c(t) = 0$), by
+/// Gauss-Legendre quadrature. `None` where $\hat{\bar p}_{ud}$ vanishes (even modes).
+pub fn compressibility(m: &ModalMatrices, mode: &Eigenmode) -> Option<f64> {
+    let coefficients = fluttering_derive::Coefficients::new(m.truncation());
+    let ly = m.chamber().ly();
+    let lambda = m.chamber().lambda();
+    let flow = Flow::new(&coefficients, ly, &mode.amplitudes);
+    let nodes = std::num::NonZeroUsize::new(m.truncation().fluid_modes() + m.truncation().sheet_modes() + 8)?;
+    let rule = gauss_quad::GaussLegendre::new(nodes);
+    let (mut v, mut p) = (0.0, 0.0);
+    for &(t, w) in rule.as_node_weight_pairs() {
+        let x = 0.5 * (t + 1.0);
+        let w = 0.5 * w;
+        v += 2.0 * w * mode_shape(&mode.amplitudes, x);
+        let pu = mode.mu / lambda * flow.potential(x, 0.0, Side::Upper);
+        let pd = mode.mu / lambda * flow.potential(x, 0.0, Side::Lower);
+        p += w * (pu - pd);
+    }
+    let scale: f64 = mode.amplitudes.iter().map(|a| a.abs()).sum();
+    (p.abs() > 1e-12 * scale * (mode.mu.abs() / lambda) * ly.max(1.0)).then(|| v / p)
+}
+
+/// Growth rate $\sigma$ about the second mode only, for sweeps: solves just the blocks whose
+/// $Z^T K Z$ has a negative eigenvalue (Sylvester's law), and returns $\sqrt{-\mu_{min}}$
+/// (0 if no block is unstable).
+pub fn growth_rate(m: &ModalMatrices) -> Result<f64, Error> {
+    let n = m.truncation().sheet_modes();
+    let about = About::Second;
+    let a0 = about.base_amplitudes(n, 1.0);
+    let c_full: Vec<f64> = (0..n).map(|i| m.c()[i] * a0[i]).collect();
+    let k_full: Vec<f64> = (0..n).map(|i| m.v()[i] - about.fx() * m.c()[i]).collect();
+    let mut best = 0.0f64;
+    for (_, idx) in blocks(&c_full) {
+        let c = DVector::from_iterator(idx.len(), idx.iter().map(|&i| c_full[i]));
+        let k = DVector::from_iterator(idx.len(), idx.iter().map(|&i| k_full[i]));
+        let z = tangent_basis(&c);
+        let kr = z.transpose() * DMatrix::from_diagonal(&k) * &z;
+        if kr.clone().cholesky().is_some() {
+            continue; // K_r positive definite: no negative mu in this block.
+        }
+        let t = m.t().select_rows(&idx).select_columns(&idx);
+        for (mu, _) in solve_block(&t, &k, &c)? {
+            best = best.max(-mu);
+        }
+    }
+    Ok(best.sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Chamber, Truncation};
+
+    fn matrices(n: usize, lambda: f64, ly: f64) -> ModalMatrices {
+        ModalMatrices::new(Truncation::new(n).unwrap(), Chamber::new(lambda, ly).unwrap())
+    }
+
+    #[test]
+    fn n2_growth_rate_and_frequency_from_the_characteristic_polynomial() {
+        // N = 2 about mode 2: the tangent space is e_1 alone, so det(K_11 - mu T_11) = 0 gives
+        // mu = K_11/T_11; about mode 1: mu = K_22/T_22. These are the 1x1 characteristic roots.
+        let delta = Excess::new(0.01).unwrap();
+        for (lambda, ly) in [(0.01, 2.0), (1.0, 0.5), (100.0, 5.0)] {
+            let m = matrices(2, lambda, ly);
+            let s = Spectrum::new(&m, About::Second, delta).unwrap();
+            let k11 = m.v()[0] - 4.0 * PI * PI * m.c()[0];
+            let mu = k11 / m.t()[(0, 0)];
+            let p = s.principal().unwrap();
+            assert!((p.mu - mu).abs() <= 1e-13 * mu.abs());
+            assert_eq!(p.class, Parity::Odd);
+            assert!((mode_shape(&p.amplitudes, 0.5) - 1.0).abs() < 1e-14);
+            assert!(p.fx_bar.abs() < 1e-12);
+            let s1 = Spectrum::new(&m, About::First, delta).unwrap();
+            let k22 = m.v()[1] - PI * PI * m.c()[1];
+            let mu1 = k22 / m.t()[(1, 1)];
+            let p1 = s1.principal().unwrap();
+            assert!((p1.mu - mu1).abs() <= 1e-13 * mu1);
+            assert_eq!(p1.class, Parity::Even);
+            assert!((growth_rate(&m).unwrap() - (-mu).sqrt()).abs() < 1e-12 * (-mu).sqrt());
+        }
+    }
+
+    #[test]
+    fn eigenvectors_solve_the_bordered_system() {
+        // (K - mu T) x - c F_bar = 0 and c^T x = 0 in full coordinates, for every mode.
+        let delta = Excess::new(0.01).unwrap();
+        let m = matrices(9, 0.1, 2.0);
+        for about in [About::First, About::Second] {
+            let s = Spectrum::new(&m, about, delta).unwrap();
+            assert_eq!(s.modes().len(), 8);
+            let n = 9;
+            let a0 = about.base_amplitudes(n, 0.01);
+            for mode in s.modes() {
+                let x = DVector::from_column_slice(&mode.amplitudes);
+                let mut r = -(m.t() * &x) * mode.mu;
+                for i in 0..n {
+                    r[i] += (m.v()[i] - about.fx() * m.c()[i]) * x[i] - m.c()[i] * a0[i] * mode.fx_bar;
+                }
+                let scale = m.v()[n - 1] * x.amax();
+                assert!(r.amax() <= 1e-11 * scale, "residual {:e}", r.amax());
+                let cx: f64 = (0..n).map(|i| m.c()[i] * a0[i] * x[i]).sum();
+                assert!(cx.abs() <= 1e-12 * x.amax());
+            }
+        }
+    }
+
+    #[test]
+    fn compressibility_is_two_lambda_over_sigma_squared_ly_for_any_n() {
+        // p_bar = sigma^2 a0 L_y/lambda and v = 2 a0 (a0 = sum W(n,0) A_n), so beta = 2 lambda/(sigma^2 L_y)
+        // holds beyond N = 2; the fields route (quadrature of phi) must agree.
+        let delta = Excess::new(0.01).unwrap();
+        for (n, lambda, ly) in [(2, 0.1, 2.0), (8, 0.1, 2.0), (8, 100.0, 1.0)] {
+            let m = matrices(n, lambda, ly);
+            let s = Spectrum::new(&m, About::Second, delta).unwrap();
+            let p = s.principal().unwrap();
+            let beta = compressibility(&m, p).unwrap();
+            let closed = 2.0 * lambda / (-p.mu * ly);
+            assert!((beta - closed).abs() <= 1e-12 * closed, "{beta} vs {closed}");
+            let s1 = Spectrum::new(&m, About::First, delta).unwrap();
+            assert!(compressibility(&m, s1.principal().unwrap()).is_none());
+        }
+    }
+}
