@@ -109,6 +109,60 @@ impl Flow {
     }
 }
 
+/// Gauss-Legendre rule on $[0, 1]$ exact for polynomials of degree $2q - 1$; `q` nodes.
+fn unit_rule(q: usize) -> Vec<(f64, f64)> {
+    let q = std::num::NonZeroUsize::new(q.max(1)).unwrap_or(std::num::NonZeroUsize::MIN);
+    gauss_quad::GaussLegendre::new(q)
+        .as_node_weight_pairs()
+        .iter()
+        .map(|&(t, w)| (0.5 * (t + 1.0), 0.5 * w))
+        .collect()
+}
+
+/// $y(x) = \sum_n A_n\sin(\pi n x)$ (eq. ysh-exp).
+pub fn sheet_height(amplitudes: &[f64], x: f64) -> f64 {
+    amplitudes
+        .iter()
+        .enumerate()
+        .map(|(i, a)| a * (PI * (i + 1) as f64 * x).sin())
+        .sum()
+}
+
+/// Nodes for $\sin(\pi k x)$, $k \le K$, to round-off: Gauss-Legendre's error falls like
+/// $(e\pi K/4q)^{2q}$, so $q = 2K + 16$ is far past it.
+fn nodes_for(k: usize) -> usize {
+    2 * k + 16
+}
+
+/// $v_{du} = 2\int_0^1 y\,dx$ by Gauss-Legendre quadrature of the sheet height.
+pub fn volume_difference(amplitudes: &[f64]) -> f64 {
+    unit_rule(nodes_for(amplitudes.len()))
+        .iter()
+        .map(|&(x, w)| 2.0 * w * sheet_height(amplitudes, x))
+        .sum()
+}
+
+/// $\bar p_{ud} = \int_0^1 (p_u - p_d)(x, 0)\,dx$ for sheet accelerations `addot`, from the
+/// pressure field $p_i = -\partial_t\phi_i/\lambda$ (eq. benuolli-kin-1 with $c(t) = 0$: the
+/// reference point of eq. ref-pressure lies on $y = -L_y/2$, where $\phi_d \equiv 0$), by
+/// Gauss-Legendre quadrature along the sheet.
+pub fn mean_pressure_difference(
+    coefficients: &Coefficients,
+    ly: f64,
+    lambda: f64,
+    addot: &[f64],
+) -> f64 {
+    let flow = Flow::new(coefficients, ly, addot);
+    unit_rule(nodes_for(coefficients.truncation().fluid_modes()))
+        .iter()
+        .map(|&(x, w)| {
+            let pu = -flow.potential(x, 0.0, Side::Upper) / lambda;
+            let pd = -flow.potential(x, 0.0, Side::Lower) / lambda;
+            w * (pu - pd)
+        })
+        .sum()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

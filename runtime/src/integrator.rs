@@ -162,7 +162,10 @@ impl Dop853 {
             if self.steps >= self.max_steps {
                 return Err(Error::Numerical {
                     what: "DOP853",
-                    why: format!("more than {} steps needed (at t = {})", self.max_steps, self.x),
+                    why: format!(
+                        "more than {} steps needed (at t = {})",
+                        self.max_steps, self.x
+                    ),
                 });
             }
             let mut h = self.h;
@@ -197,7 +200,8 @@ impl Dop853 {
                     bsum += B[j] * self.k[j][i];
                     e5 += E[j] * self.k[j][i];
                 }
-                let e3 = bsum - BHH[0] * self.k[0][i] - BHH[1] * self.k[8][i] - BHH[2] * self.k[11][i];
+                let e3 =
+                    bsum - BHH[0] * self.k[0][i] - BHH[1] * self.k[8][i] - BHH[2] * self.k[11][i];
                 self.ynew[i] = self.y[i] + h * bsum;
                 let sk = self.scale(self.y[i], self.ynew[i]);
                 err += (e5 / sk).powi(2);
@@ -324,7 +328,9 @@ mod tests {
     fn accuracy_follows_the_tolerance() {
         for rtol in [1e-6, 1e-9, 1e-12] {
             let (s, dense) = run(rtol, 20.0);
-            let err = (s.y()[0] - 20f64.cos()).abs().max((s.y()[1] + 20f64.sin()).abs());
+            let err = (s.y()[0] - 20f64.cos())
+                .abs()
+                .max((s.y()[1] + 20f64.sin()).abs());
             assert!(err < 200.0 * rtol, "rtol {rtol}: error {err:e}");
             assert!(dense < 500.0 * rtol, "rtol {rtol}: dense error {dense:e}");
             assert_eq!(s.x(), 20.0);
@@ -356,7 +362,15 @@ mod tests {
                 dy[1] = -y[0].sin();
             }
         }
-        let mut r = Reference::new(Pendulum, 0.0, 10.0, 10.0, Vector2::new(2.5, 0.0), 1e-12, 1e-14);
+        let mut r = Reference::new(
+            Pendulum,
+            0.0,
+            10.0,
+            10.0,
+            Vector2::new(2.5, 0.0),
+            1e-12,
+            1e-14,
+        );
         r.set_output(ode_solvers::OutputType::Sparse);
         r.integrate().unwrap();
         let reference = r.y_out().last().unwrap();

@@ -8,14 +8,15 @@
 //! [`matrices::ModalMatrices`] -> solvers -> derived quantities.
 
 mod dop853_tableau;
+pub mod dynamics;
 pub mod error;
 pub mod fields;
 pub mod integrator;
 pub mod matrices;
 pub mod modal;
+mod params;
 pub mod stability;
 pub mod statics;
-mod params;
 
 pub use error::Error;
 pub use fluttering_derive::{Coefficients, Truncation};

@@ -140,7 +140,10 @@ mod tests {
     #[test]
     fn excess_and_volume_ranges() {
         for bad in [0.0, 1.0, -0.1, f64::NAN] {
-            assert!(Excess::new(bad).unwrap_err().to_string().starts_with("Delta = "));
+            assert!(Excess::new(bad)
+                .unwrap_err()
+                .to_string()
+                .starts_with("Delta = "));
         }
         let d = Excess::new(0.01).unwrap();
         assert!(d.warning().is_none());

@@ -14,7 +14,7 @@
 //! block equals the number of negative eigenvalues of its $Z^T K Z$, which lets a sweep for the
 //! growth rate skip blocks that cannot be unstable ([`growth_rate`]).
 
-use crate::fields::{Flow, Side};
+use crate::fields;
 use crate::matrices::{ModalMatrices, Parity};
 use crate::{Error, Excess};
 use nalgebra::{DMatrix, DVector};
@@ -50,7 +50,13 @@ impl About {
     pub fn base_amplitudes(self, n: usize, delta: f64) -> Vec<f64> {
         let j = self.mode();
         (1..=n)
-            .map(|k| if k == j { 2.0 * delta.sqrt() / (PI * j as f64) } else { 0.0 })
+            .map(|k| {
+                if k == j {
+                    2.0 * delta.sqrt() / (PI * j as f64)
+                } else {
+                    0.0
+                }
+            })
             .collect()
     }
 
@@ -154,22 +160,15 @@ fn solve_block(
     let mut out = Vec::with_capacity(eig.eigenvalues.len());
     for (i, &mu) in eig.eigenvalues.iter().enumerate() {
         let y = eig.eigenvectors.column(i).into_owned();
-        let x_r = lt.solve_upper_triangular(&y).ok_or_else(|| Error::Numerical {
-            what: "linear stability",
-            why: "singular Cholesky factor".into(),
-        })?;
+        let x_r = lt
+            .solve_upper_triangular(&y)
+            .ok_or_else(|| Error::Numerical {
+                what: "linear stability",
+                why: "singular Cholesky factor".into(),
+            })?;
         out.push((mu, &z * x_r));
     }
     Ok(out)
-}
-
-/// $\hat y(x) = \sum_n \bar A_n \sin(\pi n x)$.
-pub fn mode_shape(amplitudes: &[f64], x: f64) -> f64 {
-    amplitudes
-        .iter()
-        .enumerate()
-        .map(|(i, a)| a * (PI * (i + 1) as f64 * x).sin())
-        .sum()
 }
 
 impl Spectrum {
@@ -196,18 +195,25 @@ impl Spectrum {
                 let class = parity.unwrap_or_else(|| {
                     let odd: f64 = Parity::Odd.indices(n).map(|i| amplitudes[i].powi(2)).sum();
                     let even: f64 = Parity::Even.indices(n).map(|i| amplitudes[i].powi(2)).sum();
-                    if odd >= even { Parity::Odd } else { Parity::Even }
+                    if odd >= even {
+                        Parity::Odd
+                    } else {
+                        Parity::Even
+                    }
                 });
                 // Normalize: y_hat(x0) = 1, else unit largest amplitude.
-                let at = mode_shape(&amplitudes, about.normalization_point());
+                let at = fields::sheet_height(&amplitudes, about.normalization_point());
                 let largest = amplitudes.iter().fold(0.0f64, |a, b| a.max(b.abs()));
                 let scale = if at.abs() > 1e-9 * largest {
                     at
                 } else {
-                    let i = amplitudes
-                        .iter()
-                        .enumerate()
-                        .fold(0, |best, (i, a)| if a.abs() > amplitudes[best].abs() { i } else { best });
+                    let i = amplitudes.iter().enumerate().fold(0, |best, (i, a)| {
+                        if a.abs() > amplitudes[best].abs() {
+                            i
+                        } else {
+                            best
+                        }
+                    });
                     amplitudes[i]
                 };
                 for a in amplitudes.iter_mut() {
@@ -253,28 +259,17 @@ impl Spectrum {
 }
 
 /// The compressibility $\beta = \hat v_{du}/\hat{\bar p}_{ud}$ of an eigenmode, from the fields:
-/// $\hat v_{du} = 2\int_0^1\hat y$, and $\hat{\bar p}_{ud} = \int_0^1 (\hat p_u - \hat p_d)(x, 0)\,dx$
-/// with $\hat p_i = -\sigma^2\hat\phi_i/\lambda = \mu\hat\phi_i/\lambda$ (eq. benuolli-kin-1; the
-/// reference pressure of eq. ref-pressure sits where $\phi_d \equiv 0$, so $c(t) = 0$), by
-/// Gauss-Legendre quadrature. `None` where $\hat{\bar p}_{ud}$ vanishes (even modes).
+/// $\hat v_{du} = 2\int_0^1\hat y$ and $\hat{\bar p}_{ud}$ the mean pressure jump of the flow
+/// driven by the acceleration $\sigma^2\bar A = -\mu\bar A$ (both by quadrature, see
+/// [`crate::fields`]). `None` where $\hat{\bar p}_{ud}$ vanishes (even modes).
 pub fn compressibility(m: &ModalMatrices, mode: &Eigenmode) -> Option<f64> {
     let coefficients = fluttering_derive::Coefficients::new(m.truncation());
-    let ly = m.chamber().ly();
-    let lambda = m.chamber().lambda();
-    let flow = Flow::new(&coefficients, ly, &mode.amplitudes);
-    let nodes = std::num::NonZeroUsize::new(m.truncation().fluid_modes() + m.truncation().sheet_modes() + 8)?;
-    let rule = gauss_quad::GaussLegendre::new(nodes);
-    let (mut v, mut p) = (0.0, 0.0);
-    for &(t, w) in rule.as_node_weight_pairs() {
-        let x = 0.5 * (t + 1.0);
-        let w = 0.5 * w;
-        v += 2.0 * w * mode_shape(&mode.amplitudes, x);
-        let pu = mode.mu / lambda * flow.potential(x, 0.0, Side::Upper);
-        let pd = mode.mu / lambda * flow.potential(x, 0.0, Side::Lower);
-        p += w * (pu - pd);
-    }
-    let scale: f64 = mode.amplitudes.iter().map(|a| a.abs()).sum();
-    (p.abs() > 1e-12 * scale * (mode.mu.abs() / lambda) * ly.max(1.0)).then(|| v / p)
+    let (ly, lambda) = (m.chamber().ly(), m.chamber().lambda());
+    let accel: Vec<f64> = mode.amplitudes.iter().map(|a| -mode.mu * a).collect();
+    let p = fields::mean_pressure_difference(&coefficients, ly, lambda, &accel);
+    let v = fields::volume_difference(&mode.amplitudes);
+    let scale: f64 = accel.iter().map(|a| a.abs()).sum::<f64>() * ly.max(1.0) / lambda;
+    (p.abs() > 1e-12 * scale).then(|| v / p)
 }
 
 /// Growth rate $\sigma$ about the second mode only, for sweeps: solves just the blocks whose
@@ -309,7 +304,10 @@ mod tests {
     use crate::{Chamber, Truncation};
 
     fn matrices(n: usize, lambda: f64, ly: f64) -> ModalMatrices {
-        ModalMatrices::new(Truncation::new(n).unwrap(), Chamber::new(lambda, ly).unwrap())
+        ModalMatrices::new(
+            Truncation::new(n).unwrap(),
+            Chamber::new(lambda, ly).unwrap(),
+        )
     }
 
     #[test]
@@ -325,7 +323,7 @@ mod tests {
             let p = s.principal().unwrap();
             assert!((p.mu - mu).abs() <= 1e-13 * mu.abs());
             assert_eq!(p.class, Parity::Odd);
-            assert!((mode_shape(&p.amplitudes, 0.5) - 1.0).abs() < 1e-14);
+            assert!((fields::sheet_height(&p.amplitudes, 0.5) - 1.0).abs() < 1e-14);
             assert!(p.fx_bar.abs() < 1e-12);
             let s1 = Spectrum::new(&m, About::First, delta).unwrap();
             let k22 = m.v()[1] - PI * PI * m.c()[1];
@@ -351,7 +349,8 @@ mod tests {
                 let x = DVector::from_column_slice(&mode.amplitudes);
                 let mut r = -(m.t() * &x) * mode.mu;
                 for i in 0..n {
-                    r[i] += (m.v()[i] - about.fx() * m.c()[i]) * x[i] - m.c()[i] * a0[i] * mode.fx_bar;
+                    r[i] +=
+                        (m.v()[i] - about.fx() * m.c()[i]) * x[i] - m.c()[i] * a0[i] * mode.fx_bar;
                 }
                 let scale = m.v()[n - 1] * x.amax();
                 assert!(r.amax() <= 1e-11 * scale, "residual {:e}", r.amax());
@@ -372,7 +371,10 @@ mod tests {
             let p = s.principal().unwrap();
             let beta = compressibility(&m, p).unwrap();
             let closed = 2.0 * lambda / (-p.mu * ly);
-            assert!((beta - closed).abs() <= 1e-12 * closed, "{beta} vs {closed}");
+            assert!(
+                (beta - closed).abs() <= 1e-12 * closed,
+                "{beta} vs {closed}"
+            );
             let s1 = Spectrum::new(&m, About::First, delta).unwrap();
             assert!(compressibility(&m, s1.principal().unwrap()).is_none());
         }

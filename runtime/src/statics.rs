@@ -102,7 +102,8 @@ mod series {
             let pow4 = |k: usize| 4f64.powi(k as i32);
             let c2 = |k: usize| (if k == 0 { 0.5 } else { 0.0 }) + 0.5 * c[k] * pow4(k);
             let n = |k: usize| {
-                (if k == 0 { 6.0 } else { 0.0 }) + 24.0 * c2(k)
+                (if k == 0 { 6.0 } else { 0.0 })
+                    + 24.0 * c2(k)
                     + if k > 0 { 4.0 * c2(k - 1) } else { 0.0 }
                     - 30.0 * s[k] * pow4(k)
             };
@@ -304,10 +305,11 @@ impl StaticState {
             rtol: 4.0 * f64::EPSILON,
             max_iter: 400,
         };
-        let z = roots::find_root_brent(lo, PI * PI, g, &mut conv).map_err(|e| Error::Numerical {
-            what: "symmetric static branch",
-            why: format!("root finding for F_x failed: {e:?}"),
-        })?;
+        let z =
+            roots::find_root_brent(lo, PI * PI, g, &mut conv).map_err(|e| Error::Numerical {
+                what: "symmetric static branch",
+                why: format!("root finding for F_x failed: {e:?}"),
+            })?;
         Ok(StaticState {
             delta,
             v_du: v,
@@ -369,7 +371,11 @@ impl StaticState {
     pub fn amplitudes(&self, truncation: Truncation) -> Result<Vec<f64>, Error> {
         let n = truncation.sheet_modes();
         if n < 2 {
-            return Err(Error::parameter("N", n as f64, ">= 2 (the second mode is needed)"));
+            return Err(Error::parameter(
+                "N",
+                n as f64,
+                ">= 2 (the second mode is needed)",
+            ));
         }
         let nodes = NonZeroUsize::new(2 * n + 64).unwrap_or(NonZeroUsize::MIN);
         let rule = GaussLegendre::new(nodes);
@@ -392,7 +398,10 @@ impl StaticState {
         let c = |k: usize| PI * PI * (k * k) as f64 / 4.0;
         match self.branch {
             Branch::Asymmetric => {
-                let rest: f64 = (1..=n).filter(|&k| k != 2).map(|k| c(k) * a[k - 1] * a[k - 1]).sum();
+                let rest: f64 = (1..=n)
+                    .filter(|&k| k != 2)
+                    .map(|k| c(k) * a[k - 1] * a[k - 1])
+                    .sum();
                 let radicand = (self.delta - rest) / c(2);
                 if radicand < 0.0 {
                     return Err(Error::Numerical {
@@ -450,12 +459,18 @@ mod tests {
         for u in [0.7, 1.0, 1.4, 2.0, 2.5, 3.0, PI] {
             let z = u * u;
             let (p, v) = (symmetric_pressure(z), symmetric_volume(z));
-            assert!((p - printed::p(u)).abs() <= 1e-12 * p.abs().max(1.0), "p at u={u}");
+            assert!(
+                (p - printed::p(u)).abs() <= 1e-12 * p.abs().max(1.0),
+                "p at u={u}"
+            );
             assert!((v - printed::v(u)).abs() <= 1e-12, "v at u={u}");
             for x in [0.1, 0.3, 0.5, 0.77] {
                 let y = symmetric_shape(1.0, z, x);
                 let yp = printed::y(u, p, x);
-                assert!((y - yp).abs() <= 1e-11 * yp.abs().max(1e-3), "y at u={u}, x={x}: {y} vs {yp}");
+                assert!(
+                    (y - yp).abs() <= 1e-11 * yp.abs().max(1e-3),
+                    "y at u={u}, x={x}: {y} vs {yp}"
+                );
             }
         }
     }
@@ -471,7 +486,10 @@ mod tests {
         let y0 = symmetric_shape(1.0, 0.0, x);
         assert!((y - y0).abs() < 1e-6 * y0.abs());
         let yp = printed::y(u, symmetric_pressure(z), x);
-        assert!((yp - y).abs() > 1e-6 * y.abs(), "printed form is unexpectedly accurate");
+        assert!(
+            (yp - y).abs() > 1e-6 * y.abs(),
+            "printed form is unexpectedly accurate"
+        );
         // v(F_x = 0) = 0.81168 Delta^(1/2): (4 sqrt 2/(5 sqrt 3)) sqrt(105/68).
         let v0 = 4.0 * 2f64.sqrt() / (5.0 * 3f64.sqrt()) * (105.0f64 / 68.0).sqrt();
         assert!((symmetric_volume(0.0) - v0).abs() < 1e-15);
@@ -482,11 +500,20 @@ mod tests {
     fn series_and_direct_forms_agree_at_the_switch() {
         for z in [-4.0, 4.0] {
             let eps = 1e-12;
-            let (a, b) = (symmetric_volume(z * (1.0 - eps)), symmetric_volume(z * (1.0 + eps)));
+            let (a, b) = (
+                symmetric_volume(z * (1.0 - eps)),
+                symmetric_volume(z * (1.0 + eps)),
+            );
             assert!((a - b).abs() < 1e-12, "v at {z}");
-            let (a, b) = (symmetric_pressure(z * (1.0 - eps)), symmetric_pressure(z * (1.0 + eps)));
+            let (a, b) = (
+                symmetric_pressure(z * (1.0 - eps)),
+                symmetric_pressure(z * (1.0 + eps)),
+            );
             assert!((a - b).abs() < 1e-9 * a.abs(), "p at {z}");
-            let (a, b) = (symmetric_shape(1.0, z * (1.0 - eps), 0.3), symmetric_shape(1.0, z * (1.0 + eps), 0.3));
+            let (a, b) = (
+                symmetric_shape(1.0, z * (1.0 - eps), 0.3),
+                symmetric_shape(1.0, z * (1.0 + eps), 0.3),
+            );
             assert!((a - b).abs() < 1e-11, "y at {z}");
         }
     }
@@ -495,7 +522,10 @@ mod tests {
     fn tension_side_reaches_the_limit_without_overflow() {
         for z in [-10.0, -1e3, -1e6, -1e12, -1e300] {
             let v = symmetric_volume(z);
-            assert!(v.is_finite() && v <= v_limit(1.0) * (1.0 + 4.0 * f64::EPSILON) && v > 0.81168, "z = {z}: {v}");
+            assert!(
+                v.is_finite() && v <= v_limit(1.0) * (1.0 + 4.0 * f64::EPSILON) && v > 0.81168,
+                "z = {z}: {v}"
+            );
             assert!(z < -1e7 || v < v_limit(1.0));
             assert!(symmetric_pressure(z).is_finite());
             assert!(symmetric_shape(1.0, z, 0.5).is_finite());
@@ -517,9 +547,14 @@ mod tests {
         let delta = 0.01;
         let vcr = v_critical(delta);
         assert!((symmetric_volume(PI * PI) * delta.sqrt() - vcr).abs() < 1e-15);
-        assert!((symmetric_pressure(PI * PI) * delta.sqrt() - asymmetric_pressure(vcr)).abs() < 1e-10);
+        assert!(
+            (symmetric_pressure(PI * PI) * delta.sqrt() - asymmetric_pressure(vcr)).abs() < 1e-10
+        );
         for x in [0.2, 0.5, 0.9] {
-            let (a, s) = (asymmetric_shape(delta, asymmetric_pressure(vcr), x), symmetric_shape(delta, PI * PI, x));
+            let (a, s) = (
+                asymmetric_shape(delta, asymmetric_pressure(vcr), x),
+                symmetric_shape(delta, PI * PI, x),
+            );
             assert!((a - s).abs() < 1e-9, "x = {x}: {a} vs {s}");
         }
     }
@@ -528,7 +563,14 @@ mod tests {
     fn solve_round_trips_the_volume() {
         let d = Excess::new(0.01).unwrap();
         let limit = v_limit(0.01);
-        for v in [0.0, 0.3 * v_critical(0.01), v_critical(0.01) * 1.001, 0.08106, 0.0812, limit * (1.0 - 1e-9)] {
+        for v in [
+            0.0,
+            0.3 * v_critical(0.01),
+            v_critical(0.01) * 1.001,
+            0.08106,
+            0.0812,
+            limit * (1.0 - 1e-9),
+        ] {
             let s = StaticState::solve(InitialVolume::new(d, v).unwrap()).unwrap();
             let back = match s.branch() {
                 Branch::Asymmetric => s.v_du(),
