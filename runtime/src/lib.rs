@@ -14,6 +14,7 @@ pub mod fields;
 pub mod integrator;
 pub mod matrices;
 pub mod modal;
+pub mod moderate;
 mod params;
 pub mod stability;
 pub mod statics;

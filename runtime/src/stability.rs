@@ -298,6 +298,53 @@ pub fn growth_rate(m: &ModalMatrices) -> Result<f64, Error> {
     Ok(best.sqrt())
 }
 
+/// $\sigma = \sqrt3\pi^2/\sqrt{1 + 8L_y/(\pi^2\lambda)}$: the $N = 2$ growth rate about the
+/// second mode (eq. growth-rate-2nd-app).
+pub fn growth_rate_n2(lambda: f64, ly: f64) -> f64 {
+    3f64.sqrt() * PI * PI / (1.0 + 8.0 * ly / (PI * PI * lambda)).sqrt()
+}
+
+/// Limits of eq. growth-rate-2nd-app: $\sqrt3\pi^2$ for $\lambda/L_y \gg 1$ and
+/// $\sqrt{3\pi^6/8}(\lambda/L_y)^{1/2}$ for $\lambda/L_y \ll 1$ (sec. LS-2nd-mode).
+pub fn growth_rate_limits(lambda: f64, ly: f64) -> (f64, f64) {
+    (
+        3f64.sqrt() * PI * PI,
+        (3.0 * PI.powi(6) / 8.0).sqrt() * (lambda / ly).sqrt(),
+    )
+}
+
+/// $\omega = 2\sqrt3\pi^2/\sqrt{1 + \frac{128}{9\pi^3}\frac{\tanh(\pi L_y/2)}{\lambda}}$: the
+/// $N = 2$ frequency about the first mode (eq. omega-1st-mode-N2).
+pub fn frequency_n2(lambda: f64, ly: f64) -> f64 {
+    2.0 * 3f64.sqrt() * PI * PI
+        / (1.0 + 128.0 / (9.0 * PI.powi(3)) * (PI * ly / 2.0).tanh() / lambda).sqrt()
+}
+
+/// Limits of eq. omega-1st-mode-N2: $2\sqrt3\pi^2$ and
+/// $\sqrt{27\pi^7/32}\,[\lambda/\tanh(\pi L_y/2)]^{1/2}$.
+pub fn frequency_limits(lambda: f64, ly: f64) -> (f64, f64) {
+    (
+        2.0 * 3f64.sqrt() * PI * PI,
+        (27.0 * PI.powi(7) / 32.0).sqrt() * (lambda / (PI * ly / 2.0).tanh()).sqrt(),
+    )
+}
+
+/// $\beta = 2\lambda/(\sigma^2 L_y)$ (eq. compressibility-N2).
+pub fn compressibility_n2(lambda: f64, sigma: f64, ly: f64) -> f64 {
+    2.0 * lambda / (sigma * sigma * ly)
+}
+
+/// Limits of eq. compressibility-N2 with eq. growth-rate-2nd-app: $2\lambda/(3\pi^4 L_y)$
+/// (solid-dominated) and $16/(3\pi^6)$ (fluid-dominated), and the quasi-static
+/// $(3+\pi^2)/(24\pi^4)$ of eq. asym-branch-static-2 (sec. LS-2nd-mode).
+pub fn compressibility_limits(lambda: f64, ly: f64) -> (f64, f64, f64) {
+    (
+        2.0 * lambda / (3.0 * PI.powi(4) * ly),
+        16.0 / (3.0 * PI.powi(6)),
+        (3.0 + PI * PI) / (24.0 * PI.powi(4)),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,217 @@
+//! Closed forms of the moderate-time analysis (sec. moderate-time): the two-mode energy, the
+//! energies and pressure at the peak time, the peak-time integral and its logarithmic law.
+
+use crate::Error;
+use std::f64::consts::PI;
+
+/// $\frac{128\tanh(\pi L_y/2)}{9\pi^3\lambda}$: the added mass of mode 2 at $N = 2$ (relative to
+/// the sheet's $\frac14$).
+fn added_mass_2(lambda: f64, ly: f64) -> f64 {
+    128.0 * (PI * ly / 2.0).tanh() / (9.0 * PI.powi(3) * lambda)
+}
+
+/// $E$ at $N = 2$ (eq. two-modes-approx):
+/// $\frac14(1 + \frac{8L_y}{\pi^2\lambda})\dot A_1^2 + \frac14(1 + \frac{128\tanh(\pi L_y/2)}{9\pi^3\lambda})\dot A_2^2 + \frac{\pi^4}{4}A_1^2 + 4\pi^4 A_2^2$.
+pub fn two_mode_energy(lambda: f64, ly: f64, a: [f64; 2], adot: [f64; 2]) -> f64 {
+    0.25 * (1.0 + 8.0 * ly / (PI * PI * lambda)) * adot[0] * adot[0]
+        + 0.25 * (1.0 + added_mass_2(lambda, ly)) * adot[1] * adot[1]
+        + PI.powi(4) / 4.0 * a[0] * a[0]
+        + 4.0 * PI.powi(4) * a[1] * a[1]
+}
+
+/// $E^k_{sh}(t_p)/(3\pi^2\Delta) = 1/(1 + \frac{128\tanh(\pi L_y/2)}{9\pi^3\lambda})$ (eq. energies-Ek-Ef-1).
+pub fn peak_kinetic_fraction(lambda: f64, ly: f64) -> f64 {
+    1.0 / (1.0 + added_mass_2(lambda, ly))
+}
+
+/// $E_f(t_p)/(3\pi^2\Delta) = 1/(1 + \frac{9\pi^3\lambda}{128\tanh(\pi L_y/2)})$ (eq. energies-Ek-Ef-2).
+pub fn peak_fluid_fraction(lambda: f64, ly: f64) -> f64 {
+    1.0 / (1.0 + 1.0 / added_mass_2(lambda, ly))
+}
+
+/// $\delta_1 = 128\Delta\tanh(\pi L_y/2)/(3\pi\lambda)$ and
+/// $\delta_2 = 27\pi^5\Delta\lambda/[128\tanh(\pi L_y/2)]$ (sec. elasto-hydrodynamic-energetic-interplay).
+pub fn peak_energy_limits(delta: f64, lambda: f64, ly: f64) -> (f64, f64) {
+    let th = (PI * ly / 2.0).tanh();
+    (
+        128.0 * delta * th / (3.0 * PI * lambda),
+        27.0 * PI.powi(5) * delta * lambda / (128.0 * th),
+    )
+}
+
+/// $\bar p_{ud}(t_p) \simeq -\frac{432\pi^5 L_y\Delta^{1/2}}{9\pi^3\lambda + 128\tanh(\pi L_y/2)}$
+/// (eq. maximum-ave-pud).
+pub fn peak_pressure(delta: f64, lambda: f64, ly: f64) -> f64 {
+    -432.0 * PI.powi(5) * ly * delta.sqrt()
+        / (9.0 * PI.powi(3) * lambda + 128.0 * (PI * ly / 2.0).tanh())
+}
+
+/// Limits of eq. maximum-ave-pud: $-48\pi^2 L_y\Delta^{1/2}/\lambda$ ($\lambda \gg 1$) and
+/// $-(27\pi^5/8)L_y\Delta^{1/2}/\tanh(\pi L_y/2)$ ($\lambda \ll 1$).
+pub fn peak_pressure_limits(delta: f64, lambda: f64, ly: f64) -> (f64, f64) {
+    (
+        -48.0 * PI * PI * ly * delta.sqrt() / lambda,
+        -27.0 * PI.powi(5) / 8.0 * ly * delta.sqrt() / (PI * ly / 2.0).tanh(),
+    )
+}
+
+/// $A_1(0) = 32 v_{du}(0)/(3\pi + \pi^3)$: the first-mode projection of the asymmetric static
+/// shape (footnote of sec. moderate-time).
+pub fn initial_first_amplitude(v0: f64) -> f64 {
+    32.0 * v0 / (3.0 * PI + PI.powi(3))
+}
+
+/// $A_2(0) = \sqrt{\Delta/\pi^2 - A_1(0)^2/4}$, which puts the two-mode state on eq. eom-An-2
+/// (footnote of sec. moderate-time).
+pub fn initial_second_amplitude(delta: f64, v0: f64) -> f64 {
+    let a1 = initial_first_amplitude(v0);
+    (delta / (PI * PI) - a1 * a1 / 4.0).max(0.0).sqrt()
+}
+
+/// $\sqrt{432\pi^3\Delta + [9\pi(\sigma^2 - 12\pi^4) + 16(3\pi^4 - \sigma^2)\tanh(\pi L_y/2)/L_y]A_1^2}\,/\,(6\sqrt3\pi^{3/2})$:
+/// the numerator of eq. sigma-tp-analytic.
+fn peak_time_numerator(delta: f64, ly: f64, sigma: f64, a1: f64) -> f64 {
+    let s2 = sigma * sigma;
+    let num = 432.0 * PI.powi(3) * delta
+        + (9.0 * PI * (-12.0 * PI.powi(4) + s2)
+            + 16.0 * (3.0 * PI.powi(4) - s2) / (ly / (PI * ly / 2.0).tanh()))
+            * a1
+            * a1;
+    num.sqrt() / (6.0 * 3f64.sqrt() * PI.powf(1.5))
+}
+
+/// $\sigma t_p = \int_{A_1(0)}^{2\Delta^{1/2}/\pi} \frac{\sqrt{432\pi^3\Delta + [9\pi(\sigma^2 - 12\pi^4) + 16(3\pi^4 - \sigma^2)\tanh(\pi L_y/2)/L_y]A_1^2}}{6\sqrt3\pi^{3/2}\sqrt{(A_1^2 - a_*^2)(4\Delta - \pi^2A_1^2)}}\,dA_1$,
+/// $a_*^2 = \frac{8v_{du}(0)^2}{3+\pi^2}$ (eq. sigma-tp-analytic), by tanh-sinh quadrature.
+///
+/// Both ends are singular or nearly so: $a_*$ sits 0.4% below $A_1(0)$ and the upper end has an
+/// inverse square root. The lower half is integrated in $r = \sqrt{A_1^2 - a_*^2}$
+/// ($dA_1/\sqrt{A_1^2 - a_*^2} = dr/A_1$) on geometric pieces (the integrand varies like
+/// $1/A_1$ over as many decades as $\Delta^{1/2}/v_{du}(0)$); the upper half in
+/// $t = \sqrt{2\Delta^{1/2}/\pi - A_1}$, where $4\Delta - \pi^2A_1^2 = \pi^2 t^2(2\Delta^{1/2}/\pi + A_1)$
+/// cancels without round-off.
+pub fn peak_time_integral(delta: f64, ly: f64, sigma: f64, v0: f64) -> Result<f64, Error> {
+    let lo = initial_first_amplitude(v0);
+    let hi = 2.0 * delta.sqrt() / PI;
+    let mid = hi / 2.0;
+    let a_star2 = 8.0 * v0 * v0 / (3.0 + PI * PI);
+    if !(lo > 0.0 && lo < mid) {
+        return Err(Error::parameter(
+            "v_du(0)",
+            v0,
+            "in (0, v_du^cr) for the peak-time integral",
+        ));
+    }
+    let check = |out: quadrature::Output, a: f64, b: f64| -> Result<f64, Error> {
+        if !out.integral.is_finite() || out.error_estimate > 1e-11 * out.integral.abs().max(1.0) {
+            return Err(Error::Numerical {
+                what: "peak-time integral",
+                why: format!(
+                    "quadrature error estimate {:e} on [{a}, {b}]",
+                    out.error_estimate
+                ),
+            });
+        }
+        Ok(out.integral)
+    };
+    let (r_lo, r_mid) = ((lo * lo - a_star2).sqrt(), (mid * mid - a_star2).sqrt());
+    let mut edges = vec![r_lo];
+    while edges[edges.len() - 1] * 4.0 < r_mid {
+        let next = edges[edges.len() - 1] * 4.0;
+        edges.push(next);
+    }
+    edges.push(r_mid);
+    let mut total = 0.0;
+    for w in edges.windows(2) {
+        let out = quadrature::double_exponential::integrate(
+            |r| {
+                let a1 = (a_star2 + r * r).sqrt();
+                peak_time_numerator(delta, ly, sigma, a1)
+                    / (a1 * (4.0 * delta - PI * PI * a1 * a1).sqrt())
+            },
+            w[0],
+            w[1],
+            1e-14,
+        );
+        total += check(out, w[0], w[1])?;
+    }
+    let t_max = (hi - mid).sqrt();
+    let out = quadrature::double_exponential::integrate(
+        |t| {
+            let a1 = hi - t * t;
+            // 2t dt times 1/(t pi sqrt(hi + a1) sqrt(a1^2 - a*^2)).
+            2.0 * peak_time_numerator(delta, ly, sigma, a1)
+                / (PI * (hi + a1).sqrt() * (a1 * a1 - a_star2).sqrt())
+        },
+        0.0,
+        t_max,
+        1e-14,
+    );
+    total += check(out, mid, hi)?;
+    Ok(total)
+}
+
+/// $\sigma t_p \simeq \ln(c\,\Delta^{1/2}/v_{du}(0))$ (eq. scaling-sigma-tp).
+pub fn peak_time_law(c: f64, delta: f64, v0: f64) -> f64 {
+    (c * delta.sqrt() / v0).ln()
+}
+
+/// The paper's constant in eq. scaling-sigma-tp: $c \simeq 2.9$.
+pub const PAPER_PEAK_CONSTANT: f64 = 2.9;
+
+/// The constant implied by eq. exp-sigma-tp-2:
+/// $\frac{\pi\sqrt{3(15+2\pi^2)}}{3+\pi^2}v_{du}^{cr} = 2\Delta^{1/2}$, i.e. $c = 2$ exactly.
+pub fn discussion_peak_constant() -> f64 {
+    PI * (3.0 * (15.0 + 2.0 * PI * PI)).sqrt() / (3.0 + PI * PI) * crate::statics::v_critical(1.0)
+}
+
+/// The constant $c$ of eq. scaling-sigma-tp derived here from eq. sigma-tp-analytic in the
+/// solid-dominated limit $\sigma = \sqrt3\pi^2$ as $v_{du}(0) \to 0$ (docs/claims.md, DYN-4):
+/// with $s = \pi A_1/(2\Delta^{1/2})$ the integral is
+/// $\int_{s_0}^1 \sqrt{4-3s^2}\,/\,(\sqrt{1-s^2}\sqrt{4s^2-\epsilon^2})\,ds$,
+/// $\epsilon = \pi\sqrt{8/(3+\pi^2)}\,v_{du}(0)/\Delta^{1/2}$, $s_0 = 16 v_{du}(0)/((3+\pi^2)\Delta^{1/2})$,
+/// whose expansion is $\ln(4/\epsilon) - \operatorname{arccosh}(2s_0/\epsilon) + I$ with
+/// $I = \int_0^1 \frac{f(s)-2}{2s}ds = 2\ln2 + \frac{\sqrt3}{2}\ln(2-\sqrt3)$, so
+/// $$c = \frac4\pi\sqrt{\frac{3+\pi^2}{8}}\;4(2-\sqrt3)^{\sqrt3/2}\;
+///   e^{-\operatorname{arccosh}\left(32/(\pi\sqrt{8(3+\pi^2)})\right)} = 1.8912\ldots$$
+pub fn derived_peak_constant() -> f64 {
+    let sq3 = 3f64.sqrt();
+    let q = 3.0 + PI * PI;
+    4.0 / PI
+        * (q / 8.0).sqrt()
+        * 4.0
+        * (2.0 - sq3).powf(sq3 / 2.0)
+        * (-(32.0 / (PI * (8.0 * q).sqrt())).acosh()).exp()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fractions_sum_to_one() {
+        for (l, ly) in [(0.01, 2.0), (10.0, 0.5)] {
+            assert!(
+                (peak_kinetic_fraction(l, ly) + peak_fluid_fraction(l, ly) - 1.0).abs() < 1e-15
+            );
+        }
+    }
+
+    #[test]
+    fn discussion_constant_is_two() {
+        assert!((discussion_peak_constant() - 2.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn derived_constant_matches_the_integral_as_v0_vanishes() {
+        // sigma t_p - ln(Delta^(1/2)/v0) -> ln c; the O(v0^2) remainder is negligible at 1e-9.
+        let delta = 0.01;
+        let v0 = 1e-9 * crate::statics::v_critical(delta);
+        let st = peak_time_integral(delta, 2.0, 3f64.sqrt() * PI * PI, v0).unwrap();
+        let c = (st - (delta.sqrt() / v0).ln()).exp();
+        assert!(
+            (c - derived_peak_constant()).abs() < 1e-6,
+            "{c} vs {}",
+            derived_peak_constant()
+        );
+    }
+}
