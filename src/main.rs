@@ -27,6 +27,8 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Check every claim of the paper against independent numerics (the default).
+    Verify(commands::verify::Args),
     /// The modal matrices W, T, V, C of one truncation (eq. TVC-matrices).
     #[command(allow_negative_numbers = true)]
     Matrices(commands::matrices::Args),
@@ -36,12 +38,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Some(Command::Matrices(args)) => commands::matrices::run(args, cli.format),
-        None => {
-            eprintln!(
-                "error: the claims registry is not built yet; try `fluttering matrices --n 8`"
-            );
-            return ExitCode::from(1);
-        }
+        Some(Command::Verify(args)) => return verify(args, cli.format),
+        None => return verify(&commands::verify::Args::default(), cli.format),
     };
     match result {
         Ok(text) => {
@@ -52,6 +50,26 @@ fn main() -> ExitCode {
         }
         Err(e) => {
             eprintln!("error: {}", flagged(&e));
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Exit status 0 when every check ran (a claim that fails is a result), 1 when a check could
+/// not be computed, 2 on bad input.
+fn verify(args: &commands::verify::Args, format: Format) -> ExitCode {
+    match commands::verify::run(args, format) {
+        Ok((text, complete)) => {
+            let _ = std::io::stdout().lock().write_all(text.as_bytes());
+            if complete {
+                ExitCode::SUCCESS
+            } else {
+                eprintln!("error: some checks could not be computed (listed at the end)");
+                ExitCode::from(1)
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
             ExitCode::from(2)
         }
     }

@@ -7,6 +7,7 @@
 //! Data flows one way: validated parameters ([`Chamber`], [`Truncation`]) ->
 //! [`matrices::ModalMatrices`] -> solvers -> derived quantities.
 
+pub mod claims;
 mod dop853_tableau;
 pub mod dynamics;
 pub mod error;
@@ -18,6 +19,7 @@ pub mod moderate;
 mod params;
 pub mod stability;
 pub mod statics;
+pub mod units;
 
 pub use error::Error;
 pub use fluttering_derive::{Coefficients, Truncation};

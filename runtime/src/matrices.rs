@@ -179,6 +179,43 @@ impl ModalMatrices {
     }
 }
 
+/// The modal Lagrangian of eq. lag11 for arbitrary fluid coefficients $a_0$, $a_m$, $c_m$
+/// ($m = 1..M$, index `m - 1`):
+/// $$\mathcal L = \sum_n \tfrac14[\dot A_n^2 + \pi^2n^2(F_x - \pi^2n^2)A_n^2] - F_x\Delta
+///   + \frac{L_y}{\lambda}a_0\sum_n W(n,0)\dot A_n
+///   + \sum_{n,m}\frac2\lambda W(n,m)\sinh\frac{\pi mL_y}{2}(a_m - c_m)\dot A_n
+///   - \frac{L_y}{2\lambda}a_0^2 - \sum_m\frac{\pi m}{2\lambda}\sinh(\pi mL_y)(a_m^2 + c_m^2).$$
+#[allow(clippy::too_many_arguments)]
+pub fn modal_lagrangian(
+    coefficients: &Coefficients,
+    chamber: Chamber,
+    delta: f64,
+    fx: f64,
+    a: &[f64],
+    adot: &[f64],
+    a0: f64,
+    am: &[f64],
+    cm: &[f64],
+) -> f64 {
+    let (lambda, ly) = (chamber.lambda(), chamber.ly());
+    let n = coefficients.truncation().sheet_modes();
+    let mut l = -fx * delta;
+    for i in 0..n {
+        let k2 = PI * PI * ((i + 1) * (i + 1)) as f64;
+        l += 0.25 * (adot[i] * adot[i] + k2 * (fx - k2) * a[i] * a[i]);
+        l += ly / lambda * a0 * coefficients.w(i + 1, 0) * adot[i];
+    }
+    l -= ly / (2.0 * lambda) * a0 * a0;
+    for (j, (&am, &cm)) in am.iter().zip(cm).enumerate() {
+        let m = j + 1;
+        let k = PI * m as f64;
+        let proj: f64 = (0..n).map(|i| coefficients.w(i + 1, m) * adot[i]).sum();
+        l += 2.0 / lambda * proj * (k * ly / 2.0).sinh() * (am - cm);
+        l -= k / (2.0 * lambda) * (k * ly).sinh() * (am * am + cm * cm);
+    }
+    l
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

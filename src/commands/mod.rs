@@ -2,3 +2,4 @@
 //! the rendered text.
 
 pub mod matrices;
+pub mod verify;

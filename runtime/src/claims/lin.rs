@@ -1,0 +1,536 @@
+//! LIN: linear stability (sec. early-time).
+
+use super::{entry, Case, Claim, Entry, Rule, Scope};
+use crate::dynamics::{simulate, Options, Until};
+use crate::matrices::{ModalMatrices, Parity};
+use crate::stability::{self, About, Spectrum};
+use crate::{fields, Chamber, Coefficients, Error, Excess, Truncation};
+use std::f64::consts::PI;
+
+const EXACT: Rule = Rule::Identity {
+    rtol: 1e-10,
+    why: "exact identity",
+};
+
+pub(super) fn claims() -> Vec<Claim> {
+    vec![
+        Claim { id: "LIN-1", labels: "lin-eqn-app-epsilon0", statement: "the first and second modes are equilibria (F_x = pi^2, 4 pi^2)", scope: Scope::Global, run: lin1 },
+        Claim { id: "LIN-2", labels: "growth-rate-2nd-app", statement: "sigma = sqrt(3) pi^2/sqrt(1 + 8 L_y/(pi^2 lambda)) at N = 2; the unstable eigenvector has no even components and F_x-bar = 0", scope: Scope::PerCase, run: lin2 },
+        Claim { id: "LIN-3", labels: "sigma-2nd-mode", statement: "the N = 8 growth rate is 'almost not visible' apart from N = 2", scope: Scope::Global, run: lin3 },
+        Claim { id: "LIN-4", labels: "growth-rate-2nd-app", statement: "sigma -> sqrt(3) pi^2 for lambda/L_y >> 1 and sqrt(3 pi^6/8)(lambda/L_y)^(1/2) for << 1", scope: Scope::Global, run: lin4 },
+        Claim { id: "LIN-5", labels: "eigenfunctions-2nd-mode", statement: "solid-dominated: one mode up to O(1/lambda); fluid-dominated: all odd modes with |A_n/A_1| << 1", scope: Scope::Global, run: lin5 },
+        Claim { id: "LIN-6", labels: "eigenfunctions-2nd-mode", statement: "the fluid-dominated eigenfunction matches the linear-in-p part of the quasi-static shape", scope: Scope::Global, run: lin6 },
+        Claim { id: "LIN-7", labels: "compressibility-N2", statement: "beta = 2 lambda/(sigma^2 L_y), limits 2 lambda/(3 pi^4 L_y) and 16/(3 pi^6) = 5.54e-3, quasi-static 5.50e-3", scope: Scope::PerCase, run: lin7 },
+        Claim { id: "LIN-8", labels: "omega-1st-mode-N2", statement: "omega = 2 sqrt(3) pi^2/sqrt(1 + 128 tanh(pi L_y/2)/(9 pi^3 lambda)); N = 8 'almost does not alter' it; its limits", scope: Scope::PerCase, run: lin8 },
+        Claim { id: "LIN-9", labels: "LS-2nd-mode (footnote)", statement: "for L_y >> 1 the N = 2 frequency branch is preempted by another branch", scope: Scope::Global, run: lin9 },
+        Claim { id: "LIN-10", labels: "flow-pressure-1st-mode", statement: "the mean pressure difference vanishes for the lowest first-mode oscillation while it is even", scope: Scope::Global, run: lin10 },
+    ]
+}
+
+fn matrices(n: usize, lambda: f64, ly: f64) -> Result<ModalMatrices, Error> {
+    Ok(ModalMatrices::new(
+        Truncation::new(n)?,
+        Chamber::new(lambda, ly)?,
+    ))
+}
+
+fn principal(m: &ModalMatrices, about: About) -> Result<stability::Eigenmode, Error> {
+    Spectrum::new(m, about, Excess::new(0.01)?)?
+        .principal()
+        .cloned()
+        .ok_or_else(|| Error::Numerical {
+            what: "linear stability",
+            why: "no principal mode".into(),
+        })
+}
+
+/// Log-spaced points, both ends included.
+fn logspace(a: f64, b: f64, k: usize) -> Vec<f64> {
+    (0..k)
+        .map(|i| a * (b / a).powf(i as f64 / (k - 1) as f64))
+        .collect()
+}
+
+fn lin1(_: &Case) -> Result<Vec<Entry>, Error> {
+    let delta = 0.01;
+    let m = matrices(8, 1.0, 2.0)?;
+    let mut out = Vec::new();
+    for about in [About::First, About::Second] {
+        let a0 = about.base_amplitudes(8, delta);
+        let residual = (0..8)
+            .map(|i| ((m.v()[i] - about.fx() * m.c()[i]) * a0[i]).abs())
+            .fold(0.0, f64::max);
+        let scale = (0..8).map(|i| (m.v()[i] * a0[i]).abs()).fold(0.0, f64::max);
+        let caa: f64 = (0..8).map(|i| m.c()[i] * a0[i] * a0[i]).sum();
+        let label = format!("about mode {}", about.mode());
+        out.push(entry(
+            "LIN-1a",
+            "lin-eqn-app-epsilon0-1",
+            &label,
+            "max |(V - F0 C) A0|",
+            Rule::Zero {
+                atol: 1e-14 * scale,
+                why: "round-off of V A0",
+            },
+            0.0,
+            residual,
+        ));
+        out.push(entry(
+            "LIN-1b",
+            "lin-eqn-app-epsilon0-2",
+            &label,
+            "C A0 A0 = Delta",
+            EXACT,
+            delta,
+            caa,
+        ));
+    }
+    Ok(out)
+}
+
+fn lin2(case: &Case) -> Result<Vec<Entry>, Error> {
+    let label = case.label();
+    let m2 = matrices(2, case.lambda, case.ly)?;
+    let p2 = principal(&m2, About::Second)?;
+    let mn = ModalMatrices::new(case.truncation()?, case.chamber()?);
+    let pn = principal(&mn, About::Second)?;
+    let n = pn.amplitudes.len();
+    let even = Parity::Even
+        .indices(n)
+        .map(|i| pn.amplitudes[i].abs())
+        .fold(0.0, f64::max);
+    let odd = Parity::Odd
+        .indices(n)
+        .map(|i| pn.amplitudes[i].abs())
+        .fold(0.0, f64::max);
+    Ok(vec![
+        entry("LIN-2a", "growth-rate-2nd-app", &label, "sigma (N = 2): closed form against the eigen-solve", EXACT, stability::growth_rate_n2(case.lambda, case.ly), p2.sigma.re),
+        entry("LIN-2b", "lin-eqn-app", &label, &format!("unstable eigenvector (N = {n}, class {:?}) has no even components: max |even|/max |odd|", pn.class), Rule::Zero { atol: 0.0, why: "the parity blocks decouple exactly" }, 0.0, even / odd),
+        entry("LIN-2c", "lin-eqn-app", &label, "F_x-bar of the unstable mode (y_hat(1/2) = 1)", Rule::Zero { atol: 1e-12, why: "round-off of c^T (K - mu T) x" }, 0.0, pn.fx_bar.abs()),
+    ])
+}
+
+fn lin3(_: &Case) -> Result<Vec<Entry>, Error> {
+    let ly = 2.0;
+    let (mut worst, mut at) = (0.0f64, 1.0);
+    for lambda in logspace(1e-3, 1e3, 61) {
+        let s2 = stability::growth_rate_n2(lambda, ly);
+        let s8 = stability::growth_rate(&matrices(8, lambda, ly)?)?;
+        let d = ((s8 - s2) / s2).abs();
+        if d > worst {
+            worst = d;
+            at = lambda;
+        }
+    }
+    let s2 = stability::growth_rate_n2(at, ly);
+    let s8 = stability::growth_rate(&matrices(8, at, ly)?)?;
+    let s64 = stability::growth_rate(&matrices(64, at, ly)?)?;
+    let label = format!("L_y={ly}, worst of 61 lambdas in [1e-3, 1e3]: lambda={at:.4}");
+    Ok(vec![
+        entry(
+            "LIN-3a",
+            "sigma-2nd-mode",
+            &label,
+            "sigma: N = 2 (closed form) vs N = 8 at the largest relative difference",
+            Rule::Qualitative,
+            s2,
+            s8,
+        ),
+        entry(
+            "LIN-3b",
+            "sigma-2nd-mode",
+            &label,
+            "convergence in N: N = 8 vs N = 64 at the same lambda",
+            Rule::Qualitative,
+            s64,
+            s8,
+        ),
+    ])
+}
+
+fn lin4(_: &Case) -> Result<Vec<Entry>, Error> {
+    let ly = 2.0;
+    let (hi, lo) = (1e5 * ly, 1e-5 * ly);
+    let (solid, _) = stability::growth_rate_limits(hi, ly);
+    let (_, fluid) = stability::growth_rate_limits(lo, ly);
+    Ok(vec![
+        entry(
+            "LIN-4a",
+            "growth-rate-2nd-app",
+            "lambda/L_y=1e5, N=8",
+            "solid-dominated limit sqrt(3) pi^2 vs sigma (N = 8)",
+            Rule::Qualitative,
+            solid,
+            stability::growth_rate(&matrices(8, hi, ly)?)?,
+        ),
+        entry(
+            "LIN-4b",
+            "growth-rate-2nd-app",
+            "lambda/L_y=1e-5, N=8",
+            "fluid-dominated limit sqrt(3 pi^6/8)(lambda/L_y)^(1/2) vs sigma (N = 8)",
+            Rule::Qualitative,
+            fluid,
+            stability::growth_rate(&matrices(8, lo, ly)?)?,
+        ),
+        entry(
+            "LIN-4c",
+            "growth-rate-2nd-app",
+            "lambda/L_y=1e-5, N=2",
+            "fluid-dominated limit vs the N = 2 closed form",
+            Rule::Qualitative,
+            fluid,
+            stability::growth_rate_n2(lo, ly),
+        ),
+    ])
+}
+
+fn ratio_beyond_first(m: &ModalMatrices) -> Result<(f64, f64), Error> {
+    let p = principal(m, About::Second)?;
+    let a1 = p.amplitudes[0].abs();
+    let rest: Vec<f64> = p
+        .amplitudes
+        .iter()
+        .skip(2)
+        .step_by(2)
+        .map(|a| a.abs() / a1)
+        .collect();
+    Ok((
+        rest.iter().cloned().fold(0.0, f64::max),
+        rest.iter().cloned().fold(f64::INFINITY, f64::min),
+    ))
+}
+
+fn lin5(_: &Case) -> Result<Vec<Entry>, Error> {
+    let ly = 2.0;
+    let (r100, _) = ratio_beyond_first(&matrices(8, 100.0, ly)?)?;
+    let (r1000, _) = ratio_beyond_first(&matrices(8, 1000.0, ly)?)?;
+    let (r01, min01) = ratio_beyond_first(&matrices(8, 0.1, ly)?)?;
+    Ok(vec![
+        entry(
+            "LIN-5a",
+            "eigenfunctions-2nd-mode",
+            "lambda=100 and 1000, N=8",
+            "O(1/lambda): max_n>=3 |A_n/A_1| falls 10x from lambda = 100 to 1000",
+            Rule::Qualitative,
+            10.0,
+            r100 / r1000,
+        ),
+        entry(
+            "LIN-5b",
+            "eigenfunctions-2nd-mode",
+            "lambda=0.1, N=8",
+            "every odd mode is excited: -min_odd n>=3 |A_n/A_1| < 0",
+            Rule::Bound,
+            0.0,
+            -min01,
+        ),
+        entry(
+            "LIN-5c",
+            "eigenfunctions-2nd-mode",
+            "lambda=0.1, N=8",
+            "|A_n/A_1| << 1 (read as below 0.1): max_n>=3 |A_n/A_1|",
+            Rule::Bound,
+            0.1,
+            r01,
+        ),
+    ])
+}
+
+fn lin6(_: &Case) -> Result<Vec<Entry>, Error> {
+    // Linear-in-p part of eq. asym-branch-static-1: p/(16 pi^4)[2 pi^2 (1-x) x + 1 - cos 2 pi x]
+    // (the sqrt term is even in p), normalized to 1 at x = 1/2.
+    let q = |x: f64| {
+        (2.0 * PI * PI * (1.0 - x) * x + 1.0 - (2.0 * PI * x).cos()) / (PI * PI / 2.0 + 2.0)
+    };
+    let mut out = Vec::new();
+    for lambda in [0.1, 1e-3] {
+        let p = principal(&matrices(8, lambda, 2.0)?, About::Second)?;
+        let worst = (0..=100)
+            .map(|i| i as f64 / 100.0)
+            .map(|x| (fields::sheet_height(&p.amplitudes, x) - q(x)).abs())
+            .fold(0.0, f64::max);
+        out.push(entry(
+            "LIN-6",
+            "eigenfunctions-2nd-mode",
+            &format!("lambda={lambda}, L_y=2, N=8"),
+            "eigenfunction vs quasi-static linear shape: 1 + max |y_hat - q| (both 1 at x = 1/2)",
+            Rule::Qualitative,
+            1.0,
+            1.0 + worst,
+        ));
+    }
+    Ok(out)
+}
+
+fn lin7(case: &Case) -> Result<Vec<Entry>, Error> {
+    let label = case.label();
+    let mn = ModalMatrices::new(case.truncation()?, case.chamber()?);
+    let p = principal(&mn, About::Second)?;
+    let beta = stability::compressibility(&mn, &p).ok_or_else(|| Error::Numerical {
+        what: "LIN-7",
+        why: "zero mean pressure".into(),
+    })?;
+    let sigma = p.sigma.re;
+    let mut out = vec![entry(
+        "LIN-7a",
+        "compressibility-N2",
+        &label,
+        "beta from the fields (N modes) vs 2 lambda/(sigma^2 L_y) with the same N's sigma",
+        EXACT,
+        stability::compressibility_n2(case.lambda, sigma, case.ly),
+        beta,
+    )];
+    out.push(entry(
+        "LIN-7b",
+        "compressibility-N2",
+        &label,
+        "beta at N vs the N = 2 closed form",
+        Rule::Qualitative,
+        stability::compressibility_n2(
+            case.lambda,
+            stability::growth_rate_n2(case.lambda, case.ly),
+            case.ly,
+        ),
+        beta,
+    ));
+    if case.lambda == 0.1 && case.ly == 2.0 {
+        // Global parts, attached to one paper case.
+        let (solid, fluid, quasi) = stability::compressibility_limits(1e4, 2.0);
+        let mhi = matrices(8, 1e4, 2.0)?;
+        let mlo = matrices(8, 1e-6, 2.0)?;
+        let bhi =
+            stability::compressibility(&mhi, &principal(&mhi, About::Second)?).unwrap_or(f64::NAN);
+        let blo =
+            stability::compressibility(&mlo, &principal(&mlo, About::Second)?).unwrap_or(f64::NAN);
+        out.push(entry(
+            "LIN-7c",
+            "compressibility-N2",
+            "lambda=1e4, L_y=2, N=8",
+            "solid-dominated limit 2 lambda/(3 pi^4 L_y) vs beta",
+            Rule::Qualitative,
+            solid,
+            bhi,
+        ));
+        out.push(entry(
+            "LIN-7d",
+            "compressibility-N2",
+            "lambda=1e-6, L_y=2, N=8",
+            "fluid-dominated limit 16/(3 pi^6) vs beta",
+            Rule::Qualitative,
+            fluid,
+            blo,
+        ));
+        out.push(entry(
+            "LIN-7e",
+            "compressibility-N2",
+            "global",
+            "16/(3 pi^6) against the printed 5.54e-3",
+            Rule::Decimal { unit: 1e-5 },
+            5.54e-3,
+            fluid,
+        ));
+        out.push(entry(
+            "LIN-7f",
+            "asym-branch-static-2",
+            "global",
+            "quasi-static (3+pi^2)/(24 pi^4) against the printed 5.50e-3",
+            Rule::Decimal { unit: 1e-5 },
+            5.50e-3,
+            quasi,
+        ));
+        out.push(entry(
+            "LIN-7g",
+            "compressibility-N2",
+            "global",
+            "'very close': fluid-dominated limit vs quasi-static value",
+            Rule::Qualitative,
+            quasi,
+            fluid,
+        ));
+        // From a time simulation: dv/dp_bar while the perturbation grows exponentially (N = 2).
+        let mm = matrices(2, 0.1, 2.0)?;
+        let v0 = crate::InitialVolume::from_ratio(Excess::new(0.01)?, 1e-6)?;
+        let s2 = stability::growth_rate_n2(0.1, 2.0);
+        let (_, samples) = simulate(
+            &mm,
+            v0,
+            Options {
+                until: Until::Time(6.0 / s2),
+                record: true,
+                ..Options::default()
+            },
+        )?;
+        let pick = |t: f64| {
+            samples
+                .iter()
+                .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
+                .cloned()
+        };
+        if let (Some(a), Some(b)) = (pick(4.0 / s2), pick(6.0 / s2)) {
+            out.push(entry(
+                "LIN-7h",
+                "compressibility-N2",
+                "lambda=0.1, L_y=2, N=2, v0=1e-6 v_cr",
+                "beta from a simulation: (v(t2) - v(t1))/(p(t2) - p(t1)) at sigma t = 4, 6",
+                Rule::Qualitative,
+                stability::compressibility_n2(0.1, s2, 2.0),
+                (b.v_du - a.v_du) / (b.p_bar - a.p_bar),
+            ));
+        }
+    }
+    Ok(out)
+}
+
+fn lin8(case: &Case) -> Result<Vec<Entry>, Error> {
+    let label = case.label();
+    let m2 = matrices(2, case.lambda, case.ly)?;
+    let p2 = principal(&m2, About::First)?;
+    let mn = ModalMatrices::new(case.truncation()?, case.chamber()?);
+    let pn = principal(&mn, About::First)?;
+    let closed = stability::frequency_n2(case.lambda, case.ly);
+    let mut out = vec![
+        entry(
+            "LIN-8a",
+            "omega-1st-mode-N2",
+            &label,
+            "omega (N = 2): closed form against the eigen-solve",
+            EXACT,
+            closed,
+            p2.sigma.im,
+        ),
+        entry(
+            "LIN-8b",
+            "omega-1st-mode-N2",
+            &label,
+            &format!(
+                "'almost does not alter': N = 2 closed form vs lowest omega at N = {} (class {:?})",
+                case.n, pn.class
+            ),
+            Rule::Qualitative,
+            closed,
+            pn.sigma.im,
+        ),
+    ];
+    if case.lambda == 100.0 && case.ly == 2.0 {
+        let (solid, _) = stability::frequency_limits(1e6, 2.0);
+        let (_, fluid) = stability::frequency_limits(1e-6, 2.0);
+        out.push(entry(
+            "LIN-8c",
+            "omega-1st-mode-N2",
+            "lambda=1e6, L_y=2, N=8",
+            "solid-dominated limit 2 sqrt(3) pi^2 vs omega",
+            Rule::Qualitative,
+            solid,
+            principal(&matrices(8, 1e6, 2.0)?, About::First)?.sigma.im,
+        ));
+        out.push(entry(
+            "LIN-8d",
+            "omega-1st-mode-N2",
+            "lambda=1e-6, L_y=2, N=8",
+            "fluid-dominated limit sqrt(27 pi^7/32)(lambda/tanh(pi L_y/2))^(1/2) vs omega",
+            Rule::Qualitative,
+            fluid,
+            principal(&matrices(8, 1e-6, 2.0)?, About::First)?.sigma.im,
+        ));
+    }
+    Ok(out)
+}
+
+/// The class of the lowest first-mode oscillation at (lambda, L_y), N = 8.
+fn lowest_class(lambda: f64, ly: f64) -> Result<Parity, Error> {
+    Ok(principal(&matrices(8, lambda, ly)?, About::First)?.class)
+}
+
+/// Upper end of the search for the class switch.
+const SWITCH_SEARCH_MAX: f64 = 1e6;
+
+/// The $L_y$ where the lowest first-mode frequency changes class (bisection in $\ln L_y$ on
+/// $[0.5, 10^6]$).
+pub(super) fn preemption_height(lambda: f64) -> Result<Option<f64>, Error> {
+    let (mut lo, mut hi) = (0.5f64, SWITCH_SEARCH_MAX);
+    if lowest_class(lambda, lo)? != Parity::Even || lowest_class(lambda, hi)? == Parity::Even {
+        return Ok(None);
+    }
+    for _ in 0..60 {
+        let mid = (lo * hi).sqrt();
+        if lowest_class(lambda, mid)? == Parity::Even {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(Some((lo * hi).sqrt()))
+}
+
+fn lin9(_: &Case) -> Result<Vec<Entry>, Error> {
+    let mut out = Vec::new();
+    for lambda in [0.1, 1.0, 100.0] {
+        let label = format!("lambda={lambda}, N=8");
+        match preemption_height(lambda)? {
+            Some(ly) => {
+                out.push(entry("LIN-9a", "LS-2nd-mode (footnote)", &label, &format!("the lowest frequency switches from the even (N = 2) branch to an odd one at L_y = {ly:.6}: found below the search limit 1e6"), Rule::Bound, SWITCH_SEARCH_MAX, ly));
+                out.push(entry(
+                    "LIN-9b",
+                    "LS-2nd-mode (footnote)",
+                    &label,
+                    "and only for L_y > 1 ('L_y >> 1')",
+                    Rule::Bound,
+                    ly,
+                    1.0,
+                ));
+            }
+            None => out.push(entry(
+                "LIN-9a",
+                "LS-2nd-mode (footnote)",
+                &label,
+                "no class switch of the lowest frequency for L_y in [0.5, 1e6]",
+                Rule::Bound,
+                SWITCH_SEARCH_MAX,
+                f64::INFINITY,
+            )),
+        }
+    }
+    Ok(out)
+}
+
+fn lin10(_: &Case) -> Result<Vec<Entry>, Error> {
+    let mut out = Vec::new();
+    let lambda = 0.1;
+    let c = Coefficients::new(Truncation::new(8)?);
+    let pressure = |ly: f64| -> Result<(f64, f64, Parity), Error> {
+        let m = matrices(8, lambda, ly)?;
+        let p = principal(&m, About::First)?;
+        let accel: Vec<f64> = p.amplitudes.iter().map(|a| -p.mu * a).collect();
+        let pbar = fields::mean_pressure_difference(&c, ly, lambda, &accel);
+        let scale = accel.iter().map(|a| a.abs()).sum::<f64>() * ly / lambda;
+        Ok((pbar, scale, p.class))
+    };
+    let (pbar, scale, class) = pressure(2.0)?;
+    out.push(entry(
+        "LIN-10a",
+        "flow-pressure-1st-mode",
+        "lambda=0.1, L_y=2, N=8",
+        &format!("|pbar_ud| of the lowest first-mode oscillation (class {class:?})"),
+        Rule::Zero {
+            atol: 1e-13 * scale,
+            why: "round-off of the quadrature",
+        },
+        0.0,
+        pbar.abs(),
+    ));
+    if let Some(ly) = preemption_height(lambda)? {
+        let (pbar, scale, class) = pressure(1.5 * ly)?;
+        out.push(entry(
+            "LIN-10b",
+            "flow-pressure-1st-mode",
+            &format!("lambda=0.1, L_y={:.3}, N=8", 1.5 * ly),
+            &format!(
+                "past the switch (class {class:?}) pbar_ud no longer vanishes: -|pbar|/scale < 0"
+            ),
+            Rule::Bound,
+            0.0,
+            -(pbar.abs() / scale),
+        ));
+    }
+    Ok(out)
+}

@@ -1,0 +1,485 @@
+//! The claims registry: every closed form of the paper (../shared/CLAIMS.md) against an
+//! independent numerical route, with a verdict under rules fixed before measuring.
+//!
+//! Each claim is a [`Claim`]: an id, the equation labels, a statement, and a function that for
+//! one parameter [`Case`] returns its [`Entry`]s (closed form, numeric value, errors, tolerance,
+//! rule, verdict). The closed form is always the one function of the library that implements
+//! it; the numeric route never calls it. Verdict rules ([`Rule`]):
+//!
+//! * `identity`: a closed form the paper derives; `holds` at relative error <= 1e-10, or at the
+//!   stated tolerance of the numerical route (quadrature, ODE, spectral differentiation);
+//!   otherwise `fails`;
+//! * `decimal`: a printed decimal; `holds` if the value rounds to the printed digits,
+//!   `holds approximately` within one unit of the last printed digit, else `fails`;
+//! * `qualitative`: "almost", "agrees well", "~ 2.9": `holds` below 1% relative difference,
+//!   `holds approximately` from 1% to 10%, `fails` above;
+//! * `bound`: the paper states its own bound ("less than 5%"), used literally.
+//!
+//! A claim that splits into several checks reports each as its own entry (DYN-4a, DYN-4b, ...)
+//! and gets the worst verdict of its entries.
+
+mod dim;
+mod lin;
+mod mat;
+mod moderate;
+mod numerics;
+mod sta;
+
+use crate::Error;
+use serde::Serialize;
+
+/// The verdict of one check.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+pub enum Verdict {
+    /// Agrees to the tolerance.
+    #[serde(rename = "holds")]
+    Holds,
+    /// Agrees within the precision the paper states.
+    #[serde(rename = "holds approximately")]
+    HoldsApproximately,
+    /// Does not agree.
+    #[serde(rename = "fails")]
+    Fails,
+    /// Needs the finite-amplitude model, not built yet.
+    #[serde(rename = "out of reach")]
+    OutOfReach,
+}
+
+impl Verdict {
+    /// As printed in tables.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Holds => "holds",
+            Verdict::HoldsApproximately => "holds approximately",
+            Verdict::Fails => "fails",
+            Verdict::OutOfReach => "out of reach",
+        }
+    }
+}
+
+/// How a check is judged (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Rule {
+    /// Relative error at most `rtol` (1e-10, or the numerical route's stated tolerance).
+    Identity {
+        /// The tolerance.
+        rtol: f64,
+        /// Why this tolerance.
+        why: &'static str,
+    },
+    /// A quantity that must vanish: `|numeric| <= atol`, relative to `scale`.
+    Zero {
+        /// The tolerance (relative to the scale of the problem).
+        atol: f64,
+        /// Why this tolerance.
+        why: &'static str,
+    },
+    /// A printed decimal whose last digit has the size `unit`.
+    Decimal {
+        /// The size of the last printed digit.
+        unit: f64,
+    },
+    /// Qualitative agreement: 1% / 10%.
+    Qualitative,
+    /// The paper's own bound: `numeric <= bound` (the closed form holds the bound).
+    Bound,
+}
+
+impl Rule {
+    /// The rule as written in the table.
+    pub fn describe(&self) -> String {
+        match self {
+            Rule::Identity { rtol, why } => format!("identity: rel <= {rtol:e} ({why})"),
+            Rule::Zero { atol, why } => format!("vanishes: |numeric| <= {atol:e} ({why})"),
+            Rule::Decimal { unit } => format!("printed decimal: last digit {unit:e}"),
+            Rule::Qualitative => "qualitative: holds < 1%, approximately < 10%".to_string(),
+            Rule::Bound => "the paper's own bound: numeric <= closed form".to_string(),
+        }
+    }
+
+    fn tolerance(&self) -> f64 {
+        match self {
+            Rule::Identity { rtol, .. } => *rtol,
+            Rule::Zero { atol, .. } => *atol,
+            Rule::Decimal { unit } => *unit,
+            Rule::Qualitative => 0.01,
+            Rule::Bound => 0.0,
+        }
+    }
+
+    /// Judge `numeric` against `closed_form`.
+    pub fn judge(&self, closed_form: f64, numeric: f64) -> Verdict {
+        if !(closed_form.is_finite() && numeric.is_finite()) {
+            return Verdict::Fails;
+        }
+        let abs = (closed_form - numeric).abs();
+        let rel = abs / closed_form.abs().max(f64::MIN_POSITIVE);
+        match *self {
+            Rule::Identity { rtol, .. } => {
+                if rel <= rtol {
+                    Verdict::Holds
+                } else {
+                    Verdict::Fails
+                }
+            }
+            Rule::Zero { atol, .. } => {
+                if numeric.abs() <= atol {
+                    Verdict::Holds
+                } else {
+                    Verdict::Fails
+                }
+            }
+            Rule::Decimal { unit } => {
+                // Relative slack of 1e-9 so that exact halves are not decided by round-off.
+                if abs <= 0.5 * unit * (1.0 + 1e-9) {
+                    Verdict::Holds
+                } else if abs <= unit * (1.0 + 1e-9) {
+                    Verdict::HoldsApproximately
+                } else {
+                    Verdict::Fails
+                }
+            }
+            Rule::Qualitative => {
+                if rel < 0.01 {
+                    Verdict::Holds
+                } else if rel <= 0.10 {
+                    Verdict::HoldsApproximately
+                } else {
+                    Verdict::Fails
+                }
+            }
+            Rule::Bound => {
+                if numeric <= closed_form {
+                    Verdict::Holds
+                } else {
+                    Verdict::Fails
+                }
+            }
+        }
+    }
+}
+
+/// One parameter case. Every field has the interface's default.
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Sheet modes N (default 8).
+    #[serde(default = "defaults::n")]
+    pub n: usize,
+    /// Fluid modes M (default N - 1).
+    #[serde(default)]
+    pub fluid_modes: Option<usize>,
+    /// $\lambda$ (default 1).
+    #[serde(default = "defaults::lambda")]
+    pub lambda: f64,
+    /// $L_y$ (default 2).
+    #[serde(default = "defaults::ly")]
+    pub ly: f64,
+    /// $\Delta$ (default 0.01).
+    #[serde(default = "defaults::delta")]
+    pub delta: f64,
+    /// $v_{du}(0)/v_{du}^{cr}$ (default 0.01).
+    #[serde(default = "defaults::v0_ratio")]
+    pub v0_ratio: f64,
+}
+
+mod defaults {
+    pub fn n() -> usize {
+        8
+    }
+    pub fn lambda() -> f64 {
+        1.0
+    }
+    pub fn ly() -> f64 {
+        2.0
+    }
+    pub fn delta() -> f64 {
+        0.01
+    }
+    pub fn v0_ratio() -> f64 {
+        0.01
+    }
+}
+
+impl Default for Case {
+    fn default() -> Self {
+        Case {
+            n: defaults::n(),
+            fluid_modes: None,
+            lambda: defaults::lambda(),
+            ly: defaults::ly(),
+            delta: defaults::delta(),
+            v0_ratio: defaults::v0_ratio(),
+        }
+    }
+}
+
+impl Case {
+    /// A short label: `lambda=0.1 L_y=2 Delta=0.01 N=8`.
+    pub fn label(&self) -> String {
+        format!(
+            "lambda={} L_y={} Delta={} v0/vcr={} N={}{}",
+            self.lambda,
+            self.ly,
+            self.delta,
+            self.v0_ratio,
+            self.n,
+            self.fluid_modes
+                .map(|m| format!(" M={m}"))
+                .unwrap_or_default()
+        )
+    }
+
+    /// Validate into the library's typed parameters.
+    pub fn truncation(&self) -> Result<crate::Truncation, Error> {
+        Ok(match self.fluid_modes {
+            None => crate::Truncation::new(self.n)?,
+            Some(m) => crate::Truncation::with_fluid_modes(self.n, m)?,
+        })
+    }
+
+    /// $(\lambda, L_y)$.
+    pub fn chamber(&self) -> Result<crate::Chamber, Error> {
+        crate::Chamber::new(self.lambda, self.ly)
+    }
+
+    /// $\Delta$.
+    pub fn excess(&self) -> Result<crate::Excess, Error> {
+        crate::Excess::new(self.delta)
+    }
+
+    /// $v_{du}(0)$.
+    pub fn initial_volume(&self) -> Result<crate::InitialVolume, Error> {
+        crate::InitialVolume::from_ratio(self.excess()?, self.v0_ratio)
+    }
+
+    /// The same case with another $\lambda$ / N.
+    pub fn with(&self, lambda: f64, n: usize) -> Case {
+        Case {
+            lambda,
+            n,
+            fluid_modes: None,
+            ..self.clone()
+        }
+    }
+}
+
+/// The default cases: the paper's ($\Delta = 0.01$, $L_y = 2$, $\lambda \in \{0.01, 0.1, 10, 100\}$,
+/// $v_{du}(0) = 0.01 v_{du}^{cr}$) and a spread ($L_y$ from 0.5 to 5, $\lambda$ from 1e-3 to 1e3).
+pub fn default_cases() -> Vec<Case> {
+    let paper = [0.01, 0.1, 10.0, 100.0].map(|lambda| Case {
+        lambda,
+        ..Case::default()
+    });
+    let spread = [(1e-3, 0.5), (1.0, 1.0), (0.3, 3.3), (1e3, 5.0)].map(|(lambda, ly)| Case {
+        lambda,
+        ly,
+        ..Case::default()
+    });
+    paper.into_iter().chain(spread).collect()
+}
+
+/// One check's result.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Entry {
+    /// Check id, e.g. `LIN-2a`.
+    pub id: String,
+    /// Equation label(s).
+    pub label: String,
+    /// The case (or `global`).
+    pub case: String,
+    /// What is compared.
+    pub what: String,
+    /// The verdict.
+    pub verdict: Verdict,
+    /// The paper's value (closed form evaluated, or the printed number).
+    pub closed_form: f64,
+    /// The independent numerical value.
+    pub numeric: f64,
+    /// |closed_form - numeric|.
+    pub abs_err: f64,
+    /// abs_err / |closed_form| (NaN, JSON null, where the closed form is 0).
+    pub rel_err: f64,
+    /// The tolerance of the rule.
+    pub tolerance: f64,
+    /// The rule, in words.
+    pub rule: String,
+}
+
+/// Build an entry and judge it.
+pub(crate) fn entry(
+    id: &str,
+    label: &str,
+    case: &str,
+    what: &str,
+    rule: Rule,
+    closed_form: f64,
+    numeric: f64,
+) -> Entry {
+    let abs_err = (closed_form - numeric).abs();
+    Entry {
+        id: id.to_string(),
+        label: label.to_string(),
+        case: case.to_string(),
+        what: what.to_string(),
+        verdict: rule.judge(closed_form, numeric),
+        closed_form,
+        numeric,
+        abs_err,
+        // Undefined (JSON null) where the closed form is 0: those checks are absolute.
+        rel_err: if closed_form == 0.0 {
+            f64::NAN
+        } else {
+            abs_err / closed_form.abs()
+        },
+        tolerance: rule.tolerance(),
+        rule: rule.describe(),
+    }
+}
+
+/// Whether a claim runs per case or once.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scope {
+    /// Once per parameter case.
+    PerCase,
+    /// Once, on cases of its own (sweeps, limits, fixed examples).
+    Global,
+}
+
+/// A claim of the paper.
+pub struct Claim {
+    /// Id, e.g. `LIN-2`.
+    pub id: &'static str,
+    /// Equation labels.
+    pub labels: &'static str,
+    /// One-line statement.
+    pub statement: &'static str,
+    /// Per case or once.
+    pub scope: Scope,
+    /// The checks (for `Scope::Global` the case argument carries only N, Delta defaults).
+    pub run: fn(&Case) -> Result<Vec<Entry>, Error>,
+}
+
+/// Every claim of ../shared/CLAIMS.md, in order.
+pub fn registry() -> Vec<Claim> {
+    let mut all = Vec::new();
+    all.extend(mat::claims());
+    all.extend(sta::claims());
+    all.extend(lin::claims());
+    all.extend(moderate::claims());
+    all.extend(dim::claims());
+    all.extend(fin_claims());
+    all
+}
+
+fn fin_claims() -> Vec<Claim> {
+    fn out_of_reach(id: &'static str) -> Vec<Entry> {
+        vec![Entry {
+            id: id.to_string(),
+            label: String::new(),
+            case: "global".into(),
+            what: "needs the finite-amplitude model (not built yet)".into(),
+            verdict: Verdict::OutOfReach,
+            closed_form: f64::NAN,
+            numeric: f64::NAN,
+            abs_err: f64::NAN,
+            rel_err: f64::NAN,
+            tolerance: f64::NAN,
+            rule: "out of reach".into(),
+        }]
+    }
+    vec![
+        Claim {
+            id: "FIN-1",
+            labels: "sigma-2nd-mode",
+            statement: "growth rate about the second mode increases with Delta at fixed lambda",
+            scope: Scope::Global,
+            run: |_| Ok(out_of_reach("FIN-1")),
+        },
+        Claim {
+            id: "FIN-2",
+            labels: "sigma-1st-mode",
+            statement: "first-mode frequency decreases with Delta, strongly for lambda >> 1",
+            scope: Scope::Global,
+            run: |_| Ok(out_of_reach("FIN-2")),
+        },
+        Claim {
+            id: "FIN-3",
+            labels: "scaling-sigma-tp",
+            statement: "the nonlinear model's best fit gives c ~ 2.0",
+            scope: Scope::Global,
+            run: |_| Ok(out_of_reach("FIN-3")),
+        },
+        Claim {
+            id: "FIN-4",
+            labels: "ysh-half-two-lambda",
+            statement: "the two-mode solution tracks the nonlinear model up to the first maximum",
+            scope: Scope::Global,
+            run: |_| Ok(out_of_reach("FIN-4")),
+        },
+        Claim {
+            id: "FIN-5",
+            labels: "energies-Ek-Ef, maximum-ave-pud",
+            statement: "nonlinear energies and pbar at t_p agree with the closed forms",
+            scope: Scope::Global,
+            run: |_| Ok(out_of_reach("FIN-5")),
+        },
+    ]
+}
+
+/// The result of running claims: every entry, and the worst verdict per claim.
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    /// Every (claim, case) entry.
+    pub claims: Vec<Entry>,
+    /// Claim id -> worst verdict.
+    pub summary: Vec<(String, Verdict)>,
+    /// Checks that could not be computed: (claim id, case, error).
+    pub errors: Vec<(String, String, String)>,
+}
+
+/// The claim id of an entry id (`LIN-2a` -> `LIN-2`).
+pub fn claim_of(entry_id: &str) -> &str {
+    entry_id.trim_end_matches(|c: char| c.is_ascii_lowercase())
+}
+
+/// Run the registry (or the claims whose id starts with `only`) on `cases`.
+pub fn run(cases: &[Case], only: Option<&str>) -> Report {
+    let mut claims = Vec::new();
+    let mut errors = Vec::new();
+    let mut summary: Vec<(String, Verdict)> = Vec::new();
+    for claim in registry() {
+        if let Some(prefix) = only {
+            if claim.id != prefix
+                && !claim.id.starts_with(&format!("{prefix}-"))
+                && prefix != claim.id.split('-').next().unwrap_or("")
+            {
+                continue;
+            }
+        }
+        let case_list: Vec<Case> = match claim.scope {
+            Scope::PerCase => cases.to_vec(),
+            Scope::Global => vec![Case::default()],
+        };
+        let mut worst: Option<Verdict> = None;
+        for case in &case_list {
+            match (claim.run)(case) {
+                Ok(entries) => {
+                    for e in entries {
+                        worst = Some(worst.map_or(e.verdict, |w| w.max(e.verdict)));
+                        claims.push(e);
+                    }
+                }
+                Err(e) => errors.push((claim.id.to_string(), case.label(), e.to_string())),
+            }
+        }
+        if let Some(w) = worst {
+            summary.push((claim.id.to_string(), w));
+        }
+    }
+    Report {
+        claims,
+        summary,
+        errors,
+    }
+}

@@ -1,0 +1,352 @@
+//! DYN: moderate times (sec. moderate-time).
+
+use super::{entry, Case, Claim, Entry, Rule, Scope};
+use crate::dynamics::{simulate, Options, Sample, Summary, Until};
+use crate::matrices::ModalMatrices;
+use crate::moderate as closed;
+use crate::statics::{self, StaticState};
+use crate::{fields, stability, Chamber, Coefficients, Error, Excess, InitialVolume, Truncation};
+use std::f64::consts::PI;
+
+const EXACT: Rule = Rule::Identity {
+    rtol: 1e-10,
+    why: "exact identity",
+};
+
+pub(super) fn claims() -> Vec<Claim> {
+    vec![
+        Claim { id: "DYN-1", labels: "two-modes-approx", statement: "the N = 2 energy expression", scope: Scope::PerCase, run: dyn1 },
+        Claim { id: "DYN-2", labels: "energies-Ek-Ef-1, energies-Ek-Ef-2", statement: "E_sh^k(t_p), E_f(t_p) as fractions of 3 pi^2 Delta; the limits delta_1, delta_2", scope: Scope::PerCase, run: dyn2 },
+        Claim { id: "DYN-3", labels: "sigma-tp-analytic", statement: "the integral for sigma t_p against the simulated first minimum of the sheet's potential energy", scope: Scope::PerCase, run: dyn3 },
+        Claim { id: "DYN-4", labels: "scaling-sigma-tp, exp-sigma-tp-2", statement: "sigma t_p ~ ln(c Delta^(1/2)/v_du(0)) with c ~ 2.9 from the N = 2 model, solid-dominated", scope: Scope::Global, run: dyn4 },
+        Claim { id: "DYN-5", labels: "tp-vs-lambda", statement: "sigma t_p changes by less than 5% over lambda in [1e-3, 1e3]; sigma spans [0.4, sqrt(3) pi^2]", scope: Scope::Global, run: dyn5 },
+        Claim { id: "DYN-6", labels: "pud-vs-vdu-moderate", statement: "pbar_ud = (2 L_y/(pi lambda)) A_1'' and v_du = 4 A_1/pi at N = 2", scope: Scope::PerCase, run: dyn6 },
+        Claim { id: "DYN-7", labels: "maximum-ave-pud", statement: "pbar_ud(t_p) = -432 pi^5 L_y Delta^(1/2)/(9 pi^3 lambda + 128 tanh(pi L_y/2)); figure values ~ -200 and ~ -1; limits", scope: Scope::PerCase, run: dyn7 },
+        Claim { id: "DYN-8", labels: "pud-vs-vdu-moderate", statement: "fluid-dominated: the dynamic pbar-v relation follows the static one except near the transition", scope: Scope::Global, run: dyn8 },
+        Claim { id: "DYN-9", labels: "ysh-half-two-lambda", statement: "the two-mode solution and N = 3 agree up to the first maximum of y(1/2, t)", scope: Scope::Global, run: dyn9 },
+    ]
+}
+
+fn sim(
+    n: usize,
+    lambda: f64,
+    ly: f64,
+    delta: f64,
+    ratio: f64,
+    until: Until,
+    record: bool,
+) -> Result<(Summary, Vec<Sample>), Error> {
+    let m = ModalMatrices::new(Truncation::new(n)?, Chamber::new(lambda, ly)?);
+    simulate(
+        &m,
+        InitialVolume::from_ratio(Excess::new(delta)?, ratio)?,
+        Options {
+            until,
+            record,
+            ..Options::default()
+        },
+    )
+}
+
+fn need(x: Option<f64>, what: &'static str) -> Result<f64, Error> {
+    x.ok_or_else(|| Error::Numerical {
+        what: "simulation",
+        why: format!("{what} not reached"),
+    })
+}
+
+fn dyn1(case: &Case) -> Result<Vec<Entry>, Error> {
+    let m = ModalMatrices::new(Truncation::new(2)?, case.chamber()?);
+    let (a, q) = ([0.02, -0.031], [0.7, 0.45]);
+    let mut e = 0.0;
+    for i in 0..2 {
+        e += m.v()[i] * a[i] * a[i];
+        for k in 0..2 {
+            e += q[i] * m.t()[(i, k)] * q[k];
+        }
+    }
+    Ok(vec![entry(
+        "DYN-1",
+        "two-modes-approx",
+        &case.label(),
+        "eq. two-modes-approx vs A'TA' + AVA from the assembled N = 2 matrices",
+        EXACT,
+        closed::two_mode_energy(case.lambda, case.ly, a, q),
+        e,
+    )])
+}
+
+fn dyn2(case: &Case) -> Result<Vec<Entry>, Error> {
+    let label = case.label();
+    let (s, _) = sim(
+        2,
+        case.lambda,
+        case.ly,
+        case.delta,
+        case.v0_ratio,
+        Until::Peak,
+        false,
+    )?;
+    let scale = 3.0 * PI * PI * case.delta;
+    let mut out = vec![
+        entry(
+            "DYN-2a",
+            "energies-Ek-Ef-1",
+            &label,
+            "E_sh^k(t_p)/(3 pi^2 Delta): closed form vs N = 2 simulation",
+            Rule::Qualitative,
+            closed::peak_kinetic_fraction(case.lambda, case.ly),
+            need(s.e_sheet_kinetic_peak, "t_p")? / scale,
+        ),
+        entry(
+            "DYN-2b",
+            "energies-Ek-Ef-2",
+            &label,
+            "E_f(t_p)/(3 pi^2 Delta): closed form vs N = 2 simulation",
+            Rule::Qualitative,
+            closed::peak_fluid_fraction(case.lambda, case.ly),
+            need(s.e_fluid_peak, "t_p")? / scale,
+        ),
+    ];
+    let (d1, d2) = closed::peak_energy_limits(case.delta, case.lambda, case.ly);
+    if case.lambda >= 100.0 {
+        out.push(entry("DYN-2c", "energies-Ek-Ef", &label, "solid-dominated: E_f(t_p) ~ delta_1 = 128 Delta tanh(pi L_y/2)/(3 pi lambda) vs simulation", Rule::Qualitative, d1, need(s.e_fluid_peak, "t_p")?));
+    }
+    if case.lambda <= 0.01 {
+        out.push(entry("DYN-2d", "energies-Ek-Ef", &label, "fluid-dominated: E_sh^k(t_p) ~ delta_2 = 27 pi^5 Delta lambda/(128 tanh(pi L_y/2)) vs simulation", Rule::Qualitative, d2, need(s.e_sheet_kinetic_peak, "t_p")?));
+    }
+    Ok(out)
+}
+
+fn dyn3(case: &Case) -> Result<Vec<Entry>, Error> {
+    let v0 = case.v0_ratio * statics::v_critical(case.delta);
+    let sigma = stability::growth_rate_n2(case.lambda, case.ly);
+    let integral = closed::peak_time_integral(case.delta, case.ly, sigma, v0)?;
+    let (s, _) = sim(
+        2,
+        case.lambda,
+        case.ly,
+        case.delta,
+        case.v0_ratio,
+        Until::Peak,
+        false,
+    )?;
+    Ok(vec![entry("DYN-3", "sigma-tp-analytic", &case.label(), "sigma t_p: eq. sigma-tp-analytic (tanh-sinh) vs the N = 2 simulation's first minimum of E_sh^p", Rule::Qualitative, integral, need(s.sigma_t_peak, "t_p")?)])
+}
+
+fn dyn4(_: &Case) -> Result<Vec<Entry>, Error> {
+    let delta = 0.01;
+    let solid = 3f64.sqrt() * PI * PI;
+    // c from the integral as v0 -> 0: sigma t_p - ln(Delta^(1/2)/v0) at v0 = 1e-9 v_cr.
+    let v0 = 1e-9 * statics::v_critical(delta);
+    let st = closed::peak_time_integral(delta, 2.0, solid, v0)?;
+    let c_integral = (st - (delta.sqrt() / v0).ln()).exp();
+    // c fitted to N = 2 simulations at lambda = 1e3 over v0/v_cr in [1e-6, 1e-2]:
+    // sigma t_p = ln(Delta^(1/2)/v0) + ln c, least squares in ln c with slope fixed at 1.
+    let mut sum = 0.0;
+    let ratios = [1e-6, 1e-5, 1e-4, 1e-3, 1e-2];
+    for r in ratios {
+        let (s, _) = sim(2, 1e3, 2.0, delta, r, Until::Peak, false)?;
+        let v = r * statics::v_critical(delta);
+        sum += need(s.sigma_t_peak, "t_p")? - (delta.sqrt() / v).ln();
+    }
+    let c_fit = (sum / ratios.len() as f64).exp();
+    Ok(vec![
+        entry("DYN-4a", "scaling-sigma-tp", "Delta=0.01, sigma = sqrt(3) pi^2, v0 = 1e-9 v_cr", "the paper's c ~ 2.9 vs c implied by eq. sigma-tp-analytic as v0 -> 0", Rule::Qualitative, closed::PAPER_PEAK_CONSTANT, c_integral),
+        entry("DYN-4b", "scaling-sigma-tp", "Delta=0.01, sigma = sqrt(3) pi^2, v0 = 1e-9 v_cr", "derived closed form c = (4/pi) sqrt((3+pi^2)/8) 4 (2-sqrt3)^(sqrt3/2) exp(-acosh(32/(pi sqrt(8(3+pi^2))))) vs the integral", Rule::Identity { rtol: 1e-6, why: "the integral at v0 = 1e-9 v_cr carries an O(v0) remainder" }, closed::derived_peak_constant(), c_integral),
+        entry("DYN-4c", "scaling-sigma-tp", "lambda=1e3, L_y=2, Delta=0.01, N=2, v0/v_cr in [1e-6, 1e-2]", "the paper's c ~ 2.9 vs c fitted to N = 2 simulations (slope 1)", Rule::Qualitative, closed::PAPER_PEAK_CONSTANT, c_fit),
+        entry("DYN-4d", "exp-sigma-tp-2", "global", "the Discussion's constant: pi sqrt(3(15+2 pi^2))/(3+pi^2) v_cr/Delta^(1/2) = 2 vs the paper's c ~ 2.9", Rule::Qualitative, closed::PAPER_PEAK_CONSTANT, closed::discussion_peak_constant()),
+    ])
+}
+
+fn dyn5(_: &Case) -> Result<Vec<Entry>, Error> {
+    let mut out = Vec::new();
+    for ratio in [1e-2, 1e-4] {
+        let mut values = Vec::new();
+        for k in 0..13 {
+            let lambda = 1e-3 * 10f64.powf(k as f64 * 0.5);
+            let (s, _) = sim(2, lambda, 2.0, 0.01, ratio, Until::Peak, false)?;
+            values.push(need(s.sigma_t_peak, "t_p")?);
+        }
+        let (lo, hi) = values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        out.push(entry(
+            "DYN-5a",
+            "tp-vs-lambda",
+            &format!("Delta=0.01, L_y=2, v0={ratio} v_cr, N=2, 13 lambdas in [1e-3, 1e3]"),
+            "'less than 5%': (max - min)/min of sigma t_p",
+            Rule::Bound,
+            0.05,
+            (hi - lo) / lo,
+        ));
+    }
+    out.push(entry(
+        "DYN-5b",
+        "tp-vs-lambda",
+        "lambda=1e-3, L_y=2",
+        "sigma at the lower end against the printed 0.4",
+        Rule::Decimal { unit: 0.1 },
+        0.4,
+        stability::growth_rate_n2(1e-3, 2.0),
+    ));
+    out.push(entry(
+        "DYN-5c",
+        "tp-vs-lambda",
+        "lambda=1e3, L_y=2",
+        "sigma at the upper end against sqrt(3) pi^2",
+        Rule::Qualitative,
+        3f64.sqrt() * PI * PI,
+        stability::growth_rate_n2(1e3, 2.0),
+    ));
+    Ok(out)
+}
+
+fn dyn6(case: &Case) -> Result<Vec<Entry>, Error> {
+    let tr = Truncation::new(2)?;
+    let c = Coefficients::new(tr);
+    let (a, acc) = ([0.021, 0.028], [-3.1, 1.7]);
+    let label = case.label();
+    Ok(vec![
+        entry(
+            "DYN-6a",
+            "pud-vs-vdu-moderate",
+            &label,
+            "pbar_ud = (2 L_y/(pi lambda)) A_1'' vs the pressure field integrated along the sheet",
+            EXACT,
+            2.0 * case.ly / (PI * case.lambda) * acc[0],
+            fields::mean_pressure_difference(&c, case.ly, case.lambda, &acc),
+        ),
+        entry(
+            "DYN-6b",
+            "pud-vs-vdu-moderate",
+            &label,
+            "v_du = 4 A_1/pi vs 2 int y (quadrature)",
+            EXACT,
+            4.0 * a[0] / PI,
+            fields::volume_difference(&a),
+        ),
+    ])
+}
+
+fn dyn7(case: &Case) -> Result<Vec<Entry>, Error> {
+    let label = case.label();
+    let (s, _) = sim(
+        2,
+        case.lambda,
+        case.ly,
+        case.delta,
+        case.v0_ratio,
+        Until::Peak,
+        false,
+    )?;
+    let p = need(s.p_bar_peak, "t_p")?;
+    let mut out = vec![entry(
+        "DYN-7a",
+        "maximum-ave-pud",
+        &label,
+        "pbar_ud(t_p): closed form vs N = 2 simulation",
+        Rule::Qualitative,
+        closed::peak_pressure(case.delta, case.lambda, case.ly),
+        p,
+    )];
+    if case.ly == 2.0 && case.delta == 0.01 {
+        if case.lambda == 0.01 {
+            out.push(entry(
+                "DYN-7b",
+                "pud-vs-vdu-moderate",
+                &label,
+                "figure value 'about -200' vs the N = 2 simulation",
+                Rule::Decimal { unit: 100.0 },
+                -200.0,
+                p,
+            ));
+        }
+        if case.lambda == 100.0 {
+            out.push(entry(
+                "DYN-7c",
+                "pud-vs-vdu-moderate",
+                &label,
+                "figure value 'about -1' vs the N = 2 simulation",
+                Rule::Decimal { unit: 1.0 },
+                -1.0,
+                p,
+            ));
+            let (solid, _) = closed::peak_pressure_limits(case.delta, 1e5, case.ly);
+            out.push(entry(
+                "DYN-7d",
+                "maximum-ave-pud",
+                "lambda=1e5, L_y=2",
+                "solid-dominated limit -48 pi^2 L_y Delta^(1/2)/lambda vs the closed form",
+                Rule::Qualitative,
+                solid,
+                closed::peak_pressure(case.delta, 1e5, case.ly),
+            ));
+            let (_, fluid) = closed::peak_pressure_limits(case.delta, 1e-5, case.ly);
+            out.push(entry("DYN-7e", "maximum-ave-pud", "lambda=1e-5, L_y=2", "fluid-dominated limit -(27 pi^5/8) L_y Delta^(1/2)/tanh(pi L_y/2) vs the closed form", Rule::Qualitative, fluid, closed::peak_pressure(case.delta, 1e-5, case.ly)));
+        }
+    }
+    Ok(out)
+}
+
+fn dyn8(_: &Case) -> Result<Vec<Entry>, Error> {
+    let delta = 0.01;
+    let (_, samples) = sim(2, 0.01, 2.0, delta, 0.01, Until::Peak, true)?;
+    let vcr = statics::v_critical(delta);
+    let d = Excess::new(delta)?;
+    // Compare the dynamic pbar with the static p at the same v, away from and near v_cr.
+    let (mut far, mut far_at) = (0.0f64, (0.0, 0.0));
+    let (mut near, mut near_at) = (0.0f64, (0.0, 0.0));
+    let scale = statics::asymmetric_pressure(vcr);
+    for s in samples
+        .iter()
+        .filter(|s| s.v_du > 0.1 * vcr && s.v_du < statics::v_limit(delta))
+    {
+        let stat = StaticState::solve(InitialVolume::new(d, s.v_du)?)?.p_ud();
+        let dev = (s.p_bar - stat).abs() / scale;
+        if s.v_du < 0.8 * vcr {
+            if dev > far {
+                far = dev;
+                far_at = (stat, s.p_bar);
+            }
+        } else if dev > near {
+            near = dev;
+            near_at = (stat, s.p_bar);
+        }
+    }
+    let _ = (far_at, near_at);
+    Ok(vec![
+        entry("DYN-8a", "pud-vs-vdu-moderate", "lambda=0.01, L_y=2, N=2, 0.1 v_cr < v < 0.8 v_cr", "max |pbar_dyn - p_static|/p_static(v_cr): the dynamic relation follows the static one", Rule::Qualitative, 1.0, 1.0 + far),
+        entry("DYN-8b", "pud-vs-vdu-moderate", "lambda=0.01, L_y=2, N=2, v > 0.8 v_cr", "near the transition the deviation is larger: max |pbar_dyn - p_static|/p_static(v_cr) exceeds the one above", Rule::Bound, near, far),
+    ])
+}
+
+fn dyn9(_: &Case) -> Result<Vec<Entry>, Error> {
+    let mut out = Vec::new();
+    for lambda in [100.0, 0.1] {
+        let (a, _) = sim(2, lambda, 2.0, 0.01, 0.01, Until::FirstMax, false)?;
+        let (b, _) = sim(3, lambda, 2.0, 0.01, 0.01, Until::FirstMax, false)?;
+        let label = format!("lambda={lambda}, L_y=2, Delta=0.01, v0=0.01 v_cr");
+        out.push(entry(
+            "DYN-9a",
+            "ysh-half-two-lambda",
+            &label,
+            "first maximum of y(1/2, t): N = 2 vs N = 3",
+            Rule::Qualitative,
+            need(a.midpoint_max, "first maximum")?,
+            need(b.midpoint_max, "first maximum")?,
+        ));
+        out.push(entry(
+            "DYN-9b",
+            "ysh-half-two-lambda",
+            &label,
+            "time of that maximum: N = 2 vs N = 3",
+            Rule::Qualitative,
+            need(a.midpoint_max_t, "first maximum")?,
+            need(b.midpoint_max_t, "first maximum")?,
+        ));
+    }
+    Ok(out)
+}
