@@ -32,12 +32,47 @@ enum Command {
     /// The modal matrices W, T, V, C of one truncation (eq. TVC-matrices).
     #[command(allow_negative_numbers = true)]
     Matrices(commands::matrices::Args),
+    /// The static equilibrium for a volume difference (sec. recap-static).
+    #[command(allow_negative_numbers = true)]
+    Statics(commands::statics::Args),
+    /// Linear stability about the first or second buckling mode (eq. lin-eqn-app).
+    #[command(allow_negative_numbers = true)]
+    Stability(commands::stability::Args),
+    /// Sweeps over many parameter values.
+    #[command(subcommand)]
+    Sweep(Sweep),
+    /// The constrained dynamics from the static shape (eq. eom-An).
+    #[command(allow_negative_numbers = true)]
+    Simulate(commands::simulate::Args),
+    /// A physical chamber in SI units (sec. discussion).
+    #[command(allow_negative_numbers = true)]
+    Dimensional(commands::dimensional::Args),
+}
+
+#[derive(Subcommand, Debug)]
+enum Sweep {
+    /// sigma (about 2) or omega (about 1) for log-spaced lambdas, as CSV rows flushed one by one.
+    #[command(allow_negative_numbers = true)]
+    Stability(commands::stability::SweepArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Some(Command::Matrices(args)) => commands::matrices::run(args, cli.format),
+        Some(Command::Statics(args)) => commands::statics::run(args, cli.format),
+        Some(Command::Stability(args)) => commands::stability::run(args, cli.format),
+        Some(Command::Simulate(args)) => commands::simulate::run(args, cli.format),
+        Some(Command::Dimensional(args)) => commands::dimensional::run(args, cli.format),
+        Some(Command::Sweep(Sweep::Stability(args))) => {
+            return match commands::stability::sweep(args) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err((e, code)) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(code)
+                }
+            };
+        }
         Some(Command::Verify(args)) => return verify(args, cli.format),
         None => return verify(&commands::verify::Args::default(), cli.format),
     };

@@ -1,5 +1,66 @@
-//! One module per subcommand: each parses nothing, computes through the runtime, and returns
-//! the rendered text.
+//! One module per subcommand: each validates its flags through the runtime's typed parameters,
+//! computes through the runtime, and returns the rendered text.
 
+pub mod dimensional;
 pub mod matrices;
+pub mod simulate;
+pub mod stability;
+pub mod statics;
 pub mod verify;
+
+use fluttering_runtime::{Chamber, Error, Excess, InitialVolume, Truncation};
+
+/// The truncation and chamber flags shared by the model's subcommands.
+#[derive(clap::Args, Debug, Clone)]
+pub struct Model {
+    /// Number of sheet modes N.
+    #[arg(long, default_value_t = 8)]
+    pub n: usize,
+    /// Number of fluid modes M (default N - 1, the paper's choice).
+    #[arg(long)]
+    pub fluid_modes: Option<usize>,
+    /// Chamber height L_y (in sheet lengths).
+    #[arg(long, default_value_t = 2.0)]
+    pub ly: f64,
+}
+
+impl Model {
+    pub fn truncation(&self) -> Result<Truncation, Error> {
+        Ok(match self.fluid_modes {
+            None => Truncation::new(self.n)?,
+            Some(m) => Truncation::with_fluid_modes(self.n, m)?,
+        })
+    }
+
+    pub fn chamber(&self, lambda: f64) -> Result<Chamber, Error> {
+        Chamber::new(lambda, self.ly)
+    }
+}
+
+/// `--delta` with `--v0` or `--v0-ratio`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct Volume {
+    /// Excess length Delta = 1 - L_x, in (0, 1).
+    #[arg(long, default_value_t = 0.01)]
+    pub delta: f64,
+    /// Initial volume difference v_du(0) (nondimensional); overrides --v0-ratio.
+    #[arg(long)]
+    pub v0: Option<f64>,
+    /// v_du(0) as a fraction of v_du^cr, below sqrt(2 Delta/3)/v_du^cr = 1.0174.
+    #[arg(long, default_value_t = 0.01)]
+    pub v0_ratio: f64,
+}
+
+impl Volume {
+    pub fn excess(&self) -> Result<Excess, Error> {
+        Excess::new(self.delta)
+    }
+
+    pub fn initial(&self) -> Result<InitialVolume, Error> {
+        let d = self.excess()?;
+        match self.v0 {
+            Some(v) => InitialVolume::new(d, v),
+            None => InitialVolume::from_ratio(d, self.v0_ratio),
+        }
+    }
+}

@@ -1,0 +1,251 @@
+//! `fluttering stability` and `fluttering sweep stability` (sec. early-time).
+
+use super::Model;
+use crate::output::{num, render, Format, Table};
+use fluttering_runtime::matrices::{AddedMass, ModalMatrices, Parity};
+use fluttering_runtime::stability::{compressibility, growth_rate, About, Spectrum};
+use fluttering_runtime::{Coefficients, Error, Excess};
+use serde::Serialize;
+use std::io::{IsTerminal, Write};
+
+/// `--about 2|1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum AboutArg {
+    /// The first buckling mode (frequency omega).
+    #[value(name = "1")]
+    First,
+    /// The second buckling mode (growth rate sigma).
+    #[value(name = "2")]
+    Second,
+}
+
+impl AboutArg {
+    fn about(self) -> About {
+        match self {
+            AboutArg::First => About::First,
+            AboutArg::Second => About::Second,
+        }
+    }
+}
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Which buckling mode to linearize about.
+    #[arg(long, value_enum)]
+    pub about: AboutArg,
+    /// Mass ratio lambda.
+    #[arg(long)]
+    pub lambda: f64,
+    #[command(flatten)]
+    pub model: Model,
+}
+
+#[derive(Serialize)]
+struct Growth {
+    re: f64,
+    im: f64,
+}
+
+#[derive(Serialize)]
+struct Output {
+    about: u8,
+    n: usize,
+    fluid_modes: usize,
+    lambda: f64,
+    ly: f64,
+    sigma: Option<f64>,
+    omega: Option<f64>,
+    mu: Vec<f64>,
+    eigenvalues: Vec<Growth>,
+    class: Option<Parity>,
+    beta: Option<f64>,
+    amplitudes: Vec<f64>,
+}
+
+pub fn run(args: &Args, format: Format) -> Result<String, Error> {
+    let tr = args.model.truncation()?;
+    let m = ModalMatrices::new(tr, args.model.chamber(args.lambda)?);
+    let about = args.about.about();
+    let spectrum = Spectrum::new(&m, about, Excess::new(0.01)?)?;
+    let principal = spectrum.principal().ok_or_else(|| Error::Numerical {
+        what: "linear stability",
+        why: "no eigenmode of the requested kind".into(),
+    })?;
+    let out = Output {
+        about: about.mode() as u8,
+        n: tr.sheet_modes(),
+        fluid_modes: tr.fluid_modes(),
+        lambda: args.lambda,
+        ly: args.model.ly,
+        sigma: (about == About::Second).then_some(principal.sigma.re),
+        omega: (about == About::First).then_some(principal.sigma.im),
+        mu: spectrum.modes().iter().map(|e| e.mu).collect(),
+        eigenvalues: spectrum
+            .modes()
+            .iter()
+            .map(|e| Growth {
+                re: e.sigma.re,
+                im: e.sigma.im,
+            })
+            .collect(),
+        class: Some(principal.class),
+        beta: compressibility(&m, principal),
+        amplitudes: principal.amplitudes.clone(),
+    };
+    let title = format!(
+        "linear stability about mode {}, N = {}, M = {}, lambda = {}, L_y = {}",
+        out.about, out.n, out.fluid_modes, out.lambda, out.ly
+    );
+    let mut t = Table::new(title, &["quantity", "value"]);
+    if let Some(s) = out.sigma {
+        t.push(vec!["sigma".into(), num(s)]);
+    }
+    if let Some(w) = out.omega {
+        t.push(vec!["omega".into(), num(w)]);
+    }
+    t.push(vec![
+        "class".into(),
+        format!("{:?}", principal.class).to_lowercase(),
+    ]);
+    t.push(vec![
+        "beta".into(),
+        out.beta
+            .map(num)
+            .unwrap_or_else(|| "null (pbar_ud = 0)".into()),
+    ]);
+    for (i, a) in out.amplitudes.iter().enumerate() {
+        t.push(vec![format!("A_{}", i + 1), num(*a)]);
+    }
+    let mut e = Table::new(
+        "all eigenvalues, largest growth rate first",
+        &["mu", "sigma = sqrt(-mu)", "class"],
+    );
+    for m in spectrum.modes() {
+        let s = if m.sigma.im == 0.0 {
+            num(m.sigma.re)
+        } else {
+            format!("{}i", num(m.sigma.im))
+        };
+        e.push(vec![num(m.mu), s, format!("{:?}", m.class).to_lowercase()]);
+    }
+    Ok(render(format, &out, &[t, e]))
+}
+
+#[derive(clap::Args, Debug)]
+pub struct SweepArgs {
+    /// Which buckling mode to linearize about.
+    #[arg(long, value_enum)]
+    pub about: AboutArg,
+    /// Smallest lambda.
+    #[arg(long)]
+    pub lambda_min: f64,
+    /// Largest lambda.
+    #[arg(long)]
+    pub lambda_max: f64,
+    /// Number of log-spaced lambdas, both ends included.
+    #[arg(long, default_value_t = 1000)]
+    pub points: usize,
+    /// Write only the i-th of k contiguous blocks (1 <= i <= k), e.g. 2/4.
+    #[arg(long)]
+    pub shard: Option<String>,
+    #[command(flatten)]
+    pub model: Model,
+}
+
+fn parse_shard(s: &str, points: usize) -> Result<std::ops::Range<usize>, String> {
+    let bad = || format!("--shard: {s:?} is not i/k with 1 <= i <= k");
+    let (i, k) = s.split_once('/').ok_or_else(bad)?;
+    let (i, k): (usize, usize) = (
+        i.trim().parse().map_err(|_| bad())?,
+        k.trim().parse().map_err(|_| bad())?,
+    );
+    if !(1..=k).contains(&i) {
+        return Err(bad());
+    }
+    Ok((i - 1) * points / k..i * points / k)
+}
+
+/// Streams `lambda,sigma` (or `lambda,omega`) rows to stdout, flushed one by one, with a
+/// progress line on stderr when it is a terminal. Errors are (message, exit status).
+pub fn sweep(args: &SweepArgs) -> Result<(), (String, u8)> {
+    let bad = |e: Error| (format!("{e}"), 2u8);
+    let (lo, hi) = (args.lambda_min, args.lambda_max);
+    if !(lo.is_finite() && lo > 0.0) {
+        return Err((
+            format!("--lambda-min: {lo} is out of range: must be finite and > 0"),
+            2,
+        ));
+    }
+    if !(hi.is_finite() && hi >= lo) {
+        return Err((
+            format!(
+                "--lambda-max: {hi} is out of range: must be finite and >= --lambda-min = {lo}"
+            ),
+            2,
+        ));
+    }
+    if args.points < 1 || (args.points < 2 && hi > lo) {
+        return Err((
+            format!(
+                "--points: {} is out of range: must be >= 2 (or 1 with lambda-min = lambda-max)",
+                args.points
+            ),
+            2,
+        ));
+    }
+    let range = match &args.shard {
+        Some(s) => parse_shard(s, args.points).map_err(|e| (e, 2))?,
+        None => 0..args.points,
+    };
+    let tr = args.model.truncation().map_err(bad)?;
+    args.model.chamber(lo).map_err(bad)?;
+    let about = args.about.about();
+    let added = AddedMass::new(Coefficients::new(tr), args.model.ly);
+    let delta = Excess::new(0.01).map_err(bad)?;
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let header = if about == About::Second {
+        "lambda,sigma"
+    } else {
+        "lambda,omega"
+    };
+    if writeln!(out, "{header}").and_then(|_| out.flush()).is_err() {
+        return Ok(());
+    }
+    let progress = std::io::stderr().is_terminal();
+    let total = range.len();
+    for (done, i) in range.enumerate() {
+        let lambda = if args.points == 1 {
+            lo
+        } else {
+            lo * (hi / lo).powf(i as f64 / (args.points - 1) as f64)
+        };
+        let m = ModalMatrices::from_added_mass(&added, args.model.chamber(lambda).map_err(bad)?);
+        let value = match about {
+            About::Second => growth_rate(&m),
+            About::First => Spectrum::new(&m, about, delta).and_then(|s| {
+                s.principal()
+                    .map(|p| p.sigma.im)
+                    .ok_or_else(|| Error::Numerical {
+                        what: "linear stability",
+                        why: "no oscillatory mode".into(),
+                    })
+            }),
+        }
+        .map_err(|e| (format!("lambda = {lambda}: {e}"), 1u8))?;
+        // A closed pipe ends the sweep quietly; every row written so far is complete.
+        if writeln!(out, "{lambda:e},{value:e}")
+            .and_then(|_| out.flush())
+            .is_err()
+        {
+            return Ok(());
+        }
+        if progress && (done % 64 == 0 || done + 1 == total) {
+            eprint!("\r{} / {total}", done + 1);
+        }
+    }
+    if progress {
+        eprintln!();
+    }
+    Ok(())
+}

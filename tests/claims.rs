@@ -1,0 +1,145 @@
+//! The claims registry on its default cases: every entry's verdict and numbers against the
+//! committed golden file `tests/golden/claims.json`, so a change in the numerics that flips a
+//! verdict, either way, or moves a reported number fails here.
+//!
+//! Entries of the `vanishes` rule (a residual or drift that must be 0) are round-off-sized: for
+//! those the verdict is asserted and the number must stay within the rule's tolerance.
+//! Every other number must match the golden value to 1e-7 relative.
+//!
+//! To refresh after an intended change: `UPDATE_GOLDEN=1 cargo test --release --test claims`,
+//! then review the diff of the golden file.
+
+use fluttering_runtime::claims::{self, Verdict};
+use serde_json::{json, Value};
+
+const GOLDEN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/claims.json");
+
+fn key(e: &Value) -> String {
+    format!(
+        "{} | {} | {}",
+        e["id"].as_str().unwrap_or(""),
+        e["case"].as_str().unwrap_or(""),
+        e["what"].as_str().unwrap_or("")
+    )
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a.is_nan() && b.is_nan()) || a == b || (a - b).abs() <= 1e-7 * a.abs().max(b.abs())
+}
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or(f64::NAN)
+}
+
+#[test]
+fn every_verdict_and_number_matches_the_golden_file() {
+    let report = claims::run(&claims::default_cases(), None);
+    assert!(
+        report.errors.is_empty(),
+        "checks that could not be computed: {:?}",
+        report.errors
+    );
+    let current: Vec<Value> = report
+        .claims
+        .iter()
+        .map(|e| json!({"id": e.id, "case": e.case, "what": e.what, "verdict": e.verdict, "closed_form": e.closed_form, "numeric": e.numeric, "tolerance": e.tolerance, "rule": e.rule}))
+        .collect();
+    if std::env::var("UPDATE_GOLDEN").is_ok() {
+        let text = serde_json::to_string_pretty(&current).unwrap() + "\n";
+        std::fs::write(GOLDEN, text).unwrap();
+        return;
+    }
+    let golden: Vec<Value> =
+        serde_json::from_str(&std::fs::read_to_string(GOLDEN).expect("golden file")).unwrap();
+    assert_eq!(golden.len(), current.len(), "number of entries changed");
+    let mut problems = Vec::new();
+    for (g, c) in golden.iter().zip(&current) {
+        if key(g) != key(c) {
+            problems.push(format!(
+                "entry order/identity changed: {} vs {}",
+                key(g),
+                key(c)
+            ));
+            continue;
+        }
+        if g["verdict"] != c["verdict"] {
+            problems.push(format!(
+                "{}: verdict {} -> {}",
+                key(c),
+                g["verdict"],
+                c["verdict"]
+            ));
+        }
+        let (gc, cc) = (num(&g["closed_form"]), num(&c["closed_form"]));
+        if !close(gc, cc) {
+            problems.push(format!("{}: closed form {gc:e} -> {cc:e}", key(c)));
+        }
+        let cn = num(&c["numeric"]);
+        let vanishes = c["rule"].as_str().unwrap_or("").starts_with("vanishes");
+        if vanishes {
+            let tol = num(&c["tolerance"]);
+            if c["verdict"] == json!(Verdict::Holds) && cn.abs() > tol {
+                problems.push(format!("{}: residual {cn:e} above {tol:e}", key(c)));
+            }
+        } else if !close(num(&g["numeric"]), cn) {
+            problems.push(format!(
+                "{}: numeric {:e} -> {cn:e}",
+                key(c),
+                num(&g["numeric"])
+            ));
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "{} differences:\n{}",
+        problems.len(),
+        problems.join("\n")
+    );
+}
+
+#[test]
+fn the_known_findings_stay_found() {
+    // The claims that fail, with both numbers (see docs/claims.md).
+    let report = claims::run(&claims::default_cases(), None);
+    let find = |id: &str| {
+        report
+            .claims
+            .iter()
+            .find(|e| e.id == id)
+            .unwrap_or_else(|| panic!("{id}"))
+    };
+    let c = find("DYN-4a");
+    assert_eq!(c.verdict, Verdict::Fails);
+    assert!(
+        (c.numeric - 1.8912436731).abs() < 1e-8,
+        "c from the integral: {}",
+        c.numeric
+    );
+    let m = find("MAT-3b");
+    assert_eq!(
+        m.verdict,
+        Verdict::Fails,
+        "the stationary point is a maximum, not a minimum"
+    );
+    assert_eq!(find("MAT-3c").verdict, Verdict::Holds);
+    let b = find("LIN-7e");
+    assert_eq!(
+        b.verdict,
+        Verdict::HoldsApproximately,
+        "16/(3 pi^6) = 5.5475e-3 rounds to 5.55e-3"
+    );
+}
+
+#[test]
+fn only_filters_by_claim_and_family() {
+    let cases = vec![claims::Case::default()];
+    let one = claims::run(&cases, Some("LIN-2"));
+    assert!(one
+        .claims
+        .iter()
+        .all(|e| claims::claim_of(&e.id) == "LIN-2"));
+    assert!(!one.claims.is_empty());
+    let fam = claims::run(&cases, Some("STA"));
+    assert!(fam.claims.iter().all(|e| e.id.starts_with("STA-")));
+    assert_eq!(fam.summary.len(), 6);
+}
