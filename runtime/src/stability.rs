@@ -15,7 +15,7 @@
 //! growth rate skip blocks that cannot be unstable ([`growth_rate`]).
 
 use crate::fields;
-use crate::matrices::{ModalMatrices, Parity};
+use crate::matrices::{AddedMass, ModalMatrices, Parity};
 use crate::{Error, Excess};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -136,7 +136,7 @@ fn solve_block(
     }
     let kr = z.transpose() * DMatrix::from_diagonal(k) * &z;
     let tr = z.transpose() * t * &z;
-    let chol = tr.cholesky().ok_or_else(|| Error::Numerical {
+    let chol = tr.clone().cholesky().ok_or_else(|| Error::Numerical {
         what: "linear stability",
         why: "the mass matrix T is not positive definite on the tangent space".into(),
     })?;
@@ -158,7 +158,7 @@ fn solve_block(
     let eig = m.symmetric_eigen();
     let lt = l.transpose();
     let mut out = Vec::with_capacity(eig.eigenvalues.len());
-    for (i, &mu) in eig.eigenvalues.iter().enumerate() {
+    for i in 0..eig.eigenvalues.len() {
         let y = eig.eigenvectors.column(i).into_owned();
         let x_r = lt
             .solve_upper_triangular(&y)
@@ -166,6 +166,10 @@ fn solve_block(
                 what: "linear stability",
                 why: "singular Cholesky factor".into(),
             })?;
+        // The Rayleigh quotient of the eigenvector: the reduction L^-1 K L^-T carries an
+        // absolute error ~ eps |K| into every eigenvalue, which for the small unstable mu at
+        // large N is ~1e-8 relative; the quotient's error is quadratic in the vector's.
+        let mu = x_r.dot(&(&kr * &x_r)) / x_r.dot(&(&tr * &x_r));
         out.push((mu, &z * x_r));
     }
     Ok(out)
@@ -272,30 +276,266 @@ pub fn compressibility(m: &ModalMatrices, mode: &Eigenmode) -> Option<f64> {
     (p.abs() > 1e-12 * scale).then(|| v / p)
 }
 
-/// Growth rate $\sigma$ about the second mode only, for sweeps: solves just the blocks whose
-/// $Z^T K Z$ has a negative eigenvalue (Sylvester's law), and returns $\sqrt{-\mu_{min}}$
-/// (0 if no block is unstable).
+/// Growth rate $\sigma$ about the second mode: $\sqrt{-\mu_{min}}$ (0 if no block is unstable),
+/// by [`GrowthRates`] at the matrices' own $\lambda$.
 pub fn growth_rate(m: &ModalMatrices) -> Result<f64, Error> {
-    let n = m.truncation().sheet_modes();
-    let about = About::Second;
-    let a0 = about.base_amplitudes(n, 1.0);
-    let c_full: Vec<f64> = (0..n).map(|i| m.c()[i] * a0[i]).collect();
-    let k_full: Vec<f64> = (0..n).map(|i| m.v()[i] - about.fx() * m.c()[i]).collect();
-    let mut best = 0.0f64;
-    for (_, idx) in blocks(&c_full) {
-        let c = DVector::from_iterator(idx.len(), idx.iter().map(|&i| c_full[i]));
-        let k = DVector::from_iterator(idx.len(), idx.iter().map(|&i| k_full[i]));
-        let z = tangent_basis(&c);
-        let kr = z.transpose() * DMatrix::from_diagonal(&k) * &z;
-        if kr.clone().cholesky().is_some() {
-            continue; // K_r positive definite: no negative mu in this block.
+    let sheet = fluttering_derive::sheet_mass().to_f64();
+    let mut g = m.t().clone();
+    for i in 0..g.nrows() {
+        g[(i, i)] -= sheet;
+    }
+    GrowthRates::from_parts(m.v(), m.c(), &g)?.at(1.0)
+}
+
+/// One unstable block of the second-mode pencil on its tangent space:
+/// $K_r y = \mu(\frac14 I + G_r/\lambda)y$, stored row-major with work space.
+#[derive(Clone, Debug)]
+struct UnstableBlock {
+    n: usize,
+    k: Vec<f64>,
+    g: Vec<f64>,
+    x: Vec<f64>,
+    t: Vec<f64>,
+    a: Vec<f64>,
+    rhs: Vec<f64>,
+    warm: bool,
+}
+
+/// $y = A x$ for row-major $n\times n$ $A$.
+fn matvec(n: usize, a: &[f64], x: &[f64], y: &mut [f64]) {
+    for i in 0..n {
+        y[i] = (0..n).map(|j| a[i * n + j] * x[j]).sum();
+    }
+}
+
+/// Solve $A y = b$ in place (row-major, destroyed) by Gaussian elimination with partial
+/// pivoting; `false` if a pivot vanishes.
+fn lu_solve(n: usize, a: &mut [f64], b: &mut [f64]) -> bool {
+    for col in 0..n {
+        let p = (col..n).fold(col, |best, r| {
+            if a[r * n + col].abs() > a[best * n + col].abs() {
+                r
+            } else {
+                best
+            }
+        });
+        if a[p * n + col] == 0.0 {
+            return false;
         }
-        let t = m.t().select_rows(&idx).select_columns(&idx);
-        for (mu, _) in solve_block(&t, &k, &c)? {
-            best = best.max(-mu);
+        if p != col {
+            for j in 0..n {
+                a.swap(col * n + j, p * n + j);
+            }
+            b.swap(col, p);
+        }
+        for r in col + 1..n {
+            let f = a[r * n + col] / a[col * n + col];
+            if f != 0.0 {
+                for j in col..n {
+                    a[r * n + j] -= f * a[col * n + j];
+                }
+                b[r] -= f * b[col];
+            }
         }
     }
-    Ok(best.sqrt())
+    for i in (0..n).rev() {
+        let s: f64 = (i + 1..n).map(|j| a[i * n + j] * b[j]).sum();
+        b[i] = (b[i] - s) / a[i * n + i];
+    }
+    b.iter().all(|v| v.is_finite())
+}
+
+/// Whether the row-major symmetric $A$ is positive definite (Cholesky in place).
+fn positive_definite(n: usize, a: &mut [f64]) -> bool {
+    for j in 0..n {
+        let d = a[j * n + j] - (0..j).map(|k| a[j * n + k] * a[j * n + k]).sum::<f64>();
+        if !(d > 0.0) {
+            return false;
+        }
+        let d = d.sqrt();
+        a[j * n + j] = d;
+        for i in j + 1..n {
+            let s = a[i * n + j] - (0..j).map(|k| a[i * n + k] * a[j * n + k]).sum::<f64>();
+            a[i * n + j] = s / d;
+        }
+    }
+    true
+}
+
+impl UnstableBlock {
+    fn rayleigh(&mut self) -> f64 {
+        let n = self.n;
+        matvec(n, &self.k, &self.x, &mut self.rhs);
+        let kxx: f64 = self.x.iter().zip(&self.rhs).map(|(a, b)| a * b).sum();
+        matvec(n, &self.t, &self.x, &mut self.rhs);
+        let txx: f64 = self.x.iter().zip(&self.rhs).map(|(a, b)| a * b).sum();
+        kxx / txx
+    }
+
+    /// The smallest $\mu$ at $\lambda$ by Rayleigh-quotient iteration from the previous
+    /// eigenvector, certified by a Cholesky factorization of $K_r - (\mu - \delta)T_r$ (no
+    /// eigenvalue below $\mu - \delta$); a full eigen-solve when the certificate fails.
+    fn smallest(&mut self, lambda: f64, sheet: f64) -> Result<f64, Error> {
+        let n = self.n;
+        for i in 0..n * n {
+            self.t[i] = self.g[i] / lambda;
+        }
+        for i in 0..n {
+            self.t[i * n + i] += sheet;
+        }
+        if !self.warm {
+            // Start from the most negative diagonal entry of K_r.
+            let i0 = (0..n).fold(0, |b, i| {
+                if self.k[i * n + i] < self.k[b * n + b] {
+                    i
+                } else {
+                    b
+                }
+            });
+            self.x
+                .iter_mut()
+                .enumerate()
+                .for_each(|(i, v)| *v = if i == i0 { 1.0 } else { 0.0 });
+        }
+        let mut mu = self.rayleigh();
+        for _ in 0..30 {
+            for i in 0..n * n {
+                self.a[i] = self.k[i] - mu * self.t[i];
+            }
+            matvec(n, &self.t, &self.x, &mut self.rhs);
+            if !lu_solve(n, &mut self.a, &mut self.rhs) {
+                break; // mu is an eigenvalue to working precision
+            }
+            let norm = self.rhs.iter().map(|v| v * v).sum::<f64>().sqrt();
+            self.x
+                .iter_mut()
+                .zip(&self.rhs)
+                .for_each(|(x, y)| *x = y / norm);
+            let next = self.rayleigh();
+            let done = (next - mu).abs() <= 4.0 * f64::EPSILON * mu.abs();
+            mu = next;
+            if done {
+                break;
+            }
+        }
+        let shift = mu - 1e-9 * mu.abs();
+        for i in 0..n * n {
+            self.a[i] = self.k[i] - shift * self.t[i];
+        }
+        if mu < 0.0 && positive_definite(n, &mut self.a) {
+            self.warm = true;
+            return Ok(mu);
+        }
+        // Certificate failed: solve the block fully and restart the continuation from there.
+        let k = DMatrix::from_row_slice(n, n, &self.k);
+        let t = DMatrix::from_row_slice(n, n, &self.t);
+        let chol = t.cholesky().ok_or_else(|| Error::Numerical {
+            what: "linear stability",
+            why: "T not positive definite".into(),
+        })?;
+        let l = chol.l();
+        let li = l.clone().try_inverse().ok_or_else(|| Error::Numerical {
+            what: "linear stability",
+            why: "singular Cholesky factor".into(),
+        })?;
+        let m = &li * k * li.transpose();
+        let eig = ((&m + m.transpose()) * 0.5).symmetric_eigen();
+        let (i, &mu) = eig
+            .eigenvalues
+            .iter()
+            .enumerate()
+            .fold(
+                (0, &f64::INFINITY),
+                |b, (i, v)| if v < b.1 { (i, v) } else { b },
+            );
+        let x = li.transpose() * eig.eigenvectors.column(i);
+        self.x.copy_from_slice(x.as_slice());
+        self.warm = true;
+        Ok(mu)
+    }
+}
+
+/// Growth rates about the second mode for many $\lambda$ at one $L_y$.
+///
+/// Everything but $T$'s $1/\lambda$ is fixed: the blocks, the tangent spaces, $K_r$, $G_r$, and
+/// (by Sylvester's law) which blocks can be unstable. Per $\lambda$ only the unstable blocks are
+/// solved, for their smallest eigenvalue only, by Rayleigh-quotient iteration warm-started from
+/// the previous $\lambda$'s eigenvector and certified by a Cholesky factorization; nothing is
+/// allocated per $\lambda$. This continuation is written here because no eigen-solver crate
+/// exposes a warm-started, certified extreme eigenvalue of a small definite pencil.
+#[derive(Clone, Debug)]
+pub struct GrowthRates {
+    blocks: Vec<UnstableBlock>,
+    sheet: f64,
+}
+
+impl GrowthRates {
+    /// Prepare for the chamber height of `added`.
+    pub fn new(added: &AddedMass) -> Result<GrowthRates, Error> {
+        let c = added.coefficients();
+        let v = DVector::from_column_slice(c.v());
+        let cc = DVector::from_column_slice(c.c());
+        GrowthRates::from_parts(&v, &cc, added.g())
+    }
+
+    fn from_parts(
+        v: &DVector<f64>,
+        cdiag: &DVector<f64>,
+        g: &DMatrix<f64>,
+    ) -> Result<GrowthRates, Error> {
+        let n = v.len();
+        if n < 2 {
+            return Err(Error::parameter("N", n as f64, ">= 2"));
+        }
+        let about = About::Second;
+        let a0 = about.base_amplitudes(n, 1.0);
+        let c_full: Vec<f64> = (0..n).map(|i| cdiag[i] * a0[i]).collect();
+        let k_full: Vec<f64> = (0..n).map(|i| v[i] - about.fx() * cdiag[i]).collect();
+        let mut out = Vec::new();
+        for (_, idx) in blocks(&c_full) {
+            let c = DVector::from_iterator(idx.len(), idx.iter().map(|&i| c_full[i]));
+            let kd = DVector::from_iterator(idx.len(), idx.iter().map(|&i| k_full[i]));
+            let z = tangent_basis(&c);
+            if z.ncols() == 0 {
+                continue;
+            }
+            let kr = z.transpose() * DMatrix::from_diagonal(&kd) * &z;
+            if kr.clone().cholesky().is_some() {
+                continue;
+            }
+            let gr = z.transpose() * g.select_rows(&idx).select_columns(&idx) * &z;
+            let nb = z.ncols();
+            let row_major = |m: &DMatrix<f64>| {
+                (0..nb)
+                    .flat_map(|i| (0..nb).map(move |j| (i, j)))
+                    .map(|(i, j)| m[(i, j)])
+                    .collect::<Vec<f64>>()
+            };
+            out.push(UnstableBlock {
+                n: nb,
+                k: row_major(&kr),
+                g: row_major(&gr),
+                x: vec![0.0; nb],
+                t: vec![0.0; nb * nb],
+                a: vec![0.0; nb * nb],
+                rhs: vec![0.0; nb],
+                warm: false,
+            });
+        }
+        Ok(GrowthRates {
+            blocks: out,
+            sheet: fluttering_derive::sheet_mass().to_f64(),
+        })
+    }
+
+    /// $\sigma(\lambda)$ (`lambda` validated by the caller's [`crate::Chamber`]).
+    pub fn at(&mut self, lambda: f64) -> Result<f64, Error> {
+        let mut best = 0.0f64;
+        for b in &mut self.blocks {
+            best = best.max(-b.smallest(lambda, self.sheet)?);
+        }
+        Ok(best.sqrt())
+    }
 }
 
 /// $\sigma = \sqrt3\pi^2/\sqrt{1 + 8L_y/(\pi^2\lambda)}$: the $N = 2$ growth rate about the
@@ -350,6 +590,26 @@ mod tests {
     use super::*;
     use crate::{Chamber, Truncation};
 
+    #[test]
+    fn continuation_matches_the_full_eigen_solve() {
+        for n in [3, 8, 33] {
+            let tr = Truncation::new(n).unwrap();
+            let added = AddedMass::new(fluttering_derive::Coefficients::new(tr), 2.0);
+            let mut sweep = GrowthRates::new(&added).unwrap();
+            for k in 0..40 {
+                let lambda = 1e-3 * 1e6f64.powf(k as f64 / 39.0);
+                let m = ModalMatrices::from_added_mass(&added, Chamber::new(lambda, 2.0).unwrap());
+                let full = Spectrum::new(&m, About::Second, Excess::new(0.01).unwrap()).unwrap();
+                let sigma = full.principal().unwrap().sigma.re;
+                let fast = sweep.at(lambda).unwrap();
+                assert!(
+                    (fast - sigma).abs() <= 1e-12 * sigma,
+                    "N={n} lambda={lambda}: {fast} vs {sigma}"
+                );
+            }
+        }
+    }
+
     fn matrices(n: usize, lambda: f64, ly: f64) -> ModalMatrices {
         ModalMatrices::new(
             Truncation::new(n).unwrap(),
@@ -379,6 +639,7 @@ mod tests {
             assert!((p1.mu - mu1).abs() <= 1e-13 * mu1);
             assert_eq!(p1.class, Parity::Even);
             assert!((growth_rate(&m).unwrap() - (-mu).sqrt()).abs() < 1e-12 * (-mu).sqrt());
+            assert!((growth_rate_n2(lambda, ly) - (-mu).sqrt()).abs() < 1e-12 * (-mu).sqrt());
         }
     }
 

@@ -3,7 +3,7 @@
 use super::Model;
 use crate::output::{num, render, Format, Table};
 use fluttering_runtime::matrices::{AddedMass, ModalMatrices, Parity};
-use fluttering_runtime::stability::{compressibility, growth_rate, About, Spectrum};
+use fluttering_runtime::stability::{compressibility, About, GrowthRates, Spectrum};
 use fluttering_runtime::{Coefficients, Error, Excess};
 use serde::Serialize;
 use std::io::{IsTerminal, Write};
@@ -201,6 +201,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), (String, u8)> {
     args.model.chamber(lo).map_err(bad)?;
     let about = args.about.about();
     let added = AddedMass::new(Coefficients::new(tr), args.model.ly);
+    let mut rates = GrowthRates::new(&added).map_err(bad)?;
     let delta = Excess::new(0.01).map_err(bad)?;
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
@@ -220,10 +221,15 @@ pub fn sweep(args: &SweepArgs) -> Result<(), (String, u8)> {
         } else {
             lo * (hi / lo).powf(i as f64 / (args.points - 1) as f64)
         };
-        let m = ModalMatrices::from_added_mass(&added, args.model.chamber(lambda).map_err(bad)?);
+        let chamber = args.model.chamber(lambda).map_err(bad)?;
         let value = match about {
-            About::Second => growth_rate(&m),
-            About::First => Spectrum::new(&m, about, delta).and_then(|s| {
+            About::Second => rates.at(lambda),
+            About::First => Spectrum::new(
+                &ModalMatrices::from_added_mass(&added, chamber),
+                about,
+                delta,
+            )
+            .and_then(|s| {
                 s.principal()
                     .map(|p| p.sigma.im)
                     .ok_or_else(|| Error::Numerical {

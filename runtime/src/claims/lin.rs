@@ -113,9 +113,11 @@ fn lin2(case: &Case) -> Result<Vec<Entry>, Error> {
 fn lin3(_: &Case) -> Result<Vec<Entry>, Error> {
     let ly = 2.0;
     let (mut worst, mut at) = (0.0f64, 1.0);
+    let added = crate::matrices::AddedMass::new(Coefficients::new(Truncation::new(8)?), ly);
+    let mut rates = stability::GrowthRates::new(&added)?;
     for lambda in logspace(1e-3, 1e3, 61) {
         let s2 = stability::growth_rate_n2(lambda, ly);
-        let s8 = stability::growth_rate(&matrices(8, lambda, ly)?)?;
+        let s8 = rates.at(lambda)?;
         let d = ((s8 - s2) / s2).abs();
         if d > worst {
             worst = d;

@@ -1,0 +1,115 @@
+"""The plain NumPy/SciPy version of the benchmarked tasks, as a researcher would write it.
+
+Run by `cargo bench --bench model` (which prints both sides and the ratio), or alone:
+    python3 benches/baseline.py            # prints one JSON object of timings in seconds
+Tasks (same as benches/model.rs):
+  sweep8   sigma about the second mode for 1000 log-spaced lambdas in [1e-3, 1e3], N = 8, L_y = 2
+  sweep64  the same at N = 64
+  sims     200 simulations to t_p at N = 2 (rtol 1e-10, events), lambdas log-spaced in [1e-3, 1e3]
+  big      one stability solve about the second mode at N = 512
+"""
+import json
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.linalg import eigh
+
+PI = np.pi
+
+
+def w_matrix(n, m):
+    nn = np.arange(1, n + 1)[:, None].astype(float)
+    mm = np.arange(0, m + 1)[None, :].astype(float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w = nn / PI * (1 - (-1.0) ** (nn + mm)) / (nn**2 - mm**2)
+    w[nn == mm] = 0.0
+    return w
+
+
+def mass_matrix(n, lam, ly):
+    m = n - 1
+    w = w_matrix(n, m)
+    t = 0.25 * np.eye(n) + ly / (2 * lam) * np.outer(w[:, 0], w[:, 0])
+    for k in range(1, m + 1):
+        t += 2 / (PI * k * lam) * np.tanh(PI * k * ly / 2) * np.outer(w[:, k], w[:, k])
+    return t
+
+
+def growth_rate(n, lam, ly):
+    nn = np.arange(1, n + 1)
+    k = PI**4 / 4 * nn**4 - 4 * PI**2 * PI**2 / 4 * nn**2
+    t = mass_matrix(n, lam, ly)
+    keep = nn != 2  # the constraint C A0 . A_bar = 0 removes mode 2
+    kr = np.diag(k[keep])
+    tr = t[np.ix_(keep, keep)]
+    mu = eigh(kr, tr, eigvals_only=True)
+    return np.sqrt(-mu[0])
+
+
+def sweep(n, points=1000):
+    lams = np.logspace(-3, 3, points)
+    return [growth_rate(n, lam, 2.0) for lam in lams]
+
+
+def simulate(lam, ly=2.0, delta=0.01, ratio=0.01):
+    n = 2
+    t = mass_matrix(n, lam, ly)
+    v = PI**4 / 4 * np.array([1.0, 16.0])
+    c = PI**2 / 4 * np.array([1.0, 4.0])
+    tinv = np.linalg.inv(t)
+    vcr = 2 * (3 + PI**2) / (PI * np.sqrt(3 * (15 + 2 * PI**2))) * np.sqrt(delta)
+    v0 = ratio * vcr
+    a1 = 32 * v0 / (3 * PI + PI**3)
+    a2 = np.sqrt(delta / PI**2 - a1**2 / 4)
+    y0 = np.array([a1, a2, 0.0, 0.0])
+
+    def rhs(_, y):
+        a, ad = y[:2], y[2:]
+        u = tinv @ (v * a)
+        w = tinv @ (c * a)
+        f = ((c * a) @ u - ad @ (c * ad)) / ((c * a) @ w)
+        return np.concatenate([ad, -(u - f * w)])
+
+    e0 = v @ y0[:2] ** 2
+    thr = (e0 + PI**2 * delta) / 2
+
+    def peak(_, y):
+        a, ad = y[:2], y[2:]
+        if v @ a**2 >= thr:
+            return -1.0
+        return 2 * (v * a) @ ad
+
+    peak.terminal = True
+    peak.direction = 1
+    sigma = growth_rate(2, lam, ly)
+    sol = solve_ivp(rhs, (0, 40 / sigma), y0, method="DOP853", rtol=1e-10, atol=1e-12, events=peak)
+    return sol.t_events[0][0]
+
+
+def sims(count=200):
+    return [simulate(lam) for lam in np.logspace(-3, 3, count)]
+
+
+def big():
+    return growth_rate(512, 0.1, 2.0)
+
+
+def timed(f, repeat):
+    best = []
+    for _ in range(repeat):
+        s = time.perf_counter()
+        f()
+        best.append(time.perf_counter() - s)
+    return sorted(best)[len(best) // 2]
+
+
+if __name__ == "__main__":
+    out = {
+        "sweep8": timed(lambda: sweep(8), 3),
+        "sweep64": timed(lambda: sweep(64), 1),
+        "sims": timed(sims, 1),
+        "big": timed(big, 3),
+        "check": {"sigma8_lambda1": float(growth_rate(8, 1.0, 2.0)), "tp_lambda100": float(simulate(100.0))},
+    }
+    print(json.dumps(out))
