@@ -349,7 +349,7 @@ fn lu_solve(n: usize, a: &mut [f64], b: &mut [f64]) -> bool {
 fn positive_definite(n: usize, a: &mut [f64]) -> bool {
     for j in 0..n {
         let d = a[j * n + j] - (0..j).map(|k| a[j * n + k] * a[j * n + k]).sum::<f64>();
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return false;
         }
         let d = d.sqrt();
