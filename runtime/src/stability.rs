@@ -298,7 +298,6 @@ struct UnstableBlock {
     t: Vec<f64>,
     a: Vec<f64>,
     rhs: Vec<f64>,
-    warm: bool,
 }
 
 /// $y = A x$ for row-major $n\times n$ $A$.
@@ -372,8 +371,7 @@ impl UnstableBlock {
         kxx / txx
     }
 
-    /// The smallest $\mu$ at $\lambda$ by Rayleigh-quotient iteration from the previous
-    /// eigenvector, certified by a Cholesky factorization of $K_r - (\mu - \delta)T_r$ (no
+    /// The smallest $\mu$ at $\lambda$ by Rayleigh-quotient iteration, certified by a Cholesky factorization of $K_r - (\mu - \delta)T_r$ (no
     /// eigenvalue below $\mu - \delta$); a full eigen-solve when the certificate fails.
     fn smallest(&mut self, lambda: f64, sheet: f64) -> Result<f64, Error> {
         let n = self.n;
@@ -383,8 +381,9 @@ impl UnstableBlock {
         for i in 0..n {
             self.t[i * n + i] += sheet;
         }
-        if !self.warm {
-            // Start from the most negative diagonal entry of K_r.
+        // Start from the mode of the most negative diagonal entry of K_r, every time: the result
+        // is then a function of lambda alone (bit-identical however a sweep is split or ordered).
+        {
             let i0 = (0..n).fold(0, |b, i| {
                 if self.k[i * n + i] < self.k[b * n + b] {
                     i
@@ -423,7 +422,6 @@ impl UnstableBlock {
             self.a[i] = self.k[i] - shift * self.t[i];
         }
         if mu < 0.0 && positive_definite(n, &mut self.a) {
-            self.warm = true;
             return Ok(mu);
         }
         // Certificate failed: solve the block fully and restart the continuation from there.
@@ -450,7 +448,6 @@ impl UnstableBlock {
             );
         let x = li.transpose() * eig.eigenvectors.column(i);
         self.x.copy_from_slice(x.as_slice());
-        self.warm = true;
         Ok(mu)
     }
 }
@@ -459,10 +456,11 @@ impl UnstableBlock {
 ///
 /// Everything but $T$'s $1/\lambda$ is fixed: the blocks, the tangent spaces, $K_r$, $G_r$, and
 /// (by Sylvester's law) which blocks can be unstable. Per $\lambda$ only the unstable blocks are
-/// solved, for their smallest eigenvalue only, by Rayleigh-quotient iteration warm-started from
-/// the previous $\lambda$'s eigenvector and certified by a Cholesky factorization; nothing is
-/// allocated per $\lambda$. This continuation is written here because no eigen-solver crate
-/// exposes a warm-started, certified extreme eigenvalue of a small definite pencil.
+/// solved, for their smallest eigenvalue only, by Rayleigh-quotient iteration started from the
+/// mode of the most negative stiffness (the same start for every $\lambda$, so results do not
+/// depend on the order or split of a sweep) and certified by a Cholesky factorization; nothing is
+/// allocated per $\lambda$. Written here because no eigen-solver crate offers a certified extreme
+/// eigenvalue of a small definite pencil without a full decomposition.
 #[derive(Clone, Debug)]
 pub struct GrowthRates {
     blocks: Vec<UnstableBlock>,
@@ -519,7 +517,6 @@ impl GrowthRates {
                 t: vec![0.0; nb * nb],
                 a: vec![0.0; nb * nb],
                 rhs: vec![0.0; nb],
-                warm: false,
             });
         }
         Ok(GrowthRates {

@@ -34,8 +34,10 @@ struct TomlCases {
 pub fn load_cases(path: &std::path::Path) -> Result<Vec<Case>, String> {
     let text =
         std::fs::read_to_string(path).map_err(|e| format!("--cases {}: {e}", path.display()))?;
-    let is_json =
-        path.extension().is_some_and(|e| e == "json") || text.trim_start().starts_with('[');
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    // JSON by extension, TOML by extension, else whichever parses (JSON first).
+    let is_json = ext == "json"
+        || (ext != "toml" && serde_json::from_str::<serde_json::Value>(&text).is_ok());
     let cases: Vec<Case> = if is_json {
         serde_json::from_str(&text).map_err(|e| {
             format!(
@@ -47,7 +49,15 @@ pub fn load_cases(path: &std::path::Path) -> Result<Vec<Case>, String> {
         })?
     } else {
         let t: TomlCases = toml::from_str(&text).map_err(|e| {
-            let line = e.span().map(|s| text[..s.start].lines().count().max(1));
+            // The parser's span covers the offending table; point at the named field if the
+            // message names one (`unknown field `x``), else at the span's first line.
+            let line = e.span().map(|s| {
+                let field = e.message().split('`').nth(1).filter(|f| !f.is_empty());
+                let at = field
+                    .and_then(|f| text[s.start..].find(f).map(|i| s.start + i))
+                    .unwrap_or(s.start);
+                text[..at].matches('\n').count() + 1
+            });
             format!(
                 "--cases {}{}: {}",
                 path.display(),

@@ -1,0 +1,249 @@
+//! CLI behaviour: exit codes, JSON keys of the interface contract, one-line errors naming the
+//! flag, `--cases` files, sweep shards.
+
+use std::process::{Command, Output};
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_fluttering"))
+        .args(args)
+        .output()
+        .expect("run fluttering")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let mut a = args.to_vec();
+    a.extend(["--format", "json"]);
+    let out = run(&a);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+fn one_line_error(args: &[&str], flag: &str) {
+    let out = run(args);
+    assert_eq!(out.status.code(), Some(2), "{args:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(flag), "{args:?}: {err}");
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn matrices_json_keys() {
+    let v = json(&["matrices", "--n", "3", "--lambda", "0.1", "--exact"]);
+    for key in [
+        "n",
+        "fluid_modes",
+        "w",
+        "t",
+        "v",
+        "c",
+        "w_exact",
+        "t_exact",
+        "v_exact",
+        "c_exact",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["w"].as_array().unwrap().len(), 3);
+    assert_eq!(v["w"][0].as_array().unwrap().len(), 3);
+    assert_eq!(v["w_exact"][0][0]["num"], "2");
+    assert_eq!(v["w_exact"][0][0]["pi_power"], -1);
+    let no_t = json(&["matrices", "--n", "2"]);
+    assert!(no_t["t"].is_null());
+}
+
+#[test]
+fn bad_values_name_the_flag_and_exit_2() {
+    one_line_error(&["matrices", "--n", "0"], "--n");
+    one_line_error(&["matrices", "--n", "3", "--lambda", "-1"], "--lambda");
+    one_line_error(
+        &["matrices", "--n", "3", "--fluid-modes", "100000"],
+        "--fluid-modes",
+    );
+    one_line_error(
+        &["stability", "--about", "2", "--lambda", "1", "--ly", "0"],
+        "--ly",
+    );
+    one_line_error(&["statics", "--delta", "1.5"], "--delta");
+    one_line_error(&["statics", "--v0-ratio", "2"], "--v0-ratio");
+    one_line_error(&["simulate", "--lambda", "1", "--until", "never"], "until");
+    one_line_error(
+        &[
+            "sweep",
+            "stability",
+            "--about",
+            "2",
+            "--lambda-min",
+            "1",
+            "--lambda-max",
+            "10",
+            "--shard",
+            "3/2",
+        ],
+        "--shard",
+    );
+    one_line_error(&["verify", "--only", "XYZ-9"], "--only");
+    let out = run(&["stability", "--about", "3", "--lambda", "1"]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn stability_and_statics_keys() {
+    let s = json(&["stability", "--about", "2", "--lambda", "0.1"]);
+    for key in ["sigma", "mu", "eigenvalues", "class", "beta", "amplitudes"] {
+        assert!(s.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(s["class"], "odd");
+    let o = json(&["stability", "--about", "1", "--lambda", "0.1"]);
+    assert!(o["omega"].as_f64().unwrap() > 0.0);
+    assert!(o["beta"].is_null());
+    let st = json(&[
+        "statics",
+        "--delta",
+        "0.01",
+        "--v0-ratio",
+        "0.5",
+        "--n",
+        "4",
+    ]);
+    assert_eq!(st["branch"], "asymmetric");
+    assert_eq!(st["amplitudes"].as_array().unwrap().len(), 4);
+}
+
+#[test]
+fn simulate_summary_and_csv() {
+    let s = json(&["simulate", "--lambda", "100", "--n", "2"]);
+    for key in [
+        "sigma",
+        "t_peak",
+        "sigma_t_peak",
+        "e_sheet_kinetic_peak",
+        "e_fluid_peak",
+        "e_sheet_potential_peak",
+        "p_bar_peak",
+        "midpoint_max_t",
+        "midpoint_max",
+        "energy_drift",
+        "constraint_drift",
+    ] {
+        assert!(s.get(key).is_some(), "missing {key}");
+    }
+    assert!(s["energy_drift"].as_f64().unwrap() < 1e-10);
+    let out = run(&["simulate", "--lambda", "100", "--n", "2", "--format", "csv"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    let header = text.lines().next().unwrap();
+    assert_eq!(
+        header,
+        "t,a_1,a_2,da_1,da_2,fx,e_sheet_kinetic,e_sheet_potential,e_fluid,p_bar,v_du,y_mid"
+    );
+    assert!(text.lines().count() > 10);
+}
+
+#[test]
+fn sweep_shards_tile_the_full_sweep() {
+    let base = [
+        "sweep",
+        "stability",
+        "--about",
+        "2",
+        "--lambda-min",
+        "0.01",
+        "--lambda-max",
+        "100",
+        "--points",
+        "11",
+    ];
+    let full = String::from_utf8(run(&base).stdout).unwrap();
+    let mut joined = vec!["lambda,sigma".to_string()];
+    for i in 1..=3 {
+        let mut a = base.to_vec();
+        let shard = format!("{i}/3");
+        a.extend(["--shard", &shard]);
+        let out = String::from_utf8(run(&a).stdout).unwrap();
+        joined.extend(out.lines().skip(1).map(String::from));
+    }
+    assert_eq!(full.lines().collect::<Vec<_>>(), joined);
+    assert_eq!(full.lines().count(), 12);
+}
+
+#[test]
+fn verify_default_runs_and_cases_files_parse() {
+    let v = json(&["verify", "--only", "LIN-2"]);
+    assert!(v["claims"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|e| e["id"].as_str().unwrap().starts_with("LIN-2")));
+    assert_eq!(v["summary"]["LIN-2"], "holds");
+    let dir = std::env::temp_dir().join(format!("fluttering-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let toml = dir.join("cases.toml");
+    std::fs::write(
+        &toml,
+        "[[case]]\nlambda = 0.5\nly = 1.5\n\n[[case]]\nn = 4\n",
+    )
+    .unwrap();
+    let v = json(&[
+        "verify",
+        "--only",
+        "LIN-2",
+        "--cases",
+        toml.to_str().unwrap(),
+    ]);
+    assert_eq!(v["cases"].as_array().unwrap().len(), 2);
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "[[case]]\nlambda = 0.5\n\n[[case]]\nlamda = 2\n").unwrap();
+    let out = run(&["verify", "--cases", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("line 5") && err.contains("lamda"), "{err}");
+    let json_file = dir.join("cases.json");
+    std::fs::write(&json_file, r#"[{"lambda": 2.0, "ly": -1}]"#).unwrap();
+    let out = run(&["verify", "--cases", json_file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("L_y"));
+}
+
+#[test]
+fn dimensional_keys() {
+    let v = json(&[
+        "dimensional",
+        "--sheet-length",
+        "5.5e-3",
+        "--chamber-length",
+        "5e-3",
+        "--chamber-height",
+        "5e-3",
+        "--chamber-width",
+        "5e-3",
+        "--thickness",
+        "1e-4",
+        "--youngs-modulus",
+        "1e9",
+        "--poisson-ratio",
+        "0.3",
+        "--sheet-density",
+        "1500",
+        "--fluid-density",
+        "1000",
+    ]);
+    for key in [
+        "lambda",
+        "ly",
+        "delta",
+        "bending_modulus",
+        "t_star",
+        "sigma_si",
+        "omega_si",
+        "t_peak_si",
+        "p_bar_peak_si",
+        "reynolds",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert!(v["reynolds"].is_null());
+}
