@@ -44,6 +44,8 @@ enum Command {
     /// The constrained dynamics from the static shape (eq. eom-An).
     #[command(allow_negative_numbers = true)]
     Simulate(commands::simulate::Args),
+    /// Beyond the paper: convergence in N and the effect of the fluid-sum cut.
+    Convergence(commands::convergence::Args),
     /// A physical chamber in SI units (sec. discussion).
     #[command(allow_negative_numbers = true)]
     Dimensional(commands::dimensional::Args),
@@ -64,6 +66,7 @@ fn main() -> ExitCode {
         Some(Command::Stability(args)) => commands::stability::run(args, cli.format),
         Some(Command::Simulate(args)) => commands::simulate::run(args, cli.format),
         Some(Command::Dimensional(args)) => commands::dimensional::run(args, cli.format),
+        Some(Command::Convergence(args)) => commands::convergence::run(args, cli.format),
         Some(Command::Sweep(Sweep::Stability(args))) => {
             return match commands::stability::sweep(args) {
                 Ok(()) => ExitCode::SUCCESS,

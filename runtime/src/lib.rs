@@ -8,6 +8,7 @@
 //! [`matrices::ModalMatrices`] -> solvers -> derived quantities.
 
 pub mod claims;
+pub mod convergence;
 mod dop853_tableau;
 pub mod dynamics;
 pub mod error;

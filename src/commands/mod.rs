@@ -1,6 +1,7 @@
 //! One module per subcommand: each validates its flags through the runtime's typed parameters,
 //! computes through the runtime, and returns the rendered text.
 
+pub mod convergence;
 pub mod dimensional;
 pub mod matrices;
 pub mod simulate;

@@ -1,0 +1,89 @@
+//! `fluttering convergence`: sigma, omega and beta as N grows (M = N - 1 and M converged), and
+//! the effect of the paper's fluid-sum cut over lambda and L_y.
+
+use crate::output::{num, render, Format, Table};
+use fluttering_runtime::convergence::{in_n, truncation_effect};
+use fluttering_runtime::Error;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Largest N (powers of two from 2).
+    #[arg(long, default_value_t = 256)]
+    pub n_max: usize,
+    /// Chamber height L_y of the N study.
+    #[arg(long, default_value_t = 2.0)]
+    pub ly: f64,
+}
+
+pub fn run(args: &Args, format: Format) -> Result<String, Error> {
+    let mut ns = vec![2usize];
+    while ns[ns.len() - 1] * 2 <= args.n_max.min(fluttering_derive::MAX_SHEET_MODES) {
+        let next = ns[ns.len() - 1] * 2;
+        ns.push(next);
+    }
+    let mut rows = Vec::new();
+    let mut tables = Vec::new();
+    for lambda in [1e-3, 0.1, 10.0, 1e3] {
+        let r = in_n(&ns, lambda, args.ly)?;
+        let mut t = Table::new(
+            format!("convergence in N, lambda = {lambda}, L_y = {}", args.ly),
+            &[
+                "N",
+                "sigma (M=N-1)",
+                "sigma (M conv.)",
+                "M conv.",
+                "omega (M=N-1)",
+                "omega (M conv.)",
+                "beta (M=N-1)",
+                "beta (M conv.)",
+            ],
+        );
+        for row in &r {
+            t.push(vec![
+                row.paper.n.to_string(),
+                num(row.paper.sigma),
+                num(row.converged.sigma),
+                row.converged.m.to_string(),
+                num(row.paper.omega),
+                num(row.converged.omega),
+                num(row.paper.beta),
+                num(row.converged.beta),
+            ]);
+        }
+        tables.push(t);
+        rows.extend(r);
+    }
+    let lambdas = [1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0, 1e3];
+    let lys = [0.5, 1.0, 2.0, 5.0];
+    let effect = truncation_effect(8, &lambdas, &lys)?;
+    let mut t = Table::new(
+        "effect of the fluid-sum cut m <= N - 1 at N = 8 (relative changes against M converged)",
+        &["L_y", "lambda", "T (max-norm)", "sigma", "omega", "beta"],
+    );
+    for e in &effect {
+        t.push(vec![
+            num(e.ly),
+            num(e.lambda),
+            num(e.t),
+            num(e.sigma),
+            num(e.omega),
+            num(e.beta),
+        ]);
+    }
+    tables.push(t);
+    #[derive(serde::Serialize)]
+    struct Out<'a> {
+        ly: f64,
+        convergence: &'a [fluttering_runtime::convergence::ConvergenceRow],
+        truncation_effect: &'a [fluttering_runtime::convergence::TruncationEffect],
+    }
+    Ok(render(
+        format,
+        &Out {
+            ly: args.ly,
+            convergence: &rows,
+            truncation_effect: &effect,
+        },
+        &tables,
+    ))
+}
