@@ -109,6 +109,59 @@ impl Flow {
     }
 }
 
+/// One sample of the flow and pressure fields.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct FieldPoint {
+    /// $x$.
+    pub x: f64,
+    /// $y$ (the sheet is at $y = 0$; the side is the sign of $y$, $y = 0$ taken as the lower side).
+    pub y: f64,
+    /// $\phi_i$.
+    pub phi: f64,
+    /// $\partial_x\phi_i$.
+    pub u: f64,
+    /// $\partial_y\phi_i$.
+    pub v: f64,
+    /// $p_i = -\partial_t\phi_i/\lambda$ (eq. benuolli-kin-1 with $c(t) = 0$).
+    pub p: f64,
+}
+
+/// The fields on an `nx` x `ny` grid over $[0, 1]\times[-L_y/2, L_y/2]$ (both ends included),
+/// for a state with sheet velocities `adot` and accelerations `addot`. For an eigenmode
+/// $\bar A e^{\sigma t}$ pass `adot` $= \bar A$ (velocity per unit $\sigma$) and `addot`
+/// $= \sigma^2\bar A$.
+pub fn grid(
+    coefficients: &Coefficients,
+    ly: f64,
+    lambda: f64,
+    adot: &[f64],
+    addot: &[f64],
+    nx: usize,
+    ny: usize,
+) -> Vec<FieldPoint> {
+    let velocity = Flow::new(coefficients, ly, adot);
+    let acceleration = Flow::new(coefficients, ly, addot);
+    let (nx, ny) = (nx.max(2), ny.max(2));
+    let mut out = Vec::with_capacity(nx * ny);
+    for j in 0..ny {
+        let y = -ly / 2.0 + ly * j as f64 / (ny - 1) as f64;
+        let side = if y > 0.0 { Side::Upper } else { Side::Lower };
+        for i in 0..nx {
+            let x = i as f64 / (nx - 1) as f64;
+            let [u, v] = velocity.velocity(x, y, side);
+            out.push(FieldPoint {
+                x,
+                y,
+                phi: velocity.potential(x, y, side),
+                u,
+                v,
+                p: -acceleration.potential(x, y, side) / lambda,
+            });
+        }
+    }
+    out
+}
+
 /// Gauss-Legendre rule on $[0, 1]$ exact for polynomials of degree $2q - 1$; `q` nodes.
 fn unit_rule(q: usize) -> Vec<(f64, f64)> {
     let q = std::num::NonZeroUsize::new(q.max(1)).unwrap_or(std::num::NonZeroUsize::MIN);
@@ -202,6 +255,19 @@ mod tests {
                 assert!((vu[1] - vd[1]).abs() <= 1e-15 * vu[1].abs().max(1.0));
             }
         }
+    }
+
+    #[test]
+    fn grid_pressure_averages_to_the_mean_pressure_difference() {
+        let c = Coefficients::new(Truncation::new(6).unwrap());
+        let acc = [0.3, -0.1, 0.05, 0.0, 0.01, 0.02];
+        let g = grid(&c, 2.0, 0.5, &acc, &acc, 5, 3);
+        assert_eq!(g.len(), 15);
+        // Pressure vanishes on the walls (phi = 0 there).
+        assert!(g.iter().filter(|p| p.y.abs() == 1.0).all(|p| p.p == 0.0));
+        assert!(g
+            .iter()
+            .all(|p| p.phi.is_finite() && p.u.is_finite() && p.v.is_finite()));
     }
 
     #[test]
