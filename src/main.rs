@@ -2,6 +2,7 @@
 //! physics lives in `fluttering-runtime`.
 
 mod commands;
+mod docs;
 mod output;
 
 use clap::{Parser, Subcommand};
@@ -17,16 +18,16 @@ use std::process::ExitCode;
     about,
     args_conflicts_with_subcommands = true
 )]
-struct Cli {
+pub(crate) struct Cli {
     /// Output format.
     #[arg(long, global = true, value_enum, default_value_t = Format::Table)]
-    format: Format,
+    pub format: Format,
     #[command(subcommand)]
-    command: Option<Command>,
+    pub command: Option<Command>,
 }
 
 #[derive(Subcommand, Debug)]
-enum Command {
+pub(crate) enum Command {
     /// Check every claim of the paper against independent numerics (the default).
     Verify(commands::verify::Args),
     /// The modal matrices W, T, V, C of one truncation (eq. TVC-matrices).
@@ -44,6 +45,8 @@ enum Command {
     /// The constrained dynamics from the static shape (eq. eom-An).
     #[command(allow_negative_numbers = true)]
     Simulate(commands::simulate::Args),
+    /// Write the documentation pages and figures (or check that they are fresh).
+    Docs(docs::Args),
     /// Beyond the paper: convergence in N and the effect of the fluid-sum cut.
     Convergence(commands::convergence::Args),
     /// A physical chamber in SI units (sec. discussion).
@@ -52,65 +55,84 @@ enum Command {
 }
 
 #[derive(Subcommand, Debug)]
-enum Sweep {
+pub(crate) enum Sweep {
     /// sigma (about 2) or omega (about 1) for log-spaced lambdas, as CSV rows flushed one by one.
     #[command(allow_negative_numbers = true)]
     Stability(commands::stability::SweepArgs),
 }
 
-fn main() -> ExitCode {
-    let cli = Cli::parse();
-    let result = match &cli.command {
-        Some(Command::Matrices(args)) => commands::matrices::run(args, cli.format),
-        Some(Command::Statics(args)) => commands::statics::run(args, cli.format),
-        Some(Command::Stability(args)) => commands::stability::run(args, cli.format),
-        Some(Command::Simulate(args)) => commands::simulate::run(args, cli.format),
-        Some(Command::Dimensional(args)) => commands::dimensional::run(args, cli.format),
-        Some(Command::Convergence(args)) => commands::convergence::run(args, cli.format),
-        Some(Command::Sweep(Sweep::Stability(args))) => {
-            return match commands::stability::sweep(args) {
-                Ok(()) => ExitCode::SUCCESS,
-                Err((e, code)) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(code)
-                }
-            };
+/// What a command printed and how it ended.
+pub(crate) struct Outcome {
+    pub stdout: String,
+    pub stderr: Option<String>,
+    pub code: u8,
+}
+
+impl Outcome {
+    fn ok(stdout: String) -> Outcome {
+        Outcome {
+            stdout,
+            stderr: None,
+            code: 0,
         }
-        Some(Command::Verify(args)) => return verify(args, cli.format),
-        None => return verify(&commands::verify::Args::default(), cli.format),
-    };
-    match result {
-        Ok(text) => {
-            let mut out = std::io::stdout().lock();
-            // A closed pipe (e.g. `| head`) is not an error worth a panic.
-            let _ = out.write_all(text.as_bytes());
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("error: {}", flagged(&e));
-            ExitCode::from(2)
+    }
+
+    fn error(message: String, code: u8) -> Outcome {
+        Outcome {
+            stdout: String::new(),
+            stderr: Some(format!("error: {message}")),
+            code,
         }
     }
 }
 
-/// Exit status 0 when every check ran (a claim that fails is a result), 1 when a check could
-/// not be computed, 2 on bad input.
-fn verify(args: &commands::verify::Args, format: Format) -> ExitCode {
-    match commands::verify::run(args, format) {
-        Ok((text, complete)) => {
-            let _ = std::io::stdout().lock().write_all(text.as_bytes());
-            if complete {
-                ExitCode::SUCCESS
-            } else {
-                eprintln!("error: some checks could not be computed (listed at the end)");
-                ExitCode::from(1)
-            }
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
+/// Run a parsed command line. `verify` exits 0 when every check ran (a claim that fails is a
+/// result), 1 when a check could not be computed, 2 on bad input; every other command exits 2
+/// on bad input. `sweep` and `docs` write as they go.
+pub(crate) fn execute(cli: &Cli) -> Outcome {
+    let model = |r: Result<String, fluttering_runtime::Error>| match r {
+        Ok(text) => Outcome::ok(text),
+        Err(e) => Outcome::error(flagged(&e), 2),
+    };
+    let verify = |args: &commands::verify::Args| match commands::verify::run(args, cli.format) {
+        Ok((text, true)) => Outcome::ok(text),
+        Ok((text, false)) => Outcome {
+            stdout: text,
+            stderr: Some("error: some checks could not be computed (listed at the end)".into()),
+            code: 1,
+        },
+        Err(e) => Outcome::error(e, 2),
+    };
+    match &cli.command {
+        Some(Command::Matrices(args)) => model(commands::matrices::run(args, cli.format)),
+        Some(Command::Statics(args)) => model(commands::statics::run(args, cli.format)),
+        Some(Command::Stability(args)) => model(commands::stability::run(args, cli.format)),
+        Some(Command::Simulate(args)) => model(commands::simulate::run(args, cli.format)),
+        Some(Command::Dimensional(args)) => model(commands::dimensional::run(args, cli.format)),
+        Some(Command::Convergence(args)) => model(commands::convergence::run(args, cli.format)),
+        Some(Command::Sweep(Sweep::Stability(args))) => match commands::stability::sweep(args) {
+            Ok(()) => Outcome::ok(String::new()),
+            Err((e, code)) => Outcome::error(e, code),
+        },
+        Some(Command::Docs(args)) => match docs::run(args) {
+            Ok(text) => Outcome::ok(text),
+            Err((e, code)) => Outcome::error(e, code),
+        },
+        Some(Command::Verify(args)) => verify(args),
+        None => verify(&commands::verify::Args::default()),
     }
+}
+
+fn main() -> ExitCode {
+    let outcome = execute(&Cli::parse());
+    // A closed pipe (e.g. `| head`) is not an error worth a panic.
+    let _ = std::io::stdout()
+        .lock()
+        .write_all(outcome.stdout.as_bytes());
+    if let Some(e) = outcome.stderr {
+        eprintln!("{e}");
+    }
+    ExitCode::from(outcome.code)
 }
 
 /// The error in one line, led by the flag it concerns.

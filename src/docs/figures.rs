@@ -1,0 +1,676 @@
+//! The small-amplitude counterparts of the paper's figures, computed through the runtime.
+
+use super::plot::{
+    self, Chart, FieldMap, Legend, Series, Style, BLUE_, GREEN_, GREY_, ORANGE_, PURPLE_, RED_,
+};
+use fluttering_runtime::convergence::converged_fluid_modes;
+use fluttering_runtime::dynamics::{simulate, Options, Sample, Until};
+use fluttering_runtime::matrices::{AddedMass, ModalMatrices};
+use fluttering_runtime::stability::{self, compressibility, About, GrowthRates, Spectrum};
+use fluttering_runtime::{
+    fields, moderate, statics, Chamber, Coefficients, Error, Excess, InitialVolume, Truncation,
+};
+use std::f64::consts::PI;
+
+/// One figure: file name (under docs/figures/), caption, SVG text.
+pub struct Figure {
+    pub file: String,
+    pub label: &'static str,
+    pub caption: String,
+    pub svg: String,
+}
+
+const DELTA: f64 = 0.01;
+const LY: f64 = 2.0;
+
+fn logspace(a: f64, b: f64, k: usize) -> Vec<f64> {
+    (0..k)
+        .map(|i| a * (b / a).powf(i as f64 / (k - 1) as f64))
+        .collect()
+}
+
+fn mm(n: usize, m: usize, lambda: f64, ly: f64) -> Result<ModalMatrices, Error> {
+    Ok(ModalMatrices::new(
+        Truncation::with_fluid_modes(n, m)?,
+        Chamber::new(lambda, ly)?,
+    ))
+}
+
+fn excess() -> Excess {
+    Excess::new(DELTA).unwrap_or_else(|_| unreachable!())
+}
+
+fn run(n: usize, lambda: f64, ratio: f64, until: Until) -> Result<Vec<Sample>, Error> {
+    let m = mm(n, n - 1, lambda, LY)?;
+    Ok(simulate(
+        &m,
+        InitialVolume::from_ratio(excess(), ratio)?,
+        Options {
+            until,
+            record: true,
+            ..Options::default()
+        },
+    )?
+    .1)
+}
+
+fn fig(file: &str, label: &'static str, caption: String, chart: Chart) -> Figure {
+    Figure {
+        file: file.into(),
+        label,
+        caption,
+        svg: plot::render(&chart),
+    }
+}
+
+pub fn all() -> Result<Vec<Figure>, Error> {
+    let mut out = Vec::new();
+    out.extend(static_evolution()?);
+    out.push(sigma_second()?);
+    out.extend(eigenfunctions_second()?);
+    out.extend(fields_figure(About::Second)?);
+    out.push(compressibility_figure()?);
+    out.extend(sigma_first()?);
+    out.extend(fields_figure(About::First)?);
+    out.extend(midpoint()?);
+    out.extend(energies()?);
+    out.extend(peak_time()?);
+    out.extend(pressure_volume()?);
+    Ok(out)
+}
+
+fn static_evolution() -> Result<Vec<Figure>, Error> {
+    let vcr = statics::v_critical(DELTA);
+    let asym: Vec<(f64, f64)> = (0..=60)
+        .map(|i| vcr * i as f64 / 60.0)
+        .map(|v| (statics::asymmetric_pressure(v), v))
+        .collect();
+    let sym: Vec<(f64, f64)> = (0..=200)
+        .map(|i| PI * PI - (PI * PI + 60.0) * i as f64 / 200.0)
+        .map(|z| {
+            (
+                statics::symmetric_pressure(z) * DELTA.sqrt(),
+                statics::symmetric_volume(z) * DELTA.sqrt(),
+            )
+        })
+        .collect();
+    let labels = [
+        (0.0, 0.0),
+        (statics::asymmetric_pressure(0.5 * vcr), 0.5 * vcr),
+        (statics::asymmetric_pressure(vcr), vcr),
+        (0.0, 8.0 * DELTA.sqrt() / (PI * PI)),
+    ];
+    let a = fig(
+        "static-evolution-a.svg",
+        "static-evolution",
+        "Static v_du(0) against p_ud, Delta = 0.01: asymmetric branch (eq. asym-branch-static-2) up to v_cr, symmetric branch (eqs. sym-branch-static-2, -3) beyond, continued into tension; squares: states 1 (second mode), 2 (0.5 v_cr), 3 (v_cr), 4 (first mode).".into(),
+        Chart {
+            title: "static p_ud - v_du relation (Delta = 0.01)".into(),
+            x_label: "p_ud".into(),
+            y_label: "v_du(0)".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![
+                Series::new("asymmetric branch", asym, Style::Solid, BLUE_),
+                Series::new("symmetric branch", sym, Style::Solid, ORANGE_),
+                Series::new("states 1-4", labels.to_vec(), Style::Squares, BLACK_),
+            ],
+            legend: Legend::LowerLeft,
+        },
+    );
+    let d = excess();
+    let mut series = Vec::new();
+    let colors = [BLUE_, GREEN_, ORANGE_, RED_];
+    for (k, (name, v)) in [
+        ("1: v = 0", 0.0),
+        ("2: v = 0.5 v_cr", 0.5 * vcr),
+        ("3: v = v_cr", vcr),
+        ("4: first mode", 8.0 * DELTA.sqrt() / (PI * PI)),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let s = statics::StaticState::solve(InitialVolume::new(d, v)?)?;
+        series.push(Series::new(
+            name,
+            (0..=100)
+                .map(|i| i as f64 / 100.0)
+                .map(|x| (x, s.shape(x)))
+                .collect(),
+            Style::Solid,
+            colors[k],
+        ));
+    }
+    let b = fig(
+        "static-evolution-b.svg",
+        "static-evolution",
+        "Static shapes y(x) at the states 1-4 of panel (a).".into(),
+        Chart {
+            title: "static shapes (Delta = 0.01)".into(),
+            x_label: "x".into(),
+            y_label: "y(x)".into(),
+            log_x: false,
+            log_y: false,
+            series,
+            legend: Legend::LowerLeft,
+        },
+    );
+    Ok(vec![a, b])
+}
+
+const BLACK_: plotters::style::RGBColor = plotters::style::RGBColor(0, 0, 0);
+
+fn sigma_second() -> Result<Figure, Error> {
+    let lambdas = logspace(1e-3, 1e3, 61);
+    let n2: Vec<(f64, f64)> = lambdas
+        .iter()
+        .map(|&l| (l, stability::growth_rate_n2(l, LY)))
+        .collect();
+    let mut rates8 = GrowthRates::new(&AddedMass::new(Coefficients::new(Truncation::new(8)?), LY))?;
+    let n8: Vec<(f64, f64)> = lambdas
+        .iter()
+        .map(|&l| Ok((l, rates8.at(l)?)))
+        .collect::<Result<_, Error>>()?;
+    let m = converged_fluid_modes(64, 1e-3, LY)?;
+    let mut rates_c = GrowthRates::new(&AddedMass::new(
+        Coefficients::new(Truncation::with_fluid_modes(64, m)?),
+        LY,
+    ))?;
+    let conv: Vec<(f64, f64)> = lambdas
+        .iter()
+        .step_by(4)
+        .map(|&l| Ok((l, rates_c.at(l)?)))
+        .collect::<Result<_, Error>>()?;
+    let solid: Vec<(f64, f64)> = lambdas
+        .iter()
+        .filter(|&&l| l >= 1.0)
+        .map(|&l| (l, stability::growth_rate_limits(l, LY).0))
+        .collect();
+    let fluid: Vec<(f64, f64)> = lambdas
+        .iter()
+        .filter(|&&l| l <= 1.0)
+        .map(|&l| (l, stability::growth_rate_limits(l, LY).1))
+        .collect();
+    Ok(fig(
+        "sigma-2nd-mode.svg",
+        "sigma-2nd-mode",
+        format!("Highest growth rate about the second mode against lambda, L_y = 2: N = 2 (eq. growth-rate-2nd-app), N = 8 (M = 7), and N = 64 with the fluid sum converged (M = {m}); grey: the two limits of LIN-4. The finite-Delta symbols of the paper need the finite-amplitude model (FIN-1)."),
+        Chart {
+            title: "growth rate about the second mode (L_y = 2)".into(),
+            x_label: "lambda".into(),
+            y_label: "sigma".into(),
+            log_x: true,
+            log_y: true,
+            series: vec![
+                Series::new("N = 2", n2, Style::Solid, BLUE_),
+                Series::new("N = 8", n8, Style::Dashed, ORANGE_),
+                Series::new("N = 64, M converged", conv, Style::Points, GREEN_),
+                Series::new("limits", solid, Style::Dashed, GREY_),
+                Series::new("", fluid, Style::Dashed, GREY_),
+            ],
+            legend: Legend::LowerRight,
+        },
+    ))
+}
+
+fn mode_curve(amplitudes: &[f64]) -> Vec<(f64, f64)> {
+    (0..=100)
+        .map(|i| i as f64 / 100.0)
+        .map(|x| (x, fields::sheet_height(amplitudes, x)))
+        .collect()
+}
+
+fn principal(n: usize, lambda: f64, about: About) -> Result<stability::Eigenmode, Error> {
+    Spectrum::new(&mm(n, n - 1, lambda, LY)?, about, excess())?
+        .principal()
+        .cloned()
+        .ok_or_else(|| Error::Numerical {
+            what: "figures",
+            why: "no principal mode".into(),
+        })
+}
+
+fn eigenfunctions_second() -> Result<Vec<Figure>, Error> {
+    let mut out = Vec::new();
+    for (tag, lambda) in [("a", 100.0), ("b", 0.1)] {
+        let mut series = vec![
+            Series::new(
+                "N = 2",
+                mode_curve(&principal(2, lambda, About::Second)?.amplitudes),
+                Style::Solid,
+                BLUE_,
+            ),
+            Series::new(
+                "N = 8",
+                mode_curve(&principal(8, lambda, About::Second)?.amplitudes),
+                Style::Dashed,
+                ORANGE_,
+            ),
+        ];
+        if lambda < 1.0 {
+            let q = |x: f64| {
+                (2.0 * PI * PI * (1.0 - x) * x + 1.0 - (2.0 * PI * x).cos()) / (PI * PI / 2.0 + 2.0)
+            };
+            series.push(Series::new(
+                "quasi-static (linear in p)",
+                (0..=20)
+                    .map(|i| i as f64 / 20.0)
+                    .map(|x| (x, q(x)))
+                    .collect(),
+                Style::Squares,
+                GREEN_,
+            ));
+        }
+        out.push(fig(
+            &format!("eigenfunctions-2nd-mode-{tag}.svg"),
+            "eigenfunctions-2nd-mode",
+            format!("Unstable eigenfunction about the second mode, lambda = {lambda}, L_y = 2, normalized y_hat(1/2) = 1{}.", if lambda < 1.0 { "; squares: the linear-in-p part of eq. asym-branch-static-1 (LIN-6)" } else { "" }),
+            Chart { title: format!("eigenfunction about mode 2, lambda = {lambda}"), x_label: "x".into(), y_label: "y_hat(x)".into(), log_x: false, log_y: false, series, legend: Legend::UpperRight },
+        ));
+    }
+    Ok(out)
+}
+
+fn fields_figure(about: About) -> Result<Vec<Figure>, Error> {
+    let (n, lambda) = (8, 0.1);
+    let m = mm(n, n - 1, lambda, LY)?;
+    let mode = principal(n, lambda, about)?;
+    let c = Coefficients::new(Truncation::new(n)?);
+    // Velocity per unit e^(sigma t): A_dot = sigma A_bar, acceleration sigma^2 A_bar = -mu A_bar.
+    let sigma = if about == About::Second {
+        mode.sigma.re
+    } else {
+        mode.sigma.im
+    };
+    let vel: Vec<f64> = mode.amplitudes.iter().map(|a| sigma * a).collect();
+    let acc: Vec<f64> = mode.amplitudes.iter().map(|a| -mode.mu * a).collect();
+    let (nx, ny) = (60, 120);
+    let pts = fields::grid(&c, LY, lambda, &vel, &acc, nx + 1, ny + 1);
+    let at = |i: usize, j: usize| &pts[j * (nx + 1) + i];
+    let mut speed = Vec::with_capacity(nx * ny);
+    let mut pressure = Vec::with_capacity(nx * ny);
+    for j in 0..ny {
+        for i in 0..nx {
+            let cells = [at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)];
+            speed.push(
+                cells
+                    .iter()
+                    .map(|p| (p.u * p.u + p.v * p.v).sqrt())
+                    .sum::<f64>()
+                    / 4.0,
+            );
+            pressure.push(cells.iter().map(|p| p.p).sum::<f64>() / 4.0);
+        }
+    }
+    let vmax = speed.iter().cloned().fold(0.0, f64::max);
+    let mut arrows = Vec::new();
+    for j in (6..ny).step_by(12) {
+        for i in (3..nx).step_by(6) {
+            let p = at(i, j);
+            let s = 0.07 / vmax;
+            arrows.push((p.x, p.y, p.u * s, p.v * s));
+        }
+    }
+    let a0 = about.base_amplitudes(n, DELTA);
+    let curve = mode_curve(&a0);
+    let (tag, name, label) = match about {
+        About::Second => ("2nd-mode", "flow-pressures-2nd-mode", "second"),
+        About::First => ("1st-mode", "flow-pressure-1st-mode", "first"),
+    };
+    let norm = if about == About::Second {
+        "y_hat(1/2) = 1"
+    } else {
+        "y_hat(1/4) = 1"
+    };
+    let (vlo, vhi) = speed
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+    let pmax = pressure.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let beta = compressibility(&m, &mode)
+        .map(|b| format!(", beta = {b:.4e}"))
+        .unwrap_or_default();
+    Ok(vec![
+        Figure {
+            file: format!("flow-{tag}.svg"),
+            label: if about == About::Second { "flow-pressures-2nd-mode" } else { "flow-pressure-1st-mode" },
+            caption: format!("Flow of the {label}-mode eigenfunction, Delta = 0.01, lambda = 0.1, L_y = 2, N = 8, normalized {norm}: speed |grad phi| (colour, range [{vlo:.3}, {vhi:.3}]) and direction (arrows); black: the base shape{beta}."),
+            svg: plot::render_field(&FieldMap { title: format!("{name}: flow"), bar_label: "|v|".into(), nx, ny, ly: LY, values: speed, arrows, curve: curve.clone(), symmetric: false }),
+        },
+        Figure {
+            file: format!("pressure-{tag}.svg"),
+            label: if about == About::Second { "flow-pressures-2nd-mode" } else { "flow-pressure-1st-mode" },
+            caption: format!("Pressure of the same eigenfunction, p_i = -d(phi_i)/dt/lambda (range [-{pmax:.1}, {pmax:.1}]); black: the base shape."),
+            svg: plot::render_field(&FieldMap { title: format!("{name}: pressure"), bar_label: "p".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true }),
+        },
+    ])
+}
+
+fn compressibility_figure() -> Result<Figure, Error> {
+    let lambdas = logspace(1e-3, 1e3, 31);
+    let n2: Vec<(f64, f64)> = lambdas
+        .iter()
+        .map(|&l| {
+            (
+                l,
+                stability::compressibility_n2(l, stability::growth_rate_n2(l, LY), LY),
+            )
+        })
+        .collect();
+    let mut n8 = Vec::new();
+    for &l in &lambdas {
+        let m = mm(8, 7, l, LY)?;
+        let p = principal(8, l, About::Second)?;
+        if let Some(b) = compressibility(&m, &p) {
+            n8.push((l, b));
+        }
+    }
+    let solid: Vec<(f64, f64)> = lambdas
+        .iter()
+        .filter(|&&l| l >= 1.0)
+        .map(|&l| (l, stability::compressibility_limits(l, LY).0))
+        .collect();
+    let fluid: Vec<(f64, f64)> = lambdas
+        .iter()
+        .filter(|&&l| l <= 1.0)
+        .map(|&l| (l, stability::compressibility_limits(l, LY).1))
+        .collect();
+    Ok(fig(
+        "compressibility-2nd-mode.svg",
+        "compressibility-2nd-mode",
+        "Compressibility beta = v_du/pbar_ud of the unstable mode against lambda, L_y = 2: N = 2 (eq. compressibility-N2) and N = 8 from the fields; grey: the limits 2 lambda/(3 pi^4 L_y) and 16/(3 pi^6).".into(),
+        Chart {
+            title: "compressibility at the onset (L_y = 2)".into(),
+            x_label: "lambda".into(),
+            y_label: "beta".into(),
+            log_x: true,
+            log_y: true,
+            series: vec![Series::new("N = 2", n2, Style::Solid, BLUE_), Series::new("N = 8 (fields)", n8, Style::Points, ORANGE_), Series::new("limits", solid, Style::Dashed, GREY_), Series::new("", fluid, Style::Dashed, GREY_)],
+            legend: Legend::UpperLeft,
+        },
+    ))
+}
+
+fn sigma_first() -> Result<Vec<Figure>, Error> {
+    let lambdas = logspace(1e-3, 1e3, 41);
+    let n2: Vec<(f64, f64)> = lambdas
+        .iter()
+        .map(|&l| (l, stability::frequency_n2(l, LY)))
+        .collect();
+    let n8: Vec<(f64, f64)> = lambdas
+        .iter()
+        .map(|&l| Ok((l, principal(8, l, About::First)?.sigma.im)))
+        .collect::<Result<_, Error>>()?;
+    let a = fig(
+        "sigma-1st-mode-a.svg",
+        "sigma-1st-mode",
+        "Lowest frequency about the first mode against lambda, L_y = 2: N = 2 (eq. omega-1st-mode-N2) and N = 8. The finite-Delta symbols need the finite-amplitude model (FIN-2).".into(),
+        Chart { title: "frequency about the first mode (L_y = 2)".into(), x_label: "lambda".into(), y_label: "omega".into(), log_x: true, log_y: true, series: vec![Series::new("N = 2", n2, Style::Solid, BLUE_), Series::new("N = 8", n8, Style::Dashed, ORANGE_)], legend: Legend::LowerRight },
+    );
+    let b = fig(
+        "sigma-1st-mode-b.svg",
+        "sigma-1st-mode",
+        "Eigenfunctions of the lowest oscillation about the first mode, N = 8, normalized y_hat(1/4) = 1.".into(),
+        Chart {
+            title: "eigenfunctions about mode 1 (N = 8)".into(),
+            x_label: "x".into(),
+            y_label: "y_hat(x)".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![
+                Series::new("lambda = 100", mode_curve(&principal(8, 100.0, About::First)?.amplitudes), Style::Solid, BLUE_),
+                Series::new("lambda = 0.1", mode_curve(&principal(8, 0.1, About::First)?.amplitudes), Style::Dashed, ORANGE_),
+            ],
+            legend: Legend::UpperRight,
+        },
+    );
+    Ok(vec![a, b])
+}
+
+fn midpoint() -> Result<Vec<Figure>, Error> {
+    let mut out = Vec::new();
+    for (tag, lambda) in [("a", 100.0), ("b", 0.1)] {
+        let sigma = stability::growth_rate_n2(lambda, LY);
+        let mut series = Vec::new();
+        for (n, style, color) in [
+            (2, Style::Solid, BLUE_),
+            (3, Style::Dashed, ORANGE_),
+            (16, Style::Dashed, GREEN_),
+        ] {
+            let first = run(n, lambda, 0.01, Until::FirstMax)?;
+            let t_end = first.last().map(|s| s.t).unwrap_or(1.0) * 1.3;
+            let s = run(n, lambda, 0.01, Until::Time(t_end))?;
+            series.push(Series::new(
+                format!("N = {n}"),
+                s.iter().map(|s| (sigma * s.t, s.y_mid)).collect(),
+                style,
+                color,
+            ));
+        }
+        out.push(fig(
+            &format!("ysh-half-two-lambda-{tag}.svg"),
+            "ysh-half-two-lambda",
+            format!("Mid-point y(1/2, t) against sigma t (sigma of eq. growth-rate-2nd-app), lambda = {lambda}, Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr, to 1.3 times the first maximum: N = 2, 3 and 16. The nonlinear symbols need the finite-amplitude model (FIN-4)."),
+            Chart { title: format!("y(1/2, t), lambda = {lambda}"), x_label: "sigma t".into(), y_label: "y(1/2, t)".into(), log_x: false, log_y: false, series, legend: Legend::LowerRight },
+        ));
+    }
+    Ok(out)
+}
+
+fn energies() -> Result<Vec<Figure>, Error> {
+    let mut out = Vec::new();
+    for (tag, lambda) in [("a", 10.0), ("b", 0.1)] {
+        let sigma = stability::growth_rate_n2(lambda, LY);
+        let first = run(2, lambda, 0.01, Until::FirstMax)?;
+        let t_end = first.last().map(|s| s.t).unwrap_or(1.0) * 1.3;
+        let s = run(2, lambda, 0.01, Until::Time(t_end))?;
+        let scale = PI * PI * DELTA;
+        let pick = |f: &dyn Fn(&Sample) -> f64| {
+            s.iter()
+                .map(|x| (sigma * x.t, f(x) / scale))
+                .collect::<Vec<_>>()
+        };
+        out.push(fig(
+            &format!("energies-{tag}.svg"),
+            "energies",
+            format!("Energies against sigma t, N = 2, lambda = {lambda}, Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr, in units of pi^2 Delta."),
+            Chart {
+                title: format!("energies, lambda = {lambda} (N = 2)"),
+                x_label: "sigma t".into(),
+                y_label: "E / (pi^2 Delta)".into(),
+                log_x: false,
+                log_y: false,
+                series: vec![
+                    Series::new("E_sh^p", pick(&|x| x.energies.sheet_potential), Style::Solid, BLUE_),
+                    Series::new("E_sh^k", pick(&|x| x.energies.sheet_kinetic), Style::Solid, ORANGE_),
+                    Series::new("E_f", pick(&|x| x.energies.fluid), Style::Solid, GREEN_),
+                    Series::new("E", pick(&|x| x.energies.total), Style::Dashed, BLACK_),
+                ],
+                legend: Legend::MiddleLeft,
+            },
+        ));
+    }
+    let lambdas = logspace(1e-3, 1e3, 61);
+    let kin: Vec<(f64, f64)> = lambdas
+        .iter()
+        .map(|&l| (l, moderate::peak_kinetic_fraction(l, LY)))
+        .collect();
+    let flu: Vec<(f64, f64)> = lambdas
+        .iter()
+        .map(|&l| (l, moderate::peak_fluid_fraction(l, LY)))
+        .collect();
+    let (mut sk, mut sf) = (Vec::new(), Vec::new());
+    for &l in lambdas.iter().step_by(5) {
+        let m = mm(2, 1, l, LY)?;
+        let (s, _) = simulate(
+            &m,
+            InitialVolume::from_ratio(excess(), 0.01)?,
+            Options::default(),
+        )?;
+        let scale = 3.0 * PI * PI * DELTA;
+        if let (Some(k), Some(f)) = (s.e_sheet_kinetic_peak, s.e_fluid_peak) {
+            sk.push((l, k / scale));
+            sf.push((l, f / scale));
+        }
+    }
+    out.push(fig(
+        "energies-c.svg",
+        "energies",
+        "Kinetic energy of the sheet and of the fluid at t_p over 3 pi^2 Delta against lambda: eqs. energies-Ek-Ef-1, -2 (lines) and N = 2 simulations (symbols), Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr.".into(),
+        Chart {
+            title: "energies at t_p (L_y = 2)".into(),
+            x_label: "lambda".into(),
+            y_label: "E(t_p) / (3 pi^2 Delta)".into(),
+            log_x: true,
+            log_y: false,
+            series: vec![Series::new("E_sh^k, eq. energies-Ek-Ef-1", kin, Style::Solid, ORANGE_), Series::new("E_f, eq. energies-Ek-Ef-2", flu, Style::Dashed, GREEN_), Series::new("E_sh^k, N = 2", sk, Style::Points, ORANGE_), Series::new("E_f, N = 2", sf, Style::Squares, GREEN_)],
+            legend: Legend::MiddleLeft,
+        },
+    ));
+    Ok(out)
+}
+
+fn peak_time() -> Result<Vec<Figure>, Error> {
+    let lambdas = logspace(1e-3, 1e3, 25);
+    let vcr = statics::v_critical(DELTA);
+    let mut series = Vec::new();
+    for (ratio, color) in [(1e-2, BLUE_), (1e-4, ORANGE_)] {
+        let integral: Vec<(f64, f64)> = lambdas
+            .iter()
+            .map(|&l| {
+                Ok((
+                    l,
+                    moderate::peak_time_integral(
+                        DELTA,
+                        LY,
+                        stability::growth_rate_n2(l, LY),
+                        ratio * vcr,
+                    )?,
+                ))
+            })
+            .collect::<Result<_, Error>>()?;
+        let mut sims = Vec::new();
+        for &l in lambdas.iter().step_by(3) {
+            let m = mm(2, 1, l, LY)?;
+            let (s, _) = simulate(
+                &m,
+                InitialVolume::from_ratio(excess(), ratio)?,
+                Options::default(),
+            )?;
+            if let Some(v) = s.sigma_t_peak {
+                sims.push((l, v));
+            }
+        }
+        series.push(Series::new(
+            format!("eq. sigma-tp-analytic, v0 = {ratio} v_cr"),
+            integral,
+            Style::Dashed,
+            color,
+        ));
+        series.push(Series::new(
+            format!("N = 2 simulation, v0 = {ratio} v_cr"),
+            sims,
+            Style::Points,
+            color,
+        ));
+    }
+    let a = fig("tp-vs-lambda-a.svg", "tp-vs-lambda", "sigma t_p against lambda, Delta = 0.01, L_y = 2: the integral of eq. sigma-tp-analytic (dashed) and N = 2 simulations (circles).".into(), Chart { title: "peak time against lambda".into(), x_label: "lambda".into(), y_label: "sigma t_p".into(), log_x: true, log_y: false, series, legend: Legend::MiddleRight });
+    let ratios = logspace(1e-4, 1e-1, 13);
+    let mut sims = Vec::new();
+    for &r in &ratios {
+        let m = mm(2, 1, 100.0, LY)?;
+        let (s, _) = simulate(
+            &m,
+            InitialVolume::from_ratio(excess(), r)?,
+            Options::default(),
+        )?;
+        if let Some(v) = s.sigma_t_peak {
+            sims.push((r, v));
+        }
+    }
+    let law = |c: f64| {
+        ratios
+            .iter()
+            .map(|&r| (r, moderate::peak_time_law(c, DELTA, r * vcr)))
+            .collect::<Vec<_>>()
+    };
+    let b = fig(
+        "tp-vs-lambda-b.svg",
+        "tp-vs-lambda",
+        format!("sigma t_p against v_du(0)/v_cr at lambda = 100: N = 2 simulations against eq. scaling-sigma-tp with the paper's c = 2.9, the Discussion's c = 2 and the c = {:.4} derived from eq. sigma-tp-analytic (DYN-4).", moderate::derived_peak_constant()),
+        Chart {
+            title: "peak-time law (lambda = 100)".into(),
+            x_label: "v_du(0)/v_cr".into(),
+            y_label: "sigma t_p".into(),
+            log_x: true,
+            log_y: false,
+            series: vec![
+                Series::new("N = 2 simulation", sims, Style::Points, BLACK_),
+                Series::new("c = 2.9 (paper)", law(moderate::PAPER_PEAK_CONSTANT), Style::Dashed, RED_),
+                Series::new("c = 2 (eq. exp-sigma-tp-2)", law(2.0), Style::Dashed, GREEN_),
+                Series::new("c = 1.891 (derived)", law(moderate::derived_peak_constant()), Style::Solid, PURPLE_),
+            ],
+            legend: Legend::UpperRight,
+        },
+    );
+    Ok(vec![a, b])
+}
+
+fn pressure_volume() -> Result<Vec<Figure>, Error> {
+    let mut out = Vec::new();
+    let d = excess();
+    for (tag, lambda) in [("a", 100.0), ("b", 0.01)] {
+        let s = run(2, lambda, 0.01, Until::Peak)?;
+        let dynamic: Vec<(f64, f64)> = s.iter().map(|x| (x.p_bar, x.v_du)).collect();
+        let vmax = s.iter().map(|x| x.v_du).fold(0.0, f64::max);
+        let stat: Vec<(f64, f64)> = (0..=80)
+            .map(|i| vmax * i as f64 / 80.0)
+            .filter_map(|v| {
+                statics::StaticState::solve(InitialVolume::new(d, v).ok()?)
+                    .ok()
+                    .map(|st| (st.p_ud(), v))
+            })
+            .collect();
+        let ends = vec![
+            (s[0].p_bar, s[0].v_du),
+            (s[s.len() - 1].p_bar, s[s.len() - 1].v_du),
+        ];
+        out.push(fig(
+            &format!("pud-vs-vdu-moderate-{tag}.svg"),
+            "pud-vs-vdu-moderate",
+            format!("v_du against pbar_ud for t in [0, t_p], N = 2, lambda = {lambda}, Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr (solid), the static relation (dashed), and the points t = 0 and t = t_p."),
+            Chart {
+                title: format!("pbar - v relation, lambda = {lambda} (N = 2)"),
+                x_label: "pbar_ud".into(),
+                y_label: "v_du".into(),
+                log_x: false,
+                log_y: false,
+                series: vec![Series::new("dynamic (N = 2)", dynamic, Style::Solid, BLACK_), Series::new("static", stat, Style::Dashed, GREY_), Series::new("t = 0, t_p", ends, Style::Points, BLUE_)],
+                legend: Legend::LowerLeft,
+            },
+        ));
+    }
+    let lambdas = logspace(1e-3, 1e3, 61);
+    let closed: Vec<(f64, f64)> = lambdas
+        .iter()
+        .map(|&l| (l, -moderate::peak_pressure(DELTA, l, LY)))
+        .collect();
+    let mut sims = Vec::new();
+    for &l in lambdas.iter().step_by(5) {
+        let m = mm(2, 1, l, LY)?;
+        let (s, _) = simulate(
+            &m,
+            InitialVolume::from_ratio(excess(), 0.01)?,
+            Options::default(),
+        )?;
+        if let Some(p) = s.p_bar_peak {
+            sims.push((l, -p));
+        }
+    }
+    out.push(fig(
+        "pud-vs-vdu-moderate-c.svg",
+        "pud-vs-vdu-moderate",
+        "|pbar_ud(t_p)| against lambda, Delta = 0.01, L_y = 2: eq. maximum-ave-pud (line) and N = 2 simulations (circles).".into(),
+        Chart { title: "maximum backward pressure (L_y = 2)".into(), x_label: "lambda".into(), y_label: "|pbar_ud(t_p)|".into(), log_x: true, log_y: true, series: vec![Series::new("eq. maximum-ave-pud", closed, Style::Solid, BLUE_), Series::new("N = 2 simulation", sims, Style::Points, ORANGE_)], legend: Legend::UpperRight },
+    ));
+    Ok(out)
+}

@@ -1,0 +1,355 @@
+//! SVG figures with plotters (SVG backend, DejaVu Sans bundled through the `dejavu` crate, so
+//! no system font library is needed). Log axes are drawn as linear axes in log10 coordinates with
+//! `1e k` tick labels, so one chart routine serves every combination.
+
+use plotters::prelude::*;
+use plotters::style::colors::colormaps::ViridisRGB;
+
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Style {
+    Solid,
+    Dashed,
+    Points,
+    Squares,
+}
+
+/// One curve or point set.
+pub struct Series {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    pub style: Style,
+    pub color: RGBColor,
+}
+
+impl Series {
+    pub fn new(
+        label: impl Into<String>,
+        points: Vec<(f64, f64)>,
+        style: Style,
+        color: RGBColor,
+    ) -> Series {
+        Series {
+            label: label.into(),
+            points,
+            style,
+            color,
+        }
+    }
+}
+
+/// Where the legend goes (chosen per figure to stay off the data).
+pub type Legend = SeriesLabelPosition;
+
+/// A 2-D line chart.
+pub struct Chart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub log_x: bool,
+    pub log_y: bool,
+    pub series: Vec<Series>,
+    pub legend: Legend,
+}
+
+pub const BLUE_: RGBColor = RGBColor(31, 119, 180);
+pub const ORANGE_: RGBColor = RGBColor(255, 127, 14);
+pub const GREEN_: RGBColor = RGBColor(44, 160, 44);
+pub const RED_: RGBColor = RGBColor(214, 39, 40);
+pub const PURPLE_: RGBColor = RGBColor(148, 103, 189);
+pub const GREY_: RGBColor = RGBColor(110, 110, 110);
+
+/// Register the bundled font once.
+pub fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
+    });
+}
+
+fn tx(log: bool, v: f64) -> f64 {
+    if log {
+        v.log10()
+    } else {
+        v
+    }
+}
+
+fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (0.0, 1.0);
+    }
+    if log {
+        (lo.floor(), hi.ceil().max(lo.floor() + 1.0))
+    } else {
+        let pad = 0.05 * (hi - lo).max(1e-12 * hi.abs().max(1.0));
+        (lo - pad, hi + pad)
+    }
+}
+
+fn tick(log: bool, v: f64) -> String {
+    if log {
+        format!("1e{}", v.round() as i64)
+    } else {
+        let a = v.abs();
+        if a != 0.0 && !(1e-3..1e4).contains(&a) {
+            format!("{v:.1e}")
+        } else {
+            let s = format!("{v:.4}");
+            let s = s.trim_end_matches('0').trim_end_matches('.');
+            if s == "-0" {
+                "0".into()
+            } else {
+                s.to_string()
+            }
+        }
+    }
+}
+
+/// Render a chart as SVG (640 x 440).
+pub fn render(chart: &Chart) -> String {
+    register_font();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (640, 440)).into_drawing_area();
+        let _ = root.fill(&WHITE);
+        let pts: Vec<(f64, f64)> = chart
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .filter(|(x, y)| (!chart.log_x || *x > 0.0) && (!chart.log_y || *y > 0.0))
+            .map(|&(x, y)| (tx(chart.log_x, x), tx(chart.log_y, y)))
+            .collect();
+        let (x0, x1) = range(pts.iter().map(|p| p.0), chart.log_x);
+        let (y0, y1) = range(pts.iter().map(|p| p.1), chart.log_y);
+        let mut c = match ChartBuilder::on(&root)
+            .caption(&chart.title, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(42)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0..x1, y0..y1)
+        {
+            Ok(c) => c,
+            Err(_) => return svg_placeholder(&chart.title),
+        };
+        let (lx, ly) = (chart.log_x, chart.log_y);
+        let _ = c
+            .configure_mesh()
+            .x_desc(&chart.x_label)
+            .y_desc(&chart.y_label)
+            .x_labels(if lx {
+                ((x1 - x0) as usize + 1).min(13)
+            } else {
+                8
+            })
+            .y_labels(if ly {
+                ((y1 - y0) as usize + 1).min(13)
+            } else {
+                8
+            })
+            .x_label_formatter(&|v| tick(lx, *v))
+            .y_label_formatter(&|v| tick(ly, *v))
+            .label_style(("sans-serif", 13))
+            .axis_desc_style(("sans-serif", 15))
+            .light_line_style(WHITE.mix(0.0))
+            .draw();
+        for s in &chart.series {
+            let data: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .filter(|(x, y)| {
+                    x.is_finite() && y.is_finite() && (!lx || *x > 0.0) && (!ly || *y > 0.0)
+                })
+                .map(|&(x, y)| (tx(lx, x), tx(ly, y)))
+                .collect();
+            let color = s.color;
+            let style = ShapeStyle::from(&color).stroke_width(2);
+            let drawn = match s.style {
+                Style::Solid => c.draw_series(LineSeries::new(data, style)),
+                Style::Dashed => c.draw_series(DashedLineSeries::new(data, 8, 5, style)),
+                Style::Points => c.draw_series(
+                    data.into_iter()
+                        .map(move |p| Circle::new(p, 4, ShapeStyle::from(&color).stroke_width(2))),
+                ),
+                Style::Squares => c.draw_series(data.into_iter().map(move |p| {
+                    EmptyElement::at(p)
+                        + Rectangle::new(
+                            [(-4, -4), (4, 4)],
+                            ShapeStyle::from(&color).stroke_width(2),
+                        )
+                })),
+            };
+            if let Ok(d) = drawn {
+                if !s.label.is_empty() {
+                    let st = s.style;
+                    d.label(s.label.clone()).legend(move |(x, y)| match st {
+                        Style::Points => {
+                            Circle::new((x + 10, y), 4, ShapeStyle::from(&color).stroke_width(2))
+                                .into_dyn()
+                        }
+                        Style::Squares => Rectangle::new(
+                            [(x + 6, y - 4), (x + 14, y + 4)],
+                            ShapeStyle::from(&color).stroke_width(2),
+                        )
+                        .into_dyn(),
+                        _ => PathElement::new(
+                            vec![(x, y), (x + 20, y)],
+                            ShapeStyle::from(&color).stroke_width(2),
+                        )
+                        .into_dyn(),
+                    });
+                }
+            }
+        }
+        let _ = c
+            .configure_series_labels()
+            .position(chart.legend.clone())
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK.mix(0.4))
+            .label_font(("sans-serif", 13))
+            .draw();
+        let _ = root.present();
+    }
+    svg
+}
+
+fn svg_placeholder(title: &str) -> String {
+    format!("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"640\" height=\"60\"><text x=\"10\" y=\"30\">{title}: no data</text></svg>\n")
+}
+
+/// A scalar field over $[0,1]\times[y_0, y_1]$ as a colour map, with optional arrows and the
+/// sheet's base shape, and a colour bar. `cells` are (x, y, value, arrow) on a regular grid of
+/// `nx` x `ny` cell centres.
+pub struct FieldMap {
+    pub title: String,
+    pub bar_label: String,
+    pub nx: usize,
+    pub ny: usize,
+    pub ly: f64,
+    pub values: Vec<f64>,
+    pub arrows: Vec<(f64, f64, f64, f64)>,
+    pub curve: Vec<(f64, f64)>,
+    pub symmetric: bool,
+}
+
+/// Render a field map as SVG (640 x 520).
+pub fn render_field(f: &FieldMap) -> String {
+    register_font();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (640, 520)).into_drawing_area();
+        let _ = root.fill(&WHITE);
+        let (main, bar) = root.split_horizontally(520);
+        let (mut lo, mut hi) = f
+            .values
+            .iter()
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        if f.symmetric {
+            let m = lo.abs().max(hi.abs());
+            lo = -m;
+            hi = m;
+        }
+        if hi.is_nan() || lo.is_nan() || hi <= lo {
+            hi = lo + 1.0;
+        }
+        let mut c = match ChartBuilder::on(&main)
+            .caption(&f.title, ("sans-serif", 17))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(52)
+            .build_cartesian_2d(0.0..1.0, -f.ly / 2.0..f.ly / 2.0)
+        {
+            Ok(c) => c,
+            Err(_) => return svg_placeholder(&f.title),
+        };
+        let _ = c
+            .configure_mesh()
+            .x_desc("x")
+            .y_desc("y")
+            .disable_mesh()
+            .label_style(("sans-serif", 13))
+            .axis_desc_style(("sans-serif", 15))
+            .draw();
+        let (dx, dy) = (1.0 / f.nx as f64, f.ly / f.ny as f64);
+        let _ = c.draw_series((0..f.ny).flat_map(|j| (0..f.nx).map(move |i| (i, j))).map(
+            |(i, j)| {
+                let v = f.values[j * f.nx + i];
+                let x = i as f64 * dx;
+                let y = -f.ly / 2.0 + j as f64 * dy;
+                Rectangle::new(
+                    [(x, y), (x + dx, y + dy)],
+                    ViridisRGB::get_color_normalized(v, lo, hi).filled(),
+                )
+            },
+        ));
+        for &(x, y, u, v) in &f.arrows {
+            let (x1, y1) = (x + u, y + v);
+            let _ = c.draw_series(std::iter::once(PathElement::new(
+                vec![(x, y), (x1, y1)],
+                WHITE.stroke_width(1),
+            )));
+            // Arrow head: two short strokes back from the tip.
+            let (l, a) = ((u * u + v * v).sqrt(), 0.35);
+            if l > 0.0 {
+                let (ux, uy) = (u / l, v / l);
+                let h = 0.3 * l;
+                for s in [a, -a] {
+                    let (c_, s_) = (
+                        f64::cos(std::f64::consts::PI - s),
+                        f64::sin(std::f64::consts::PI - s),
+                    );
+                    let hx = x1 + h * (ux * c_ - uy * s_);
+                    let hy = y1 + h * (ux * s_ + uy * c_);
+                    let _ = c.draw_series(std::iter::once(PathElement::new(
+                        vec![(x1, y1), (hx, hy)],
+                        WHITE.stroke_width(1),
+                    )));
+                }
+            }
+        }
+        if !f.curve.is_empty() {
+            let _ = c.draw_series(LineSeries::new(f.curve.clone(), BLACK.stroke_width(3)));
+        }
+        // Colour bar.
+        if let Ok(mut b) = ChartBuilder::on(&bar)
+            .margin_top(40)
+            .margin_bottom(52)
+            .margin_right(8)
+            .y_label_area_size(50)
+            .caption(&f.bar_label, ("sans-serif", 12))
+            .build_cartesian_2d(0.0..1.0, lo..hi)
+        {
+            let _ = b
+                .configure_mesh()
+                .disable_mesh()
+                .disable_x_axis()
+                .y_labels(6)
+                .y_label_formatter(&|v| tick(false, *v))
+                .label_style(("sans-serif", 11))
+                .draw();
+            let steps = 64;
+            let _ = b.draw_series((0..steps).map(|k| {
+                let v0 = lo + (hi - lo) * k as f64 / steps as f64;
+                let v1 = lo + (hi - lo) * (k + 1) as f64 / steps as f64;
+                Rectangle::new(
+                    [(0.0, v0), (1.0, v1)],
+                    ViridisRGB::get_color_normalized(0.5 * (v0 + v1), lo, hi).filled(),
+                )
+            }));
+        }
+        let _ = root.present();
+    }
+    svg
+}
