@@ -4,6 +4,12 @@
 //! For a given N the fluid sum converges like $m^{-5}$ once $m \gg N$; "converged" means M is
 //! doubled from $2N$ until $\sigma$ changes by less than 1e-13 relative (bounded by
 //! [`crate::Truncation`]'s largest M).
+//!
+//! ```
+//! let r = fluttering_runtime::convergence::rates(8, 7, 0.1, 2.0)?;
+//! assert!((r.sigma - 4.0607523).abs() < 1e-6);
+//! # Ok::<(), fluttering_runtime::Error>(())
+//! ```
 
 use crate::matrices::{AddedMass, ModalMatrices};
 use crate::stability::{compressibility, About, GrowthRates, Spectrum};

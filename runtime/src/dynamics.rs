@@ -16,6 +16,17 @@
 //! * $t_p$: the first local minimum of $E^p_{sh} = V A\cdot A$ after $E^p_{sh}$ has fallen below
 //!   $(E(0) + \pi^2\Delta)/2$ (so round-off wiggles at the start never count);
 //! * the first maximum of $y(1/2, t)$ with $y(1/2, t) > y(1/2, 0)$.
+//!
+//! ```
+//! use fluttering_runtime::dynamics::{simulate, Options};
+//! use fluttering_runtime::matrices::ModalMatrices;
+//! use fluttering_runtime::{Chamber, Excess, InitialVolume, Truncation};
+//! let m = ModalMatrices::new(Truncation::new(2)?, Chamber::new(100.0, 2.0)?);
+//! let v0 = InitialVolume::from_ratio(Excess::new(0.01)?, 0.01)?;
+//! let (summary, _) = simulate(&m, v0, Options::default())?;
+//! assert!(summary.sigma_t_peak.unwrap() > 5.0 && summary.energy_drift < 1e-10);
+//! # Ok::<(), fluttering_runtime::Error>(())
+//! ```
 
 use crate::integrator::{Dop853, System};
 use crate::matrices::{ModalMatrices, Parity};

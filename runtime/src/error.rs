@@ -1,4 +1,9 @@
 //! Errors of the model: every invalid input is a value naming what was wrong.
+//!
+//! ```
+//! let e = fluttering_runtime::Chamber::new(-1.0, 2.0).unwrap_err();
+//! assert_eq!(e.to_string(), "lambda = -1 is out of range: lambda must be finite and > 0");
+//! ```
 
 /// What went wrong.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -11,6 +11,15 @@
 //! $|s| \le L_y/2$) is evaluated as
 //! $\mathrm{sgn}(s)\,e^{\pi m(|s| - L_y/2)}\,(1 - e^{-2\pi m|s|})/(1 + e^{-\pi m L_y})$, so any
 //! $L_y$ and $M$ work.
+//!
+//! ```
+//! use fluttering_runtime::fields::{Flow, Side};
+//! use fluttering_runtime::{Coefficients, Truncation};
+//! let c = Coefficients::new(Truncation::new(4)?);
+//! let flow = Flow::new(&c, 2.0, &[1.0, 0.0, 0.0, 0.0]);
+//! assert_eq!(flow.potential(0.3, 1.0, Side::Upper), 0.0); // phi vanishes on the walls
+//! # Ok::<(), fluttering_runtime::Error>(())
+//! ```
 
 use fluttering_derive::Coefficients;
 use std::f64::consts::PI;

@@ -11,6 +11,18 @@
 //! (its sparse output: in 0.6.2 its dense output at the final time returned a diverged value
 //! on the pendulum test below, another reason not to build on it). Systems are autonomous, so
 //! the stage nodes $c_i$ are not needed.
+//!
+//! ```
+//! use fluttering_runtime::integrator::{Dop853, System};
+//! struct Decay;
+//! impl System for Decay {
+//!     fn rhs(&mut self, y: &[f64], dy: &mut [f64]) { dy[0] = -y[0]; }
+//! }
+//! let mut s = Dop853::new(&mut Decay, 0.0, &[1.0], 1e-12, 1e-14, 10_000)?;
+//! while s.x() < 1.0 { s.step(&mut Decay, 1.0)?; }
+//! assert!((s.y()[0] - (-1f64).exp()).abs() < 1e-11);
+//! # Ok::<(), fluttering_runtime::Error>(())
+//! ```
 
 use crate::dop853_tableau::{A, B, BHH, D, E};
 use crate::Error;

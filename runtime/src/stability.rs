@@ -13,6 +13,17 @@
 //! block carries the instability. By Sylvester's law of inertia the number of negative $\mu$ in a
 //! block equals the number of negative eigenvalues of its $Z^T K Z$, which lets a sweep for the
 //! growth rate skip blocks that cannot be unstable ([`growth_rate`]).
+//!
+//! ```
+//! use fluttering_runtime::matrices::ModalMatrices;
+//! use fluttering_runtime::stability::{growth_rate, growth_rate_n2, About, Spectrum};
+//! use fluttering_runtime::{Chamber, Excess, Truncation};
+//! let m = ModalMatrices::new(Truncation::new(2)?, Chamber::new(0.1, 2.0)?);
+//! assert!((growth_rate(&m)? - growth_rate_n2(0.1, 2.0)).abs() < 1e-12);
+//! let s = Spectrum::new(&m, About::First, Excess::new(0.01)?)?;
+//! assert!(s.principal().unwrap().sigma.im > 0.0); // oscillation about the first mode
+//! # Ok::<(), fluttering_runtime::Error>(())
+//! ```
 
 use crate::fields;
 use crate::matrices::{AddedMass, ModalMatrices, Parity};

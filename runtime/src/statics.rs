@@ -22,6 +22,16 @@
 //! The branches meet at $u = \pi$ exactly (STA-3). The bending energy of either branch is
 //! $E = \frac12\int y''^2 = F_x\Delta - p_{ud} v_{du}/4$: multiply the static equation by $y$ and
 //! integrate by parts (hinged ends), then use the constraint and $\int y = v_{du}/2$.
+//!
+//! ```
+//! use fluttering_runtime::statics::{Branch, StaticState};
+//! use fluttering_runtime::{Excess, InitialVolume};
+//! let v0 = InitialVolume::from_ratio(Excess::new(0.01)?, 0.5)?;
+//! let s = StaticState::solve(v0)?;
+//! assert_eq!(s.branch(), Branch::Asymmetric);
+//! assert!((s.fx() - 4.0 * std::f64::consts::PI.powi(2)).abs() < 1e-12);
+//! # Ok::<(), fluttering_runtime::Error>(())
+//! ```
 
 use crate::params::{Excess, InitialVolume};
 use crate::{Error, Truncation};

@@ -4,6 +4,12 @@
 //! $B = Eh^3/(12(1-\nu^2))$ (per unit width), $t_\star = L^2(\rho_{sh}h/B)^{1/2}$,
 //! $\lambda = \rho_{sh}h/(\rho_\ell L)$, $\Delta = (L - L_x)/L$, $L_y = \tilde L_y/L$;
 //! times scale by $t_\star$, pressures by $B/L^3$, volumes by $L^2 W$.
+//!
+//! ```
+//! let s = fluttering_runtime::units::pet_in_water().scales()?;
+//! assert!((s.bending_modulus - 9.16e-5).abs() < 1e-7); // the paper's B ~ 9e-5 J
+//! # Ok::<(), fluttering_runtime::Error>(())
+//! ```
 
 use crate::params::positive;
 use crate::Error;
@@ -12,32 +18,32 @@ use std::f64::consts::PI;
 /// A physical configuration, SI units.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Physical {
-    /// Sheet length $L$ [m].
+    /// Sheet length $L$ (m).
     pub sheet_length: f64,
-    /// Chamber length $L_x$ [m] (< L).
+    /// Chamber length $L_x$ (m) (< L).
     pub chamber_length: f64,
-    /// Chamber height $\tilde L_y$ [m].
+    /// Chamber height $\tilde L_y$ (m).
     pub chamber_height: f64,
-    /// Chamber width $W$ [m].
+    /// Chamber width $W$ (m).
     pub chamber_width: f64,
-    /// Sheet thickness $h$ [m].
+    /// Sheet thickness $h$ (m).
     pub thickness: f64,
-    /// Young's modulus $E$ [Pa].
+    /// Young's modulus $E$ (Pa).
     pub youngs_modulus: f64,
     /// Poisson ratio $\nu$ in $[0, 1/2]$.
     pub poisson_ratio: f64,
-    /// Sheet density $\rho_{sh}$ [kg/m^3].
+    /// Sheet density $\rho_{sh}$ (kg/m^3).
     pub sheet_density: f64,
-    /// Fluid density $\rho_\ell$ [kg/m^3].
+    /// Fluid density $\rho_\ell$ (kg/m^3).
     pub fluid_density: f64,
 }
 
 /// The derived scales and nondimensional parameters.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Scales {
-    /// $B$ [J] (N m, per unit width).
+    /// $B$ (J) (N m, per unit width).
     pub bending_modulus: f64,
-    /// $t_\star$ [s].
+    /// $t_\star$ (s).
     pub t_star: f64,
     /// $\lambda$.
     pub lambda: f64,
@@ -45,11 +51,11 @@ pub struct Scales {
     pub ly: f64,
     /// $\Delta$.
     pub delta: f64,
-    /// $B/L^3$ [Pa]: the pressure scale.
+    /// $B/L^3$ (Pa): the pressure scale.
     pub pressure: f64,
-    /// $L^2 W$ [m^3]: the volume scale.
+    /// $L^2 W$ (m^3): the volume scale.
     pub volume: f64,
-    /// $L/t_\star$ [m/s]: the velocity scale.
+    /// $L/t_\star$ (m/s): the velocity scale.
     pub velocity: f64,
 }
 
@@ -90,7 +96,7 @@ impl Physical {
     }
 
     /// $\tilde\sigma = \frac{\sqrt3\pi^2}{\sqrt{1 + \frac{8}{\pi^2}\frac{\rho_\ell\tilde L_y}{\rho_{sh}h}}}
-    /// \left(\frac{B}{\rho_{sh}hL^4}\right)^{1/2}$ [1/s] (eq. exp-sigma-tp-1).
+    /// \left(\frac{B}{\rho_{sh}hL^4}\right)^{1/2}$ (1/s) (eq. exp-sigma-tp-1).
     pub fn growth_rate_si(&self) -> Result<f64, Error> {
         let s = self.scales()?;
         let ratio =
@@ -104,7 +110,7 @@ impl Physical {
     }
 
     /// $\tilde\omega = \frac{2\sqrt3\pi^2}{\sqrt{1 + \frac{128}{9\pi^3}\tanh(\frac{\pi\tilde L_y}{2L})\frac{\rho_\ell L}{\rho_{sh}h}}}
-    /// \left(\frac{B}{\rho_{sh}hL^4}\right)^{1/2}$ [1/s] (eq. dimensional-omega).
+    /// \left(\frac{B}{\rho_{sh}hL^4}\right)^{1/2}$ (1/s) (eq. dimensional-omega).
     pub fn frequency_si(&self) -> Result<f64, Error> {
         let s = self.scales()?;
         let th = (PI * self.chamber_height / (2.0 * self.sheet_length)).tanh();
@@ -117,7 +123,7 @@ impl Physical {
         )
     }
 
-    /// $\tilde v_{du}^{cr} = \frac{2(3+\pi^2)}{\pi\sqrt{3(15+2\pi^2)}}\tilde\Delta^{1/2}L^{3/2}W$ [m^3]
+    /// $\tilde v_{du}^{cr} = \frac{2(3+\pi^2)}{\pi\sqrt{3(15+2\pi^2)}}\tilde\Delta^{1/2}L^{3/2}W$ (m^3)
     /// (sec. discussion).
     pub fn v_critical_si(&self) -> f64 {
         let dt = self.sheet_length - self.chamber_length;
@@ -127,7 +133,7 @@ impl Physical {
             * self.chamber_width
     }
 
-    /// The first-mode volume difference $\frac{8}{\pi^2}\tilde\Delta^{1/2}L^{3/2}W$ [m^3]
+    /// The first-mode volume difference $\frac{8}{\pi^2}\tilde\Delta^{1/2}L^{3/2}W$ (m^3)
     /// (sec. discussion).
     pub fn first_mode_volume_si(&self) -> f64 {
         let dt = self.sheet_length - self.chamber_length;

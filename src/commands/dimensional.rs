@@ -10,34 +10,34 @@ use serde::Serialize;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Sheet length L [m].
+    /// Sheet length L (m).
     #[arg(long)]
     pub sheet_length: f64,
-    /// Chamber length L_x [m].
+    /// Chamber length L_x (m).
     #[arg(long)]
     pub chamber_length: f64,
-    /// Chamber height [m].
+    /// Chamber height (m).
     #[arg(long)]
     pub chamber_height: f64,
-    /// Chamber width W [m].
+    /// Chamber width W (m).
     #[arg(long)]
     pub chamber_width: f64,
-    /// Sheet thickness h [m].
+    /// Sheet thickness h (m).
     #[arg(long)]
     pub thickness: f64,
-    /// Young's modulus E [Pa].
+    /// Young's modulus E (Pa).
     #[arg(long)]
     pub youngs_modulus: f64,
     /// Poisson ratio nu.
     #[arg(long)]
     pub poisson_ratio: f64,
-    /// Sheet density [kg/m^3].
+    /// Sheet density (kg/m^3).
     #[arg(long)]
     pub sheet_density: f64,
-    /// Fluid density [kg/m^3].
+    /// Fluid density (kg/m^3).
     #[arg(long)]
     pub fluid_density: f64,
-    /// Fluid viscosity [Pa s], for the Reynolds number.
+    /// Fluid viscosity (Pa s), for the Reynolds number.
     #[arg(long)]
     pub viscosity: Option<f64>,
     /// v_du(0)/v_du^cr for t_peak and pbar(t_peak).

@@ -226,7 +226,7 @@ fn svg_placeholder(title: &str) -> String {
     format!("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"640\" height=\"60\"><text x=\"10\" y=\"30\">{title}: no data</text></svg>\n")
 }
 
-/// A scalar field over $[0,1]\times[y_0, y_1]$ as a colour map, with optional arrows and the
+/// A scalar field over the unit-by-L_y chamber as a colour map, with optional arrows and the
 /// sheet's base shape, and a colour bar. `cells` are (x, y, value, arrow) on a regular grid of
 /// `nx` x `ny` cell centres.
 pub struct FieldMap {

@@ -17,6 +17,12 @@
 //!
 //! A claim that splits into several checks reports each as its own entry (DYN-4a, DYN-4b, ...)
 //! and gets the worst verdict of its entries.
+//!
+//! ```
+//! use fluttering_runtime::claims::{run, Case, Verdict};
+//! let report = run(&[Case { lambda: 0.5, ..Case::default() }], Some("LIN-2"));
+//! assert!(report.claims.iter().all(|e| e.verdict == Verdict::Holds));
+//! ```
 
 mod dim;
 mod lin;
