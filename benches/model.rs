@@ -33,7 +33,7 @@ fn lambdas(k: usize) -> Vec<f64> {
 }
 
 fn sweep(n: usize) -> f64 {
-    let added = AddedMass::new(Coefficients::new(Truncation::new(n).unwrap()), 2.0);
+    let added = AddedMass::new(Coefficients::new(Truncation::new(n).unwrap()), 2.0).unwrap();
     let mut rates = GrowthRates::new(&added).unwrap();
     lambdas(1000)
         .into_iter()

@@ -68,18 +68,25 @@ fn exact(num: i128, den: i128, pi_power: i32) -> Exact {
 
 /// $h(k) = 1/k$ for odd $k$ (either sign), $0$ for even $k$ (including $0$).
 pub fn h(k: i64) -> Exact {
+    h_wide(k as i128)
+}
+
+fn h_wide(k: i128) -> Exact {
     if k % 2 == 0 {
         Exact::ZERO
     } else {
-        exact(1, k as i128, 0)
+        exact(1, k, 0)
     }
 }
 
 /// $W(n,m) = \int_0^1 \sin(\pi n x)\cos(\pi m x)\,dx = \frac{h(n-m)+h(n+m)}{\pi}$
-/// (eq. TVC-matrices); zero unless $n + m$ is odd.
+/// (eq. TVC-matrices); zero unless $n + m$ is odd. Exact for every $n, m < 2^{63}$ (the sum
+/// is formed in `i128`); beyond that the rational addition would overflow and the result is 0.
 pub fn w(n: usize, m: usize) -> Exact {
-    let (n, m) = (n as i64, m as i64);
-    let rational = h(n - m).checked_add(&h(n + m)).unwrap_or(Exact::ZERO);
+    let (n, m) = (n as i128, m as i128);
+    let rational = h_wide(n - m)
+        .checked_add(&h_wide(n + m))
+        .unwrap_or(Exact::ZERO);
     exact(rational.num(), rational.den(), -1)
 }
 
@@ -125,13 +132,15 @@ pub fn t_fluid_piece(m: usize, n: usize, k: usize) -> Exact {
 }
 
 /// Diagonal of the bending stiffness, $V_{nn} = \frac{\pi^4}{4} n^4$ (eq. TVC-matrices-2).
+/// Exact for $n < 2^{31}$; the numerator saturates at `i128::MAX` beyond.
 pub fn v(n: usize) -> Exact {
-    exact((n as i128).pow(4), 4, 4)
+    exact((n as i128).saturating_pow(4), 4, 4)
 }
 
 /// Diagonal of the constraint matrix, $C_{nn} = \frac{\pi^2}{4} n^2$ (eq. TVC-matrices-2).
+/// Exact for $n < 2^{63}$.
 pub fn c(n: usize) -> Exact {
-    exact((n as i128).pow(2), 4, 2)
+    exact((n as i128).saturating_pow(2), 4, 2)
 }
 
 /// The coefficients of one truncation as `f64` tables, for run-time use at any N.

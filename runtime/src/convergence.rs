@@ -18,7 +18,7 @@ use crate::{Chamber, Coefficients, Error, Excess, Truncation};
 /// The smallest M (doubling from 2N) past which sigma changes by less than 1e-13.
 pub fn converged_fluid_modes(n: usize, lambda: f64, ly: f64) -> Result<usize, Error> {
     let sigma = |m: usize| -> Result<f64, Error> {
-        let added = AddedMass::new(Coefficients::new(Truncation::with_fluid_modes(n, m)?), ly);
+        let added = AddedMass::new(Coefficients::new(Truncation::with_fluid_modes(n, m)?), ly)?;
         GrowthRates::new(&added)?.at(lambda)
     };
     let mut m = 2 * n;

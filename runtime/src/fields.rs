@@ -77,11 +77,13 @@ impl Flow {
         self.a0
     }
 
-    /// $a_m = -c_m$ for $m = 1..M$ (eq. am-sol-2). Underflows to 0 where
+    /// $a_m = -c_m$ for $m = 1..M$ (eq. am-sol-2), 0 outside that range. Underflows to 0 where
     /// $\cosh(\pi m L_y/2)$ overflows; the fields never use it.
     pub fn a(&self, m: usize) -> f64 {
-        let k = PI * m as f64;
-        self.b[m - 1] / (k * self.ly / 2.0).cosh()
+        match m.checked_sub(1).and_then(|i| self.b.get(i)) {
+            Some(b) => b / (PI * m as f64 * self.ly / 2.0).cosh(),
+            None => 0.0,
+        }
     }
 
     fn s(&self, y: f64, side: Side) -> f64 {

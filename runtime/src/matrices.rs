@@ -69,8 +69,15 @@ pub struct AddedMass {
 
 impl AddedMass {
     /// Assemble $G(L_y)$ from the rank-one pieces, one parity block per fluid mode:
-    /// O(N^2 M / 4) work.
-    pub fn new(coefficients: Coefficients, ly: f64) -> AddedMass {
+    /// O(N^2 M / 4) work. `ly` must be finite and > 0.
+    pub fn new(coefficients: Coefficients, ly: f64) -> Result<AddedMass, crate::Error> {
+        Ok(AddedMass::assemble(
+            coefficients,
+            crate::params::positive("L_y", ly)?,
+        ))
+    }
+
+    fn assemble(coefficients: Coefficients, ly: f64) -> AddedMass {
         let t = coefficients.truncation();
         let (n, m_max) = (t.sheet_modes(), t.fluid_modes());
         let mut g = DMatrix::zeros(n, n);
@@ -137,7 +144,7 @@ pub struct ModalMatrices {
 impl ModalMatrices {
     /// Build T, V, C (eq. TVC-matrices).
     pub fn new(truncation: Truncation, chamber: Chamber) -> ModalMatrices {
-        let added = AddedMass::new(Coefficients::new(truncation), chamber.ly());
+        let added = AddedMass::assemble(Coefficients::new(truncation), chamber.ly());
         ModalMatrices::from_added_mass(&added, chamber)
     }
 

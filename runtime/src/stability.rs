@@ -536,8 +536,9 @@ impl GrowthRates {
         })
     }
 
-    /// $\sigma(\lambda)$ (`lambda` validated by the caller's [`crate::Chamber`]).
+    /// $\sigma(\lambda)$; `lambda` must be finite and > 0.
     pub fn at(&mut self, lambda: f64) -> Result<f64, Error> {
+        let lambda = crate::params::positive("lambda", lambda)?;
         let mut best = 0.0f64;
         for b in &mut self.blocks {
             best = best.max(-b.smallest(lambda, self.sheet)?);
@@ -602,7 +603,7 @@ mod tests {
     fn continuation_matches_the_full_eigen_solve() {
         for n in [3, 8, 33] {
             let tr = Truncation::new(n).unwrap();
-            let added = AddedMass::new(fluttering_derive::Coefficients::new(tr), 2.0);
+            let added = AddedMass::new(fluttering_derive::Coefficients::new(tr), 2.0).unwrap();
             let mut sweep = GrowthRates::new(&added).unwrap();
             for k in 0..40 {
                 let lambda = 1e-3 * 1e6f64.powf(k as f64 / 39.0);

@@ -200,7 +200,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), (String, u8)> {
     let tr = args.model.truncation().map_err(bad)?;
     args.model.chamber(lo).map_err(bad)?;
     let about = args.about.about();
-    let added = AddedMass::new(Coefficients::new(tr), args.model.ly);
+    let added = AddedMass::new(Coefficients::new(tr), args.model.ly).map_err(bad)?;
     let mut rates = GrowthRates::new(&added).map_err(bad)?;
     let delta = Excess::new(0.01).map_err(bad)?;
     let stdout = std::io::stdout();

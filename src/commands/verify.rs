@@ -35,32 +35,39 @@ pub fn load_cases(path: &std::path::Path) -> Result<Vec<Case>, String> {
     let text =
         std::fs::read_to_string(path).map_err(|e| format!("--cases {}: {e}", path.display()))?;
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    // JSON by extension, TOML by extension, else whichever parses (JSON first).
-    let is_json = ext == "json"
-        || (ext != "toml" && serde_json::from_str::<serde_json::Value>(&text).is_ok());
+    parse_cases(&text, &path.display().to_string(), ext)
+}
+
+/// Parse the text of a `--cases` file named `name` with extension `ext` (`json`, `toml`, or
+/// anything else: JSON if it parses as JSON, else TOML) and validate every case.
+pub fn parse_cases(text: &str, name: &str, ext: &str) -> Result<Vec<Case>, String> {
+    let is_json =
+        ext == "json" || (ext != "toml" && serde_json::from_str::<serde_json::Value>(text).is_ok());
     let cases: Vec<Case> = if is_json {
-        serde_json::from_str(&text).map_err(|e| {
+        serde_json::from_str(text).map_err(|e| {
             format!(
-                "--cases {}: line {}, column {}: {e}",
-                path.display(),
+                "--cases {name}: line {}, column {}: {e}",
                 e.line(),
                 e.column()
             )
         })?
     } else {
-        let t: TomlCases = toml::from_str(&text).map_err(|e| {
+        let t: TomlCases = toml::from_str(text).map_err(|e| {
             // The parser's span covers the offending table; point at the named field if the
             // message names one (`unknown field `x``), else at the span's first line.
             let line = e.span().map(|s| {
                 let field = e.message().split('`').nth(1).filter(|f| !f.is_empty());
                 let at = field
-                    .and_then(|f| text[s.start..].find(f).map(|i| s.start + i))
+                    .and_then(|f| {
+                        text.get(s.start..)
+                            .and_then(|rest| rest.find(f))
+                            .map(|i| s.start + i)
+                    })
                     .unwrap_or(s.start);
-                text[..at].matches('\n').count() + 1
+                text.get(..at).unwrap_or(text).matches('\n').count() + 1
             });
             format!(
-                "--cases {}{}: {}",
-                path.display(),
+                "--cases {name}{}: {}",
                 line.map(|l| format!(": line {l}")).unwrap_or_default(),
                 e.message()
             )
@@ -68,7 +75,7 @@ pub fn load_cases(path: &std::path::Path) -> Result<Vec<Case>, String> {
         t.case
     };
     if cases.is_empty() {
-        return Err(format!("--cases {}: no cases", path.display()));
+        return Err(format!("--cases {name}: no cases"));
     }
     for (i, c) in cases.iter().enumerate() {
         let check = c
@@ -77,7 +84,7 @@ pub fn load_cases(path: &std::path::Path) -> Result<Vec<Case>, String> {
             .and_then(|_| c.chamber().map(|_| ()))
             .and_then(|_| c.initial_volume().map(|_| ()));
         if let Err(e) = check {
-            return Err(format!("--cases {}: case {}: {e}", path.display(), i + 1));
+            return Err(format!("--cases {name}: case {}: {e}", i + 1));
         }
     }
     Ok(cases)

@@ -166,7 +166,8 @@ fn sigma_second() -> Result<Figure, Error> {
         .iter()
         .map(|&l| (l, stability::growth_rate_n2(l, LY)))
         .collect();
-    let mut rates8 = GrowthRates::new(&AddedMass::new(Coefficients::new(Truncation::new(8)?), LY))?;
+    let mut rates8 =
+        GrowthRates::new(&AddedMass::new(Coefficients::new(Truncation::new(8)?), LY)?)?;
     let n8: Vec<(f64, f64)> = lambdas
         .iter()
         .map(|&l| Ok((l, rates8.at(l)?)))
@@ -175,7 +176,7 @@ fn sigma_second() -> Result<Figure, Error> {
     let mut rates_c = GrowthRates::new(&AddedMass::new(
         Coefficients::new(Truncation::with_fluid_modes(64, m)?),
         LY,
-    ))?;
+    )?)?;
     let conv: Vec<(f64, f64)> = lambdas
         .iter()
         .step_by(4)

@@ -40,8 +40,8 @@ fn cli(args: &[&str]) -> Result<String, String> {
     let argv: Vec<&str> = std::iter::once("fluttering")
         .chain(args.iter().copied())
         .collect();
-    let parsed = crate::Cli::try_parse_from(&argv).map_err(|e| format!("{args:?}: {e}"))?;
-    let out = crate::execute(&parsed);
+    let parsed = crate::cli::Cli::try_parse_from(&argv).map_err(|e| format!("{args:?}: {e}"))?;
+    let out = crate::cli::execute(&parsed);
     if out.code != 0 {
         return Err(format!("{args:?}: {}", out.stderr.unwrap_or_default()));
     }

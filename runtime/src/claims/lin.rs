@@ -113,7 +113,7 @@ fn lin2(case: &Case) -> Result<Vec<Entry>, Error> {
 fn lin3(_: &Case) -> Result<Vec<Entry>, Error> {
     let ly = 2.0;
     let (mut worst, mut at) = (0.0f64, 1.0);
-    let added = crate::matrices::AddedMass::new(Coefficients::new(Truncation::new(8)?), ly);
+    let added = crate::matrices::AddedMass::new(Coefficients::new(Truncation::new(8)?), ly)?;
     let mut rates = stability::GrowthRates::new(&added)?;
     for lambda in logspace(1e-3, 1e3, 61) {
         let s2 = stability::growth_rate_n2(lambda, ly);

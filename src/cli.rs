@@ -1,0 +1,188 @@
+//! The command line: parsing, dispatch to the subcommands, exit statuses.
+
+use crate::commands;
+use crate::docs;
+use crate::output::Format;
+use clap::{Parser, Subcommand};
+use std::io::Write;
+use std::process::ExitCode;
+
+/// Fluttering induced flow in a closed chamber: verified small-amplitude model.
+#[derive(Parser, Debug)]
+#[command(
+    name = "fluttering",
+    version,
+    about,
+    args_conflicts_with_subcommands = true
+)]
+pub struct Cli {
+    /// Output format.
+    #[arg(long, global = true, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Check every claim of the paper against independent numerics (the default).
+    Verify(commands::verify::Args),
+    /// The modal matrices W, T, V, C of one truncation (eq. TVC-matrices).
+    #[command(allow_negative_numbers = true)]
+    Matrices(commands::matrices::Args),
+    /// The static equilibrium for a volume difference (sec. recap-static).
+    #[command(allow_negative_numbers = true)]
+    Statics(commands::statics::Args),
+    /// Linear stability about the first or second buckling mode (eq. lin-eqn-app).
+    #[command(allow_negative_numbers = true)]
+    Stability(commands::stability::Args),
+    /// Sweeps over many parameter values.
+    #[command(subcommand)]
+    Sweep(Sweep),
+    /// The constrained dynamics from the static shape (eq. eom-An).
+    #[command(allow_negative_numbers = true)]
+    Simulate(commands::simulate::Args),
+    /// Write the documentation pages and figures (or check that they are fresh).
+    Docs(docs::Args),
+    /// Beyond the paper: convergence in N and the effect of the fluid-sum cut.
+    Convergence(commands::convergence::Args),
+    /// A physical chamber in SI units (sec. discussion).
+    #[command(allow_negative_numbers = true)]
+    Dimensional(commands::dimensional::Args),
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Sweep {
+    /// sigma (about 2) or omega (about 1) for log-spaced lambdas, as CSV rows flushed one by one.
+    #[command(allow_negative_numbers = true)]
+    Stability(commands::stability::SweepArgs),
+}
+
+/// What a command printed and how it ended.
+pub struct Outcome {
+    pub stdout: String,
+    pub stderr: Option<String>,
+    pub code: u8,
+}
+
+impl Outcome {
+    fn ok(stdout: String) -> Outcome {
+        Outcome {
+            stdout,
+            stderr: None,
+            code: 0,
+        }
+    }
+
+    fn error(message: String, code: u8) -> Outcome {
+        Outcome {
+            stdout: String::new(),
+            stderr: Some(format!("error: {message}")),
+            code,
+        }
+    }
+}
+
+/// Run a parsed command line. `verify` exits 0 when every check ran (a claim that fails is a
+/// result), 1 when a check could not be computed, 2 on bad input; every other command exits 2
+/// on bad input. `sweep` and `docs` write as they go.
+pub fn execute(cli: &Cli) -> Outcome {
+    let model = |r: Result<String, fluttering_runtime::Error>| match r {
+        Ok(text) => Outcome::ok(text),
+        Err(e) => Outcome::error(flagged(&e), 2),
+    };
+    let verify = |args: &commands::verify::Args| match commands::verify::run(args, cli.format) {
+        Ok((text, true)) => Outcome::ok(text),
+        Ok((text, false)) => Outcome {
+            stdout: text,
+            stderr: Some("error: some checks could not be computed (listed at the end)".into()),
+            code: 1,
+        },
+        Err(e) => Outcome::error(e, 2),
+    };
+    match &cli.command {
+        Some(Command::Matrices(args)) => model(commands::matrices::run(args, cli.format)),
+        Some(Command::Statics(args)) => model(commands::statics::run(args, cli.format)),
+        Some(Command::Stability(args)) => model(commands::stability::run(args, cli.format)),
+        Some(Command::Simulate(args)) => model(commands::simulate::run(args, cli.format)),
+        Some(Command::Dimensional(args)) => model(commands::dimensional::run(args, cli.format)),
+        Some(Command::Convergence(args)) => model(commands::convergence::run(args, cli.format)),
+        Some(Command::Sweep(Sweep::Stability(args))) => match commands::stability::sweep(args) {
+            Ok(()) => Outcome::ok(String::new()),
+            Err((e, code)) => Outcome::error(e, code),
+        },
+        Some(Command::Docs(args)) => match docs::run(args) {
+            Ok(text) => Outcome::ok(text),
+            Err((e, code)) => Outcome::error(e, code),
+        },
+        Some(Command::Verify(args)) => verify(args),
+        None => verify(&commands::verify::Args::default()),
+    }
+}
+
+/// Parse `args` (with the program name first) and run; clap's own errors (unknown flags,
+/// malformed values) exit 2 with its message.
+pub fn run_args<I, T>(args: I) -> Outcome
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    match Cli::try_parse_from(args) {
+        Ok(cli) => execute(&cli),
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let text = e.render().to_string();
+            if code == 0 {
+                Outcome {
+                    stdout: text,
+                    stderr: None,
+                    code,
+                }
+            } else {
+                Outcome {
+                    stdout: String::new(),
+                    stderr: Some(text.trim_end().to_string()),
+                    code,
+                }
+            }
+        }
+    }
+}
+
+/// The binary's entry point.
+pub fn main() -> ExitCode {
+    let outcome = run_args(std::env::args_os());
+    // A closed pipe (e.g. `| head`) is not an error worth a panic.
+    let _ = std::io::stdout()
+        .lock()
+        .write_all(outcome.stdout.as_bytes());
+    if let Some(e) = outcome.stderr {
+        eprintln!("{e}");
+    }
+    ExitCode::from(outcome.code)
+}
+
+/// The error in one line, led by the flag it concerns.
+fn flagged(e: &fluttering_runtime::Error) -> String {
+    use fluttering_derive::Error as Derive;
+    use fluttering_runtime::Error;
+    let flag = match e {
+        Error::Parameter { name, .. } => match *name {
+            "lambda" => "--lambda",
+            "L_y" => "--ly",
+            "Delta" => "--delta",
+            "v_du(0)" => "--v0",
+            "v0_ratio" => "--v0-ratio",
+            _ => "",
+        },
+        Error::Truncation(Derive::SheetModes { .. }) => "--n",
+        Error::Truncation(Derive::FluidModes { .. }) => "--fluid-modes",
+        Error::Truncation(Derive::TooLarge { .. }) => "--n",
+        _ => "",
+    };
+    if flag.is_empty() {
+        e.to_string()
+    } else {
+        format!("{flag}: {e}")
+    }
+}
