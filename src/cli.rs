@@ -149,8 +149,19 @@ where
     }
 }
 
+/// Set by Ctrl-C: long runs (sweeps) stop after the row in progress, keeping every row
+/// already written, and exit 130. The handler is installed by [`main`] only.
+pub fn interrupt_flag() -> &'static std::sync::atomic::AtomicBool {
+    static FLAG: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    &FLAG
+}
+
 /// The binary's entry point.
 pub fn main() -> ExitCode {
+    // Without a handler (e.g. no signal support) Ctrl-C simply ends the process; rows already
+    // written are flushed either way.
+    let _ =
+        ctrlc::set_handler(|| interrupt_flag().store(true, std::sync::atomic::Ordering::Relaxed));
     let outcome = run_args(std::env::args_os());
     // A closed pipe (e.g. `| head`) is not an error worth a panic.
     let _ = std::io::stdout()

@@ -235,3 +235,22 @@ fn every_input_at_the_edges_is_an_error_or_finite() {
     assert!(s.fx() < 0.0 && s.p_ud().is_finite());
     assert!(v_critical(0.01) < v.get());
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, .. ProptestConfig::default() })]
+
+    /// Energy drift below 1e-10 and constraint drift below 1e-12 up to t_p at rtol 1e-12, and
+    /// two runs bit-identical, over random valid cases.
+    #[test]
+    fn simulations_conserve_and_repeat(n in 2usize..9, log_lambda in -3.0f64..3.0, ly in 0.5f64..5.0, log_ratio in -4.0f64..-0.3) {
+        let m = matrices(n, 10f64.powf(log_lambda), ly);
+        let v0 = InitialVolume::from_ratio(Excess::new(0.01).unwrap(), 10f64.powf(log_ratio)).unwrap();
+        let (a, _) = simulate(&m, v0, Options::default()).unwrap();
+        prop_assert!(a.t_peak.is_some());
+        prop_assert!(a.energy_drift < 1e-10, "energy drift {:e}", a.energy_drift);
+        prop_assert!(a.constraint_drift < 1e-12, "constraint drift {:e}", a.constraint_drift);
+        let (b, _) = simulate(&m, v0, Options::default()).unwrap();
+        prop_assert_eq!(a.t_peak.unwrap().to_bits(), b.t_peak.unwrap().to_bits());
+        prop_assert_eq!(a.p_bar_peak.unwrap().to_bits(), b.p_bar_peak.unwrap().to_bits());
+    }
+}

@@ -268,7 +268,8 @@ pub struct Options {
     pub atol_scale: f64,
     /// Record the state at every accepted step and event.
     pub record: bool,
-    /// Bound on accepted steps (default $10^7$).
+    /// Bound on accepted steps (default $10^6$: a paper-size run takes 50 to 5000; the bound turns
+    /// a run that cannot finish, e.g. very large N at a tiny tolerance, into an error, not a hang).
     pub max_steps: usize,
 }
 
@@ -279,7 +280,7 @@ impl Default for Options {
             rtol: 1e-12,
             atol_scale: 1e-14,
             record: false,
-            max_steps: 10_000_000,
+            max_steps: 1_000_000,
         }
     }
 }

@@ -120,6 +120,15 @@ pub fn peak_time_integral(delta: f64, ly: f64, sigma: f64, v0: f64) -> Result<f6
         Ok(out.integral)
     };
     let (r_lo, r_mid) = ((lo * lo - a_star2).sqrt(), (mid * mid - a_star2).sqrt());
+    // At most 600 geometric pieces (a ratio of 4^600 between the ends): a bound on the work.
+    if !(r_lo > 0.0 && r_mid.is_finite() && r_mid > r_lo && (r_mid / r_lo).log(4.0) < 600.0) {
+        return Err(Error::Numerical {
+            what: "peak-time integral",
+            why: format!(
+                "the integration range [{lo:e}, {hi:e}] is degenerate or spans too many decades"
+            ),
+        });
+    }
     let mut edges = vec![r_lo];
     while edges[edges.len() - 1] * 4.0 < r_mid {
         let next = edges[edges.len() - 1] * 4.0;

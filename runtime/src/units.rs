@@ -83,7 +83,7 @@ impl Physical {
         }
         let b = e * h.powi(3) / (12.0 * (1.0 - nu * nu));
         let t_star = l * l * (rs * h / b).sqrt();
-        Ok(Scales {
+        let scales = Scales {
             bending_modulus: b,
             t_star,
             lambda: rs * h / (rl * l),
@@ -92,7 +92,26 @@ impl Physical {
             pressure: b / l.powi(3),
             volume: l * l * w,
             velocity: l / t_star,
-        })
+        };
+        let all = [
+            scales.bending_modulus,
+            scales.t_star,
+            scales.lambda,
+            scales.ly,
+            scales.delta,
+            scales.pressure,
+            scales.volume,
+            scales.velocity,
+        ];
+        if all.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+            return Err(Error::Numerical {
+                what: "SI scales",
+                why:
+                    "the inputs over- or underflow a derived scale (B, t_star, lambda, ...) in f64"
+                        .into(),
+            });
+        }
+        Ok(scales)
     }
 
     /// $\tilde\sigma = \frac{\sqrt3\pi^2}{\sqrt{1 + \frac{8}{\pi^2}\frac{\rho_\ell\tilde L_y}{\rho_{sh}h}}}

@@ -215,7 +215,14 @@ pub fn sweep(args: &SweepArgs) -> Result<(), (String, u8)> {
     }
     let progress = std::io::stderr().is_terminal();
     let total = range.len();
+    let interrupted = crate::cli::interrupt_flag();
     for (done, i) in range.enumerate() {
+        if interrupted.load(std::sync::atomic::Ordering::Relaxed) {
+            return Err((
+                format!("interrupted after {done} of {total} rows (every row written is complete)"),
+                130,
+            ));
+        }
         let lambda = if args.points == 1 {
             lo
         } else {

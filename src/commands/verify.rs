@@ -78,12 +78,7 @@ pub fn parse_cases(text: &str, name: &str, ext: &str) -> Result<Vec<Case>, Strin
         return Err(format!("--cases {name}: no cases"));
     }
     for (i, c) in cases.iter().enumerate() {
-        let check = c
-            .truncation()
-            .map(|_| ())
-            .and_then(|_| c.chamber().map(|_| ()))
-            .and_then(|_| c.initial_volume().map(|_| ()));
-        if let Err(e) = check {
+        if let Err(e) = c.validate() {
             return Err(format!("--cases {name}: case {}: {e}", i + 1));
         }
     }

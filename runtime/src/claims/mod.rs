@@ -259,6 +259,14 @@ impl Case {
         crate::InitialVolume::from_ratio(self.excess()?, self.v0_ratio)
     }
 
+    /// Validate every field (N, M, lambda, L_y, Delta, v0_ratio).
+    pub fn validate(&self) -> Result<(), Error> {
+        self.truncation()?;
+        self.chamber()?;
+        self.initial_volume()?;
+        Ok(())
+    }
+
     /// The same case with another $\lambda$ / N.
     pub fn with(&self, lambda: f64, n: usize) -> Case {
         Case {
@@ -469,6 +477,11 @@ pub fn run(cases: &[Case], only: Option<&str>) -> Report {
         };
         let mut worst: Option<Verdict> = None;
         for case in &case_list {
+            // Every field of a case is validated, whether or not this claim uses it.
+            if let Err(e) = case.validate() {
+                errors.push((claim.id.to_string(), case.label(), e.to_string()));
+                continue;
+            }
             match (claim.run)(case) {
                 Ok(entries) => {
                     for e in entries {
