@@ -10,6 +10,8 @@
 pub mod cli;
 mod commands;
 mod docs;
+#[doc(hidden)]
+pub mod fuzzing;
 mod output;
 
 pub use commands::verify::parse_cases;
