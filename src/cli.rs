@@ -121,7 +121,7 @@ pub fn execute(cli: &Cli) -> Outcome {
 }
 
 /// Parse `args` (with the program name first) and run; clap's own errors (unknown flags,
-/// malformed values) exit 2 with its message.
+/// malformed values) exit 2 with the first line of its message.
 pub fn run_args<I, T>(args: I) -> Outcome
 where
     I: IntoIterator<Item = T>,
@@ -139,9 +139,18 @@ where
                     code,
                 }
             } else {
+                // One line: clap's first paragraph names the flag, the value and (for choices)
+                // the allowed values; the usage block after it is available through --help.
+                let first = text
+                    .split("\n\n")
+                    .next()
+                    .unwrap_or("error: invalid arguments")
+                    .split_whitespace()
+                    .collect::<Vec<_>>()
+                    .join(" ");
                 Outcome {
                     stdout: String::new(),
-                    stderr: Some(text.trim_end().to_string()),
+                    stderr: Some(first),
                     code,
                 }
             }

@@ -27,6 +27,11 @@ fn one_line_error(args: &[&str], flag: &str) {
     assert_eq!(out.status.code(), Some(2), "{args:?}");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains(flag), "{args:?}: {err}");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{args:?}: not one line: {err}"
+    );
     assert!(out.stdout.is_empty());
 }
 
@@ -86,8 +91,12 @@ fn bad_values_name_the_flag_and_exit_2() {
         "--shard",
     );
     one_line_error(&["verify", "--only", "XYZ-9"], "--only");
-    let out = run(&["stability", "--about", "3", "--lambda", "1"]);
-    assert_eq!(out.status.code(), Some(2));
+    one_line_error(&["stability", "--about", "3", "--lambda", "1"], "--about");
+    one_line_error(
+        &["stability", "--about", "2", "--lambda", "abc"],
+        "--lambda",
+    );
+    one_line_error(&["matrices", "--n", "3", "--bogus"], "--bogus");
 }
 
 #[test]
