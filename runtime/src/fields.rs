@@ -137,7 +137,7 @@ pub struct FieldPoint {
     pub p: f64,
 }
 
-/// The fields on an `nx` x `ny` grid over $[0, 1]\times[-L_y/2, L_y/2]$ (both ends included),
+/// The fields on an `nx` x `ny` grid (each clamped to 2..=4096) over $[0, 1]\times[-L_y/2, L_y/2]$ (both ends included),
 /// for a state with sheet velocities `adot` and accelerations `addot`. For an eigenmode
 /// $\bar A e^{\sigma t}$ pass `adot` $= \bar A$ (velocity per unit $\sigma$) and `addot`
 /// $= \sigma^2\bar A$.
@@ -152,7 +152,8 @@ pub fn grid(
 ) -> Vec<FieldPoint> {
     let velocity = Flow::new(coefficients, ly, adot);
     let acceleration = Flow::new(coefficients, ly, addot);
-    let (nx, ny) = (nx.max(2), ny.max(2));
+    // At least 2 and at most 4096 points per direction (the grid is allocated).
+    let (nx, ny) = (nx.clamp(2, 4096), ny.clamp(2, 4096));
     let mut out = Vec::with_capacity(nx * ny);
     for j in 0..ny {
         let y = -ly / 2.0 + ly * j as f64 / (ny - 1) as f64;

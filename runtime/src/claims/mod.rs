@@ -165,6 +165,9 @@ impl Rule {
     }
 }
 
+/// Largest N (and M) of a claims case.
+pub const MAX_CASE_MODES: usize = 64;
+
 /// One parameter case. Every field has the interface's default.
 #[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -259,9 +262,18 @@ impl Case {
         crate::InitialVolume::from_ratio(self.excess()?, self.v0_ratio)
     }
 
-    /// Validate every field (N, M, lambda, L_y, Delta, v0_ratio).
+    /// Validate every field (N, M, lambda, L_y, Delta, v0_ratio). N and M are limited to
+    /// [`MAX_CASE_MODES`]: some checks (the 2-D quadratures of MAT-2) grow like N^2 M^2.
     pub fn validate(&self) -> Result<(), Error> {
         self.truncation()?;
+        let m = self.fluid_modes.unwrap_or(self.n.saturating_sub(1));
+        if self.n > MAX_CASE_MODES || m > MAX_CASE_MODES {
+            return Err(Error::Parameter {
+                name: "n",
+                value: self.n.max(m) as f64,
+                range: format!("N and M at most {MAX_CASE_MODES} in a claims case"),
+            });
+        }
         self.chamber()?;
         self.initial_volume()?;
         Ok(())
