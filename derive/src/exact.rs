@@ -111,37 +111,51 @@ impl Exact {
         }
     }
 
+    /// Sign, numerator and denominator texts, with the power of pi written by `pi` and a
+    /// denominator that carries pi passed through `wrap` (parentheses in plain text).
+    fn parts(
+        &self,
+        pi: impl Fn(i32) -> String,
+        wrap: impl Fn(String) -> String,
+    ) -> (&'static str, String, String) {
+        let sign = if self.num() < 0 { "-" } else { "" };
+        let num = self.num().unsigned_abs();
+        let den = self.den();
+        let (top, bottom) = match self.pi_power {
+            0 => (num.to_string(), den.to_string()),
+            k if k > 0 => (
+                if num == 1 {
+                    pi(k)
+                } else {
+                    format!("{num}{}", pi(k))
+                },
+                den.to_string(),
+            ),
+            k => (
+                num.to_string(),
+                if den == 1 {
+                    pi(-k)
+                } else {
+                    wrap(format!("{den}{}", pi(-k)))
+                },
+            ),
+        };
+        (sign, top, bottom)
+    }
+
     /// LaTeX form, e.g. `\frac{2}{3\pi}` or `-\frac{8}{105\pi^{3}}`.
     pub fn to_latex(&self) -> String {
         if self.is_zero() {
             return "0".to_string();
         }
-        let sign = if self.num() < 0 { "-" } else { "" };
-        let num = self.num().unsigned_abs();
-        let den = self.den();
-        let pi = |k: i32| match k {
-            1 => "\\pi".to_string(),
-            k => format!("\\pi^{{{k}}}"),
-        };
-        let (top, bottom) = match self.pi_power {
-            0 => (num.to_string(), den.to_string()),
-            k if k > 0 => {
-                let top = if num == 1 {
-                    pi(k)
-                } else {
-                    format!("{num}{}", pi(k))
-                };
-                (top, den.to_string())
-            }
-            k => {
-                let bottom = if den == 1 {
-                    pi(-k)
-                } else {
-                    format!("{den}{}", pi(-k))
-                };
-                (num.to_string(), bottom)
+        let pi = |k: i32| {
+            if k == 1 {
+                "\\pi".to_string()
+            } else {
+                format!("\\pi^{{{k}}}")
             }
         };
+        let (sign, top, bottom) = self.parts(pi, |d| d);
         if bottom == "1" {
             format!("{sign}{top}")
         } else {
@@ -156,32 +170,14 @@ impl fmt::Display for Exact {
         if self.is_zero() {
             return write!(f, "0");
         }
-        let sign = if self.num() < 0 { "-" } else { "" };
-        let num = self.num().unsigned_abs();
-        let den = self.den();
-        let pi = |k: i32| match k {
-            1 => "π".to_string(),
-            k => format!("π^{k}"),
-        };
-        let (top, bottom) = match self.pi_power {
-            0 => (num.to_string(), den.to_string()),
-            k if k > 0 => {
-                let top = if num == 1 {
-                    pi(k)
-                } else {
-                    format!("{num}{}", pi(k))
-                };
-                (top, den.to_string())
-            }
-            k => {
-                let bottom = if den == 1 {
-                    pi(-k)
-                } else {
-                    format!("({den}{})", pi(-k))
-                };
-                (num.to_string(), bottom)
+        let pi = |k: i32| {
+            if k == 1 {
+                "π".to_string()
+            } else {
+                format!("π^{k}")
             }
         };
+        let (sign, top, bottom) = self.parts(pi, |d| format!("({d})"));
         if bottom == "1" {
             write!(f, "{sign}{top}")
         } else {

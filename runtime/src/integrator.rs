@@ -167,6 +167,19 @@ impl Dop853 {
         &self.y
     }
 
+    /// Stage `s` (0-based, `s >= 1`): $k_s = f(y + h\sum_j a_{s+1,j}k_j)$.
+    fn stage(&mut self, f: &mut impl System, s: usize, h: f64) {
+        let row = A[s - 1];
+        for i in 0..self.n {
+            let mut acc = 0.0;
+            for (j, a) in row.iter().enumerate() {
+                acc += a * self.k[j][i];
+            }
+            self.ytmp[i] = self.y[i] + h * acc;
+        }
+        f.rhs(&self.ytmp, &mut self.k[s]);
+    }
+
     /// Take one accepted step, never beyond `x_limit` (> current x).
     pub fn step(&mut self, f: &mut impl System, x_limit: f64) -> Result<(), Error> {
         let n = self.n;
@@ -192,15 +205,7 @@ impl Dop853 {
             }
             // Stages 2..=12.
             for s in 1..12 {
-                let row = A[s - 1];
-                for i in 0..n {
-                    let mut acc = 0.0;
-                    for (j, a) in row.iter().enumerate() {
-                        acc += a * self.k[j][i];
-                    }
-                    self.ytmp[i] = self.y[i] + h * acc;
-                }
-                f.rhs(&self.ytmp, &mut self.k[s]);
+                self.stage(f, s, h);
             }
             self.evaluations += 11;
             // 8th-order solution and the two error estimates.
@@ -252,15 +257,7 @@ impl Dop853 {
                 }
                 // Stages 14, 15, 16 for the dense output.
                 for s in 13..16 {
-                    let row = A[s - 1];
-                    for i in 0..n {
-                        let mut acc = 0.0;
-                        for (j, a) in row.iter().enumerate() {
-                            acc += a * self.k[j][i];
-                        }
-                        self.ytmp[i] = self.y[i] + h * acc;
-                    }
-                    f.rhs(&self.ytmp, &mut self.k[s]);
+                    self.stage(f, s, h);
                 }
                 self.evaluations += 3;
                 for (r, d) in D.iter().enumerate() {

@@ -60,15 +60,8 @@ impl Chebyshev {
     }
 }
 
-/// Gauss-Legendre rule on $[0, 1]$ with `q` nodes.
-pub fn rule(q: usize) -> Vec<(f64, f64)> {
-    let q = std::num::NonZeroUsize::new(q.max(1)).unwrap_or(std::num::NonZeroUsize::MIN);
-    gauss_quad::GaussLegendre::new(q)
-        .as_node_weight_pairs()
-        .iter()
-        .map(|&(t, w)| (0.5 * (t + 1.0), 0.5 * w))
-        .collect()
-}
+/// Gauss-Legendre rule on $[0, 1]$ with `q` nodes (the fields module's).
+pub(crate) use crate::fields::unit_rule as rule;
 
 /// $\int_0^1 f$ by a `q`-node Gauss-Legendre rule.
 pub fn integrate(f: impl Fn(f64) -> f64, q: usize) -> f64 {
