@@ -13,6 +13,7 @@ mod dop853_tableau;
 pub mod dynamics;
 pub mod error;
 pub mod fields;
+pub mod finite;
 pub mod integrator;
 pub mod matrices;
 pub mod modal;

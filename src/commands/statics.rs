@@ -13,6 +13,72 @@ pub struct Args {
     /// Sheet modes N of the projection.
     #[arg(long, default_value_t = 8)]
     pub n: usize,
+    /// The finite-Delta elastica (Chebyshev collocation, asymmetric branch) instead of the
+    /// small-amplitude model.
+    #[arg(long)]
+    pub finite: bool,
+}
+
+#[derive(Serialize)]
+struct FiniteOutput {
+    model: &'static str,
+    delta: f64,
+    v0: f64,
+    degree: usize,
+    fx: f64,
+    fy: f64,
+    p_ud: f64,
+    energy: f64,
+    v_du: f64,
+    newton_iterations: usize,
+    shape: Vec<[f64; 3]>,
+}
+
+fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
+    use fluttering_runtime::finite::statics::{Elastica, DEFAULT_DEGREE};
+    let v0 = args.volume.initial()?;
+    let e = Elastica::with_volume(v0, DEFAULT_DEGREE)?;
+    let shape: Vec<[f64; 3]> = (0..=20)
+        .map(|i| i as f64 / 20.0)
+        .map(|s| {
+            let (x, y) = e.position(s);
+            [s, x, y]
+        })
+        .collect();
+    let out = FiniteOutput {
+        model: "finite",
+        delta: e.delta,
+        v0: v0.get(),
+        degree: DEFAULT_DEGREE,
+        fx: e.fx0,
+        fy: e.fy0,
+        p_ud: e.p_ud,
+        energy: e.energy(),
+        v_du: e.volume(),
+        newton_iterations: e.iterations,
+        shape,
+    };
+    let mut t = Table::new(
+        format!(
+            "finite-Delta elastica, Delta = {}, v_du(0) = {}, Chebyshev degree {}",
+            out.delta, out.v0, out.degree
+        ),
+        &["quantity", "value"],
+    );
+    for (k, v) in [
+        ("F_x(0)", out.fx),
+        ("F_y(0)", out.fy),
+        ("p_ud", out.p_ud),
+        ("bending energy", out.energy),
+        ("v_du", out.v_du),
+    ] {
+        t.push(vec![k.into(), num(v)]);
+    }
+    let mut sh = Table::new("shape", &["s", "x", "y"]);
+    for [s, x, y] in &out.shape {
+        sh.push(vec![num(*s), num(*x), num(*y)]);
+    }
+    Ok(render(format, &out, &[t, sh]))
 }
 
 #[derive(Serialize)]
@@ -30,6 +96,9 @@ struct Output {
 }
 
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
+    if args.finite {
+        return run_finite(args, format);
+    }
     let v0 = args.volume.initial()?;
     let state = StaticState::solve(v0)?;
     let amplitudes = state.amplitudes(Truncation::new(args.n)?)?;

@@ -1,0 +1,6 @@
+//! The finite-amplitude model (the paper's eqs. continuity-benoulli to bc-sheet), following
+//! ../shared/FINITE-METHOD.md. So far: the finite-Δ statics (§2) and their exact checks.
+
+pub mod chebyshev;
+pub mod elliptic;
+pub mod statics;
