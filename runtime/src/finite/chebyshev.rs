@@ -61,7 +61,7 @@ impl Grid {
             let mut b = vec![0.0; n + 2];
             for k in 1..=n + 1 {
                 let am1 = if k == 1 { 2.0 * a[0] } else { a[k - 1] };
-                let ap1 = if k + 1 <= n { a[k + 1] } else { 0.0 };
+                let ap1 = if k < n { a[k + 1] } else { 0.0 };
                 b[k] = (am1 - ap1) / (2.0 * k as f64);
             }
             let eval = |tt: f64| -> f64 {
