@@ -3,4 +3,5 @@
 
 pub mod chebyshev;
 pub mod elliptic;
+pub mod fluid;
 pub mod statics;

@@ -1,0 +1,277 @@
+//! The fluid added-mass operator on a fixed curved sheet (FINITE-METHOD §3): normal velocity
+//! $u_n(s)$ on the sheet $\mapsto$ potential jump $\mu = \phi_u - \phi_d$, by the first-kind
+//! log-kernel boundary integral equation for the vortex-sheet strength $\gamma = \mu'$ with the
+//! walled ($x = 0$, $x = L_x$), $y$-periodic Green's function and Dirichlet wall images,
+//! discretized with Kress' graded quadrature at the two wall contacts.
+//!
+//! $$\int_0^1 \gamma(s')\,G_A(x(s), x(s'))\,ds' = -Q(s) + x(s)\,Q(1)/L_x,\qquad Q(s) = \int_0^s u_n,$$
+//! $G_A(x, y) = G(x - y) - G(x - Ry)$, $R(x, y) = (-x, y)$, and
+//! $\mu = \mu_0 + \int_0^s\gamma$, $\mu_0 = [-L_yQ(1) - L_x\Gamma(1) + \int_0^1 x\gamma]/L_x$.
+//! Written here: no crate offers this Green's function or Kress' graded log quadrature.
+
+use nalgebra::{DMatrix, DVector};
+use std::f64::consts::PI;
+
+/// Terms kept in the exponentially convergent series of $G$ (1e-16 needs ~20 at $L_y = 2$;
+/// the loop also stops early once a term is below 1e-18 of the first).
+const SERIES_TERMS: usize = 200;
+
+/// The doubly periodic Green's function of the reflected strip (period $P = 2L_x$ in $x$,
+/// $L_y$ in $y$), $\nabla^2 G = \delta - 1/(PL_y)$.
+#[derive(Clone, Debug)]
+pub struct Green {
+    p: f64,
+    ly: f64,
+    /// $k_p$ and $1/(k_p(e^{k_pL_y} - 1))$.
+    series: Vec<(f64, f64)>,
+    /// The regular part at $r \to 0$: $G = \frac{1}{2\pi}\ln r + G_0$.
+    pub g0: f64,
+}
+
+impl Green {
+    /// For a chamber of length `lx` and height `ly`.
+    pub fn new(lx: f64, ly: f64) -> Green {
+        let p = 2.0 * lx;
+        let mut series: Vec<(f64, f64)> = Vec::new();
+        for q in 1..=SERIES_TERMS {
+            let k = 2.0 * PI * q as f64 / p;
+            let c = 1.0 / (k * (k * ly).exp_m1());
+            if c == 0.0 || (!series.is_empty() && c < 1e-18 * series[0].1) {
+                break;
+            }
+            series.push((k, c));
+        }
+        let g0 = (2.0 * PI / p).ln() / (2.0 * PI)
+            - ly / (12.0 * p)
+            - 2.0 / p * series.iter().map(|(_, c)| c).sum::<f64>();
+        Green { p, ly, series, g0 }
+    }
+
+    /// $G(r_x, r_y)$.
+    pub fn eval(&self, rx: f64, ry: f64) -> f64 {
+        let ry = ry - self.ly * (ry / self.ly).round(); // into [-Ly/2, Ly/2]
+        let (a, b) = ((PI * ry / self.p).sinh(), (PI * rx / self.p).sin());
+        let mut g = (4.0 * (a * a + b * b)).ln() / (4.0 * PI)
+            - ry * ry / (2.0 * self.p * self.ly)
+            - self.ly / (12.0 * self.p);
+        for &(k, c) in &self.series {
+            g -= 2.0 / self.p * (k * rx).cos() * (k * ry).cosh() * c;
+        }
+        g
+    }
+}
+
+/// Kress' sigmoid grading of order `p` on $[0, 2\pi]$ and its derivative.
+fn grading(tau: f64, p: f64) -> (f64, f64) {
+    let v = |t: f64| (1.0 / p - 0.5) * ((PI - t) / PI).powi(3) + (1.0 / p) * (t - PI) / PI + 0.5;
+    let dv = |t: f64| -3.0 * (1.0 / p - 0.5) * (PI - t).powi(2) / PI.powi(3) + 1.0 / (p * PI);
+    let (a, b) = (v(tau), v(2.0 * PI - tau));
+    let (ap, bp) = (a.powf(p), b.powf(p));
+    let w = 2.0 * PI * ap / (ap + bp);
+    let dw =
+        2.0 * PI * p * (a.powf(p - 1.0) * dv(tau) * bp + ap * b.powf(p - 1.0) * dv(2.0 * PI - tau))
+            / (ap + bp).powi(2);
+    (w, dw)
+}
+
+/// The discretized operator on one sheet shape: $n - 1$ graded nodes.
+#[derive(Clone, Debug)]
+pub struct FluidOperator {
+    n: usize,
+    lx: f64,
+    ly: f64,
+    /// Loop parameters $t_j = j\pi/n$.
+    t: Vec<f64>,
+    /// Arclengths $s_j = u(t_j)/\pi$.
+    pub s: Vec<f64>,
+    /// $u'(t_j)$.
+    du: Vec<f64>,
+    /// Positions $x(s_j)$.
+    pub x: Vec<(f64, f64)>,
+    lu: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+}
+
+impl FluidOperator {
+    /// Assemble on the sheet `position(s)` ($s \in [0, 1]$, ending on $x = 0$ and $x = L_x$) with
+    /// `n` panels (n - 1 nodes) and grading order `p` (5 to 6 recommended). O(n^2) kernel
+    /// evaluations and one LU.
+    pub fn new(
+        position: impl Fn(f64) -> (f64, f64),
+        lx: f64,
+        ly: f64,
+        n: usize,
+        p: f64,
+    ) -> FluidOperator {
+        let n = n.max(4);
+        let green = Green::new(lx, ly);
+        let t: Vec<f64> = (1..n).map(|j| j as f64 * PI / n as f64).collect();
+        let (s, du): (Vec<f64>, Vec<f64>) = t
+            .iter()
+            .map(|&tj| {
+                let (w, dw) = grading(2.0 * tj, p);
+                (w / 2.0 / PI, dw)
+            })
+            .unzip();
+        let x: Vec<(f64, f64)> = s.iter().map(|&sj| position(sj)).collect();
+        // Kress weights R_k, k = 0..2n.
+        let r: Vec<f64> = (0..2 * n)
+            .map(|k| {
+                let sum: f64 = (1..n)
+                    .map(|m| (m as f64 * k as f64 * PI / n as f64).cos() / m as f64)
+                    .sum();
+                -2.0 * PI / n as f64 * sum
+                    - PI / (n * n) as f64 * if k % 2 == 0 { 1.0 } else { -1.0 }
+            })
+            .collect();
+        let m = n - 1;
+        let mut a = DMatrix::zeros(m, m);
+        let log4sin2 = |d: f64| (4.0 * (d / 2.0).sin().powi(2)).ln();
+        for i in 0..m {
+            for j in 0..m {
+                let (ii, jj) = (i + 1, j + 1); // loop indices
+                let kress = (r[ii.abs_diff(jj)] - r[(ii + jj) % (2 * n)]) / (4.0 * PI);
+                let ld = if i == j {
+                    ((du[i] / PI).powi(2)).ln() / (4.0 * PI) + green.g0
+                } else {
+                    green.eval(x[i].0 - x[j].0, x[i].1 - x[j].1)
+                        - log4sin2(t[i] - t[j]) / (4.0 * PI)
+                };
+                let lm = green.eval(x[i].0 + x[j].0, x[i].1 - x[j].1)
+                    - log4sin2(t[i] + t[j]) / (4.0 * PI);
+                a[(i, j)] = kress + PI / n as f64 * (ld - lm);
+            }
+        }
+        FluidOperator {
+            n,
+            lx,
+            ly,
+            t,
+            s,
+            du,
+            x,
+            lu: a.lu(),
+        }
+    }
+
+    /// Quadrature weights of the nodes: $\int_0^1 g\,ds \approx \sum_j g(s_j)\,u'(t_j)/n$.
+    pub fn weights(&self) -> Vec<f64> {
+        self.du.iter().map(|d| d / self.n as f64).collect()
+    }
+
+    /// $\mu$ at the nodes from $Q(s_j) = \int_0^{s_j}u_n$ and the net flux $Q(1)$.
+    pub fn mu(&self, q: &[f64], q1: f64) -> Option<Vec<f64>> {
+        let m = self.n - 1;
+        let f = DVector::from_iterator(m, (0..m).map(|i| -q[i] + self.x[i].0 * q1 / self.lx));
+        let psi = self.lu.solve(&f)?;
+        let b: Vec<f64> = (1..self.n)
+            .map(|k| {
+                2.0 / self.n as f64
+                    * (0..m)
+                        .map(|j| psi[j] * (k as f64 * self.t[j]).sin())
+                        .sum::<f64>()
+            })
+            .collect();
+        let gamma_at = |t: f64| {
+            b.iter()
+                .enumerate()
+                .map(|(k, bk)| bk * (1.0 - ((k + 1) as f64 * t).cos()) / (k + 1) as f64)
+                .sum::<f64>()
+        };
+        let gamma1 = gamma_at(PI);
+        let xgamma = PI / self.n as f64 * (0..m).map(|j| self.x[j].0 * psi[j]).sum::<f64>();
+        let mu0 = (-self.ly * q1 - self.lx * gamma1 + xgamma) / self.lx;
+        Some((0..m).map(|i| mu0 + gamma_at(self.t[i])).collect())
+    }
+
+    /// $\mu$ for a normal velocity given as a function of $s$, its cumulative flux computed by
+    /// Gauss-Legendre quadrature between consecutive nodes.
+    pub fn mu_of(&self, un: impl Fn(f64) -> f64) -> Option<Vec<f64>> {
+        let rule = crate::fields::unit_rule(16);
+        let mut q = Vec::with_capacity(self.s.len());
+        let mut acc = 0.0;
+        let mut prev = 0.0;
+        for &sj in self.s.iter().chain(std::iter::once(&1.0)) {
+            acc += rule
+                .iter()
+                .map(|&(x, w)| w * (sj - prev) * un(prev + (sj - prev) * x))
+                .sum::<f64>();
+            q.push(acc);
+            prev = sj;
+        }
+        let q1 = q.pop().unwrap_or(0.0);
+        self.mu(&q, q1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flat_sheet_matches_the_fourier_solution() {
+        // Flat sheet y = 0, Lx = 1: u_n = v0 + v1 cos(pi x) + v2 cos(2 pi x) gives
+        // mu = -Ly v0 - sum_m (2/(pi m)) tanh(pi m Ly/2) v_m cos(pi m x).
+        let (lx, ly) = (1.0, 2.0);
+        // Spectral convergence (measured): 1.3e-4 at n = 16, 6e-9 at 32, 1.5e-14 at 64.
+        let op = FluidOperator::new(|s| (s, 0.0), lx, ly, 64, 6.0);
+        let (v0, v1, v2) = (0.3, 1.0, -0.4);
+        let un = |x: f64| v0 + v1 * (PI * x).cos() + v2 * (2.0 * PI * x).cos();
+        let mu = op.mu_of(un).unwrap();
+        let mut worst = 0.0f64;
+        for (i, &(x, _)) in op.x.iter().enumerate() {
+            let exact = -ly * v0
+                - 2.0 / PI * (PI * ly / 2.0).tanh() * v1 * (PI * x).cos()
+                - 1.0 / PI * (PI * ly).tanh() * v2 * (2.0 * PI * x).cos();
+            worst = worst.max((mu[i] - exact).abs());
+        }
+        assert!(worst < 1e-12, "flat sheet: max error {worst:e}");
+    }
+
+    #[test]
+    fn rigid_translation_of_a_curved_sheet() {
+        // u_n = cos(theta) (a vertical translation) gives mu = -Ly on any sheet.
+        let d = crate::Excess::new(0.1).unwrap();
+        let e = crate::finite::statics::Elastica::mode(d, 1, 64).unwrap();
+        let op = FluidOperator::new(|s| e.position(s), 1.0 - 0.1, 2.0, 128, 6.0);
+        let mu = op.mu_of(|s| e.angle(s).cos()).unwrap();
+        let worst = mu.iter().map(|m| (m + 2.0).abs()).fold(0.0, f64::max);
+        assert!(
+            worst < 1e-12,
+            "rigid translation: max |mu + Ly| = {worst:e}"
+        );
+    }
+
+    #[test]
+    fn the_operator_is_symmetric() {
+        let d = crate::Excess::new(0.1).unwrap();
+        let e = crate::finite::statics::Elastica::mode(d, 2, 64).unwrap();
+        let op = FluidOperator::new(|s| e.position(s), 0.9, 2.0, 128, 6.0);
+        let w = op.weights();
+        let u1 = |s: f64| (PI * s).sin() + 0.3;
+        let u2 = |s: f64| (2.0 * PI * s).sin() * s;
+        let (m1, m2) = (op.mu_of(u1).unwrap(), op.mu_of(u2).unwrap());
+        let a: f64 = (0..w.len()).map(|j| w[j] * u1(op.s[j]) * m2[j]).sum();
+        let b: f64 = (0..w.len()).map(|j| w[j] * u2(op.s[j]) * m1[j]).sum();
+        assert!(
+            (a - b).abs() < 1e-10 * a.abs().max(b.abs()),
+            "reciprocity {a} vs {b}"
+        );
+    }
+
+    #[test]
+    fn quadratic_forms_converge_on_a_curved_sheet() {
+        // Measured: -0.923296465175 (n = 32), -0.923296466019331 (64), ...364 (128 and 256).
+        let d = crate::Excess::new(0.1).unwrap();
+        let e = crate::finite::statics::Elastica::mode(d, 1, 64).unwrap();
+        let form = |n: usize| {
+            let op = FluidOperator::new(|s| e.position(s), 0.9, 2.0, n, 6.0);
+            let w = op.weights();
+            let u = |s: f64| (PI * s).sin();
+            let m = op.mu_of(u).unwrap();
+            (0..w.len()).map(|j| w[j] * u(op.s[j]) * m[j]).sum::<f64>()
+        };
+        let (a, b) = (form(128), form(256));
+        assert!((a - b).abs() < 1e-13, "{a} vs {b}");
+        assert!(a < 0.0, "the added mass -<u, mu[u]> is positive");
+    }
+}
