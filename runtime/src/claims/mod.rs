@@ -25,6 +25,7 @@
 //! ```
 
 mod dim;
+mod fin;
 mod lin;
 mod mat;
 mod moderate;
@@ -394,63 +395,8 @@ pub fn registry() -> Vec<Claim> {
     all.extend(lin::claims());
     all.extend(moderate::claims());
     all.extend(dim::claims());
-    all.extend(fin_claims());
+    all.extend(fin::claims());
     all
-}
-
-fn fin_claims() -> Vec<Claim> {
-    fn out_of_reach(id: &'static str) -> Vec<Entry> {
-        vec![Entry {
-            id: id.to_string(),
-            label: String::new(),
-            case: "global".into(),
-            what: "needs the finite-amplitude model (not built yet)".into(),
-            verdict: Verdict::OutOfReach,
-            closed_form: f64::NAN,
-            numeric: f64::NAN,
-            abs_err: f64::NAN,
-            rel_err: f64::NAN,
-            tolerance: f64::NAN,
-            rule: "out of reach".into(),
-        }]
-    }
-    vec![
-        Claim {
-            id: "FIN-1",
-            labels: "sigma-2nd-mode",
-            statement: "growth rate about the second mode increases with Delta at fixed lambda",
-            scope: Scope::Global,
-            run: |_| Ok(out_of_reach("FIN-1")),
-        },
-        Claim {
-            id: "FIN-2",
-            labels: "sigma-1st-mode",
-            statement: "first-mode frequency decreases with Delta, strongly for lambda >> 1",
-            scope: Scope::Global,
-            run: |_| Ok(out_of_reach("FIN-2")),
-        },
-        Claim {
-            id: "FIN-3",
-            labels: "scaling-sigma-tp",
-            statement: "the nonlinear model's best fit gives c ~ 2.0",
-            scope: Scope::Global,
-            run: |_| Ok(out_of_reach("FIN-3")),
-        },
-        Claim {
-            id: "FIN-4",
-            labels: "ysh-half-two-lambda",
-            statement: "the two-mode solution tracks the nonlinear model up to the first maximum",
-            scope: Scope::Global,
-            run: |_| Ok(out_of_reach("FIN-4")),
-        },
-        Claim {
-            id: "FIN-5",
-            labels: "energies-Ek-Ef, maximum-ave-pud",
-            statement: "nonlinear energies and pbar at t_p agree with the closed forms",
-            scope: Scope::Global,
-            run: |_| Ok(out_of_reach("FIN-5")),
-        },
-    ]
 }
 
 /// The result of running claims: every entry, and the worst verdict per claim.

@@ -4,4 +4,5 @@
 pub mod chebyshev;
 pub mod elliptic;
 pub mod fluid;
+pub mod stability;
 pub mod statics;

@@ -1,0 +1,288 @@
+//! Linear stability at finite Δ by Rayleigh–Ritz (FINITE-METHOD §4b): about a buckled elastica
+//! $\theta_0$ with $\mathbf F = (F_x, 0)$, perturbations $\hat\theta = \sum_k c_k\cos(k\pi s)$ (natural
+//! hinged conditions built in) solve $K c = \mu\,(M_s + M_f/\lambda)\,c$, $\mu = -\sigma^2$, on the
+//! null space of the end conditions $\hat x(1) = \hat y(1) = 0$:
+//!
+//! * $K_{jk} = \int(\phi_j'\phi_k' - F_x\cos\theta_0\,\phi_j\phi_k)$,
+//! * $M_{s,jk} = \int(\hat x_j\hat x_k + \hat y_j\hat y_k)$, $\hat x_k = -\int_0^s\sin\theta_0\phi_k$,
+//!   $\hat y_k = \int_0^s\cos\theta_0\phi_k$,
+//! * $M_{f,jk} = -\int\hat\eta_j\,\mu[\hat\eta_k]$ with the normal displacement
+//!   $\hat\eta = -\sin\theta_0\hat x + \cos\theta_0\hat y$ and the fluid operator of
+//!   [`super::fluid`].
+//!
+//! [`Kinematics::Consistent`] uses $u_n = \sigma\hat\eta$; [`Kinematics::Printed`] the appendix's
+//! $\partial\phi/\partial n = \sigma\hat y\cos\theta_0$, kept to measure what the printed form changes.
+
+use super::chebyshev::Grid;
+use super::fluid::FluidOperator;
+use super::statics::Elastica;
+use crate::stability::About;
+use crate::{Chamber, Error, Excess};
+use nalgebra::{DMatrix, DVector};
+use std::f64::consts::PI;
+
+/// Which linearized kinematic condition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kinematics {
+    /// $\partial\phi/\partial n = \sigma(\hat y\cos\theta_0 - \hat x\sin\theta_0)$.
+    Consistent,
+    /// The appendix's $\sigma\hat y + \hat\phi_x y_x = \hat\phi_y$, i.e. $\sigma\hat y\cos\theta_0$.
+    Printed,
+}
+
+/// Resolution of a finite-Δ stability solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Resolution {
+    /// Cosine basis functions $k = 0..n_b - 1$.
+    pub basis: usize,
+    /// Fluid panels.
+    pub fluid: usize,
+    /// Chebyshev degree of the base state.
+    pub base: usize,
+}
+
+impl Default for Resolution {
+    fn default() -> Self {
+        Resolution {
+            basis: 32,
+            fluid: 160,
+            base: 64,
+        }
+    }
+}
+
+/// The result: eigenvalues ascending in $\mu$, and the principal mode.
+#[derive(Clone, Debug)]
+pub struct FiniteSpectrum {
+    /// All $\mu = -\sigma^2$, ascending.
+    pub mu: Vec<f64>,
+    /// $\sigma$ (about mode 2) or $\omega$ (about mode 1).
+    pub rate: f64,
+    /// $\hat y(s)$ of the principal mode at 41 points $s = i/40$, normalized as the paper.
+    pub shape: Vec<(f64, f64)>,
+    /// $\max|M_f - M_f^T|/\max|M_f|$ of the discrete added mass before symmetrization: round-off
+    /// for the consistent kinematics (reciprocity), O(Delta) for the printed one.
+    pub mass_asymmetry: f64,
+}
+
+/// Rayleigh–Ritz linear stability at finite Δ about `about`.
+pub fn rayleigh_ritz(
+    delta: Excess,
+    chamber: Chamber,
+    about: About,
+    res: Resolution,
+    kin: Kinematics,
+) -> Result<FiniteSpectrum, Error> {
+    let base = Elastica::mode(delta, about.mode(), res.base)?;
+    let lx = 1.0 - delta.get();
+    let grid = Grid::new((4 * res.basis).clamp(96, 256));
+    let n1 = grid.len();
+    let nb = res.basis.max(4);
+    let th = DVector::from_iterator(n1, grid.s.iter().map(|&s| base.angle(s)));
+    let (sn, cs) = (th.map(f64::sin), th.map(f64::cos));
+    let phi = DMatrix::from_fn(n1, nb, |i, k| (k as f64 * PI * grid.s[i]).cos());
+    let dphi = DMatrix::from_fn(n1, nb, |i, k| {
+        -(k as f64 * PI) * (k as f64 * PI * grid.s[i]).sin()
+    });
+    let xh = -(&grid.int * DMatrix::from_fn(n1, nb, |i, k| sn[i] * phi[(i, k)]));
+    let yh = &grid.int * DMatrix::from_fn(n1, nb, |i, k| cs[i] * phi[(i, k)]);
+    let eta = DMatrix::from_fn(n1, nb, |i, k| -sn[i] * xh[(i, k)] + cs[i] * yh[(i, k)]);
+    let fluid_input = match kin {
+        Kinematics::Consistent => eta.clone(),
+        Kinematics::Printed => DMatrix::from_fn(n1, nb, |i, k| cs[i] * yh[(i, k)]),
+    };
+    let w = DVector::from_column_slice(&grid.w);
+    let gram = |a: &DMatrix<f64>, b: &DMatrix<f64>| {
+        DMatrix::from_fn(nb, nb, |j, k| {
+            (0..n1).map(|i| w[i] * a[(i, j)] * b[(i, k)]).sum::<f64>()
+        })
+    };
+    let fx = base.fx0;
+    let k_mat = gram(&dphi, &dphi)
+        - gram(
+            &DMatrix::from_fn(n1, nb, |i, k| fx * cs[i] * phi[(i, k)]),
+            &phi,
+        );
+    let ms = gram(&xh, &xh) + gram(&yh, &yh);
+    // Fluid: mu[u_n] on the graded nodes, u_n interpolated from the Chebyshev grid.
+    let op = FluidOperator::new(|s| base.position(s), lx, chamber.ly(), res.fluid, 6.0);
+    let wf = op.weights();
+    let at_nodes = |col: DVector<f64>| -> Vec<f64> {
+        op.s.iter().map(|&s| grid.interpolate(&col, s)).collect()
+    };
+    let mut eta_nodes = Vec::with_capacity(nb);
+    let mut mu_nodes = Vec::with_capacity(nb);
+    for k in 0..nb {
+        let un = fluid_input.column(k).into_owned();
+        let q = &grid.int * &un;
+        let q1 = q[n1 - 1];
+        let mu = op.mu(&at_nodes(q), q1).ok_or_else(|| Error::Numerical {
+            what: "finite stability",
+            why: "singular fluid operator".into(),
+        })?;
+        eta_nodes.push(at_nodes(eta.column(k).into_owned()));
+        mu_nodes.push(mu);
+    }
+    let mut mf = DMatrix::from_fn(nb, nb, |j, k| {
+        -(0..wf.len())
+            .map(|i| wf[i] * eta_nodes[j][i] * mu_nodes[k][i])
+            .sum::<f64>()
+    });
+    let mass_asymmetry = (&mf - mf.transpose()).amax() / mf.amax();
+    if kin == Kinematics::Consistent {
+        mf = (&mf + mf.transpose()) * 0.5;
+    }
+    let mass = &ms + &mf / chamber.lambda();
+    // End conditions x_hat(1) = y_hat(1) = 0: null space by SVD.
+    let g = DMatrix::from_fn(2, nb, |r, k| {
+        if r == 0 {
+            xh[(n1 - 1, k)]
+        } else {
+            yh[(n1 - 1, k)]
+        }
+    });
+    let svd = g.transpose().svd(true, false);
+    let u = svd.u.ok_or_else(|| Error::Numerical {
+        what: "finite stability",
+        why: "SVD failed".into(),
+    })?;
+    let smax = svd.singular_values.max();
+    let rank = svd
+        .singular_values
+        .iter()
+        .filter(|&&s| s > 1e-12 * smax)
+        .count();
+    // Left singular vectors of G^T beyond its rank span the null space of G.
+    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
+    order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
+    let full = {
+        // Complete U to an orthonormal basis of R^nb.
+        let mut q = DMatrix::identity(nb, nb);
+        for (c, &i) in order.iter().take(rank).enumerate() {
+            q.set_column(c, &u.column(i));
+        }
+        q.qr().q()
+    };
+    let z = full.columns(rank, nb - rank).into_owned();
+    let kr = z.transpose() * &k_mat * &z;
+    let mr = z.transpose() * &mass * &z;
+    let mr = (&mr + mr.transpose()) * 0.5;
+    let chol = mr.cholesky().ok_or_else(|| Error::Numerical {
+        what: "finite stability",
+        why:
+            "the mass matrix is not positive definite (increase the fluid resolution: n >= 4 basis)"
+                .into(),
+    })?;
+    let l = chol.l();
+    let li = l.clone().try_inverse().ok_or_else(|| Error::Numerical {
+        what: "finite stability",
+        why: "singular Cholesky factor".into(),
+    })?;
+    let a = &li * ((&kr + kr.transpose()) * 0.5) * li.transpose();
+    let eig = ((&a + a.transpose()) * 0.5).symmetric_eigen();
+    let mut pairs: Vec<(f64, DVector<f64>)> = (0..eig.eigenvalues.len())
+        .map(|i| {
+            (
+                eig.eigenvalues[i],
+                &z * (li.transpose() * eig.eigenvectors.column(i)),
+            )
+        })
+        .collect();
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let principal = match about {
+        About::Second => pairs.first(),
+        About::First => pairs.iter().find(|p| p.0 > 0.0),
+    }
+    .ok_or_else(|| Error::Numerical {
+        what: "finite stability",
+        why: "no eigenvalue of the requested kind".into(),
+    })?;
+    let rate = principal.0.abs().sqrt();
+    let yhat = &yh * &principal.1;
+    let norm = grid.interpolate(&yhat, about.normalization_point());
+    let shape = (0..=40)
+        .map(|i| i as f64 / 40.0)
+        .map(|s| (s, grid.interpolate(&yhat, s) / norm))
+        .collect();
+    Ok(FiniteSpectrum {
+        mu: pairs.iter().map(|p| p.0).collect(),
+        rate,
+        shape,
+        mass_asymmetry,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::matrices::ModalMatrices;
+    use crate::Truncation;
+
+    fn small(about: About, lambda: f64) -> f64 {
+        let m = ModalMatrices::new(
+            Truncation::with_fluid_modes(32, 512).unwrap(),
+            Chamber::new(lambda, 2.0).unwrap(),
+        );
+        let s = crate::stability::Spectrum::new(&m, about, Excess::new(0.01).unwrap()).unwrap();
+        let p = s.principal().unwrap();
+        if about == About::Second {
+            p.sigma.re
+        } else {
+            p.sigma.im
+        }
+    }
+
+    #[test]
+    fn small_delta_recovers_the_small_amplitude_model_linearly() {
+        for about in [About::Second, About::First] {
+            for lambda in [0.1, 10.0] {
+                let target = small(about, lambda);
+                let at = |d: f64| {
+                    rayleigh_ritz(
+                        Excess::new(d).unwrap(),
+                        Chamber::new(lambda, 2.0).unwrap(),
+                        about,
+                        Resolution::default(),
+                        Kinematics::Consistent,
+                    )
+                    .unwrap()
+                    .rate
+                };
+                let (a, b) = (at(1e-3), at(1e-2));
+                let (ea, eb) = ((a - target) / target, (b - target) / target);
+                assert!(
+                    ea.abs() < 2e-2,
+                    "{about:?} lambda={lambda}: Delta=1e-3 rel {ea:e}"
+                );
+                // O(Delta): ten times the excess length, about ten times the correction.
+                assert!(
+                    (eb / ea - 10.0).abs() < 2.0,
+                    "{about:?} lambda={lambda}: {ea:e} -> {eb:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn printed_kinematics_break_reciprocity() {
+        let run = |k| {
+            rayleigh_ritz(
+                Excess::new(0.1).unwrap(),
+                Chamber::new(0.01, 2.0).unwrap(),
+                About::First,
+                Resolution::default(),
+                k,
+            )
+            .unwrap()
+        };
+        let (c, p) = (run(Kinematics::Consistent), run(Kinematics::Printed));
+        assert!(
+            c.mass_asymmetry < 1e-9,
+            "consistent: {:e}",
+            c.mass_asymmetry
+        );
+        assert!(p.mass_asymmetry > 1e-3, "printed: {:e}", p.mass_asymmetry);
+        // Measured: omega 4.3207 (consistent) against 5.0140 (printed) at Delta = 0.1, lambda = 0.01.
+        assert!(p.rate > c.rate);
+    }
+}
