@@ -5,7 +5,8 @@
 //!
 //! Tasks: sigma about the second mode for 1000 log-spaced lambdas in [1e-3, 1e3] at N = 8 and
 //! N = 64 (L_y = 2); 200 simulations to t_p at N = 2 (rtol 1e-10, events); one stability solve
-//! at N = 512.
+//! at N = 512; and the finite-Delta model (no baseline): one Rayleigh-Ritz solve converged to
+//! ~1e-8 and a sweep of 100 lambdas reusing the fluid operator.
 
 use fluttering_runtime::dynamics::{simulate, Options};
 use fluttering_runtime::matrices::{AddedMass, ModalMatrices};
@@ -67,6 +68,47 @@ fn big() -> f64 {
     s.principal().unwrap().sigma.re
 }
 
+/// One finite-Delta solve at the resolution that converges sigma to ~1e-8 (basis 48, 240 panels).
+fn finite_one() -> f64 {
+    use fluttering_runtime::finite::stability::{rayleigh_ritz, Kinematics, Resolution};
+    let res = Resolution {
+        basis: 48,
+        fluid: 240,
+        base: 64,
+    };
+    rayleigh_ritz(
+        Excess::new(0.1).unwrap(),
+        Chamber::new(0.1, 2.0).unwrap(),
+        About::Second,
+        res,
+        Kinematics::Consistent,
+    )
+    .unwrap()
+    .rate
+}
+
+/// 100 lambdas at one Delta, reusing the lambda-independent fluid operator and masses.
+fn finite_sweep() -> f64 {
+    use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
+    let res = Resolution {
+        basis: 48,
+        fluid: 240,
+        base: 64,
+    };
+    let p = FiniteProblem::new(
+        Excess::new(0.1).unwrap(),
+        2.0,
+        About::Second,
+        res,
+        Kinematics::Consistent,
+    )
+    .unwrap();
+    lambdas(100)
+        .into_iter()
+        .map(|l| p.at(l).unwrap().rate)
+        .sum()
+}
+
 fn baseline() -> Option<serde_json::Value> {
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/baseline.py");
     let out = std::process::Command::new("python3")
@@ -118,6 +160,26 @@ fn main() {
             median(
                 || {
                     black_box(big());
+                },
+                3,
+            ),
+        ),
+        (
+            "finite",
+            "finite-Delta solve (basis 48)",
+            median(
+                || {
+                    black_box(finite_one());
+                },
+                5,
+            ),
+        ),
+        (
+            "finite_sweep",
+            "finite-Delta, 100 lambdas",
+            median(
+                || {
+                    black_box(finite_sweep());
                 },
                 3,
             ),

@@ -193,6 +193,7 @@ fn flagged(e: &fluttering_runtime::Error) -> String {
             "Delta" => "--delta",
             "v_du(0)" => "--v0",
             "v0_ratio" => "--v0-ratio",
+            "basis" => "--basis",
             _ => "",
         },
         Error::Truncation(Derive::SheetModes { .. }) => "--n",

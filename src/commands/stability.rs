@@ -38,6 +38,84 @@ pub struct Args {
     pub lambda: f64,
     #[command(flatten)]
     pub model: Model,
+    /// The finite-Delta model (elastica base state, boundary-integral fluid, Rayleigh-Ritz)
+    /// instead of the small-amplitude one.
+    #[arg(long)]
+    pub finite: bool,
+    /// Cosine basis functions of the finite model (fluid panels: 5 per basis function).
+    #[arg(long, default_value_t = 32)]
+    pub basis: usize,
+    /// Excess length Delta (finite model only).
+    #[arg(long, default_value_t = 0.01)]
+    pub delta: f64,
+}
+
+#[derive(Serialize)]
+struct FiniteOutput {
+    model: &'static str,
+    about: u8,
+    delta: f64,
+    lambda: f64,
+    ly: f64,
+    basis: usize,
+    fluid_panels: usize,
+    sigma: Option<f64>,
+    omega: Option<f64>,
+    mu: Vec<f64>,
+    shape: Vec<[f64; 2]>,
+    mass_asymmetry: f64,
+}
+
+fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
+    use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
+    let about = args.about.about();
+    if !(8..=128).contains(&args.basis) {
+        return Err(Error::Parameter {
+            name: "basis",
+            value: args.basis as f64,
+            range: "in 8..=128".into(),
+        });
+    }
+    let res = Resolution {
+        basis: args.basis,
+        fluid: 5 * args.basis,
+        ..Resolution::default()
+    };
+    let delta = Excess::new(args.delta)?;
+    args.model.chamber(args.lambda)?;
+    let s = FiniteProblem::new(delta, args.model.ly, about, res, Kinematics::Consistent)?
+        .at(args.lambda)?;
+    let out = FiniteOutput {
+        model: "finite",
+        about: about.mode() as u8,
+        delta: args.delta,
+        lambda: args.lambda,
+        ly: args.model.ly,
+        basis: res.basis,
+        fluid_panels: res.fluid,
+        sigma: (about == About::Second).then_some(s.rate),
+        omega: (about == About::First).then_some(s.rate),
+        mu: s.mu.clone(),
+        shape: s.shape.iter().map(|&(a, b)| [a, b]).collect(),
+        mass_asymmetry: s.mass_asymmetry,
+    };
+    let title = format!("finite-Delta linear stability about mode {}, Delta = {}, lambda = {}, L_y = {}, basis {}, fluid panels {}", out.about, out.delta, out.lambda, out.ly, res.basis, res.fluid);
+    let mut t = Table::new(title, &["quantity", "value"]);
+    t.push(vec![
+        if about == About::Second {
+            "sigma"
+        } else {
+            "omega"
+        }
+        .into(),
+        num(s.rate),
+    ]);
+    t.push(vec!["added-mass asymmetry".into(), num(s.mass_asymmetry)]);
+    let mut sh = Table::new("eigenfunction y_hat(s)", &["s", "y_hat"]);
+    for (a, b) in s.shape.iter().step_by(4) {
+        sh.push(vec![num(*a), num(*b)]);
+    }
+    Ok(render(format, &out, &[t, sh]))
 }
 
 #[derive(Serialize)]
@@ -63,6 +141,9 @@ struct Output {
 }
 
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
+    if args.finite {
+        return run_finite(args, format);
+    }
     let tr = args.model.truncation()?;
     let m = ModalMatrices::new(tr, args.model.chamber(args.lambda)?);
     let about = args.about.about();

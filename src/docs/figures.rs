@@ -195,23 +195,54 @@ fn sigma_second() -> Result<Figure, Error> {
     Ok(fig(
         "sigma-2nd-mode.svg",
         "sigma-2nd-mode",
-        format!("Highest growth rate about the second mode against lambda, L_y = 2: N = 2 (eq. growth-rate-2nd-app), N = 8 (M = 7), and N = 64 with the fluid sum converged (M = {m}); grey: the two limits of LIN-4. The finite-Delta symbols of the paper need the finite-amplitude model (FIN-1)."),
+        format!("Highest growth rate about the second mode against lambda, L_y = 2: N = 2 (eq. growth-rate-2nd-app), N = 8 (M = 7), and N = 64 with the fluid sum converged (M = {m}); grey dashed: the two limits of LIN-4; symbols: the finite-Delta model (elastica, boundary-integral fluid, Rayleigh-Ritz) at Delta = 0.001, 0.01, 0.05, 0.1 (FIN-1)."),
         Chart {
             title: "growth rate about the second mode (L_y = 2)".into(),
             x_label: "lambda".into(),
             y_label: "sigma".into(),
             log_x: true,
             log_y: true,
-            series: vec![
+            series: [
                 Series::new("N = 2", n2, Style::Solid, BLUE_),
                 Series::new("N = 8", n8, Style::Dashed, ORANGE_),
                 Series::new("N = 64, M converged", conv, Style::Points, GREEN_),
                 Series::new("limits", solid, Style::Dashed, GREY_),
                 Series::new("", fluid, Style::Dashed, GREY_),
-            ],
+            ]
+            .into_iter()
+            .chain(finite_symbols(About::Second)?)
+            .collect(),
             legend: Legend::LowerRight,
         },
     ))
+}
+
+/// Finite-Delta symbols: the rate at 13 log-spaced lambdas for each Delta of the paper's figures.
+fn finite_symbols(about: About) -> Result<Vec<Series>, Error> {
+    use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
+    let colors = [PURPLE_, RED_, GREY_, BLACK_];
+    let styles = [Style::Squares, Style::Points, Style::Squares, Style::Points];
+    let mut out = Vec::new();
+    for (i, d) in [0.001, 0.01, 0.05, 0.1].into_iter().enumerate() {
+        let problem = FiniteProblem::new(
+            Excess::new(d)?,
+            LY,
+            about,
+            Resolution::default(),
+            Kinematics::Consistent,
+        )?;
+        let pts = logspace(1e-3, 1e3, 13)
+            .into_iter()
+            .map(|l| Ok((l, problem.at(l)?.rate)))
+            .collect::<Result<Vec<_>, Error>>()?;
+        out.push(Series::new(
+            format!("finite Delta = {d}"),
+            pts,
+            styles[i],
+            colors[i],
+        ));
+    }
+    Ok(out)
 }
 
 fn mode_curve(amplitudes: &[f64]) -> Vec<(f64, f64)> {
@@ -404,8 +435,8 @@ fn sigma_first() -> Result<Vec<Figure>, Error> {
     let a = fig(
         "sigma-1st-mode-a.svg",
         "sigma-1st-mode",
-        "Lowest frequency about the first mode against lambda, L_y = 2: N = 2 (eq. omega-1st-mode-N2) and N = 8. The finite-Delta symbols need the finite-amplitude model (FIN-2).".into(),
-        Chart { title: "frequency about the first mode (L_y = 2)".into(), x_label: "lambda".into(), y_label: "omega".into(), log_x: true, log_y: true, series: vec![Series::new("N = 2", n2, Style::Solid, BLUE_), Series::new("N = 8", n8, Style::Dashed, ORANGE_)], legend: Legend::LowerRight },
+        "Lowest frequency about the first mode against lambda, L_y = 2: N = 2 (eq. omega-1st-mode-N2) and N = 8; symbols: the finite-Delta model at Delta = 0.001, 0.01, 0.05, 0.1 (FIN-2).".into(),
+        Chart { title: "frequency about the first mode (L_y = 2)".into(), x_label: "lambda".into(), y_label: "omega".into(), log_x: true, log_y: true, series: [Series::new("N = 2", n2, Style::Solid, BLUE_), Series::new("N = 8", n8, Style::Dashed, ORANGE_)].into_iter().chain(finite_symbols(About::First)?).collect(), legend: Legend::LowerRight },
     );
     let b = fig(
         "sigma-1st-mode-b.svg",

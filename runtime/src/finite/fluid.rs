@@ -51,13 +51,28 @@ impl Green {
     pub fn eval(&self, rx: f64, ry: f64) -> f64 {
         let ry = ry - self.ly * (ry / self.ly).round(); // into [-Ly/2, Ly/2]
         let (a, b) = ((PI * ry / self.p).sinh(), (PI * rx / self.p).sin());
-        let mut g = (4.0 * (a * a + b * b)).ln() / (4.0 * PI)
+        let g = (4.0 * (a * a + b * b)).ln() / (4.0 * PI)
             - ry * ry / (2.0 * self.p * self.ly)
             - self.ly / (12.0 * self.p);
-        for &(k, c) in &self.series {
-            g -= 2.0 / self.p * (k * rx).cos() * (k * ry).cosh() * c;
+        // cos(p a) and cosh(p b) by the three-term recurrences (k_p = p k_1): two transcendental
+        // calls per evaluation instead of two per term; the kernel is the assembly's hot path.
+        let Some(&(k1, _)) = self.series.first() else {
+            return g;
+        };
+        let (ca, chb) = ((k1 * rx).cos(), (k1 * ry).cosh());
+        let (mut c_prev, mut c_cur) = (1.0, ca);
+        let (mut h_prev, mut h_cur) = (1.0, chb);
+        let mut sum = 0.0;
+        for &(_, c) in &self.series {
+            sum += c_cur * h_cur * c;
+            let c_next = 2.0 * ca * c_cur - c_prev;
+            let h_next = 2.0 * chb * h_cur - h_prev;
+            c_prev = c_cur;
+            c_cur = c_next;
+            h_prev = h_cur;
+            h_cur = h_next;
         }
-        g
+        g - 2.0 / self.p * sum
     }
 }
 
@@ -80,8 +95,6 @@ pub struct FluidOperator {
     n: usize,
     lx: f64,
     ly: f64,
-    /// Loop parameters $t_j = j\pi/n$.
-    t: Vec<f64>,
     /// Arclengths $s_j = u(t_j)/\pi$.
     pub s: Vec<f64>,
     /// $u'(t_j)$.
@@ -89,6 +102,10 @@ pub struct FluidOperator {
     /// Positions $x(s_j)$.
     pub x: Vec<(f64, f64)>,
     lu: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    /// $\Gamma(s_i) = \sum_j P_{ij}\psi_j$ (the cosine-series antiderivative of the sine
+    /// series of $\psi$) and $\Gamma(1) = g_1\cdot\psi$, precomputed once.
+    gamma: DMatrix<f64>,
+    gamma1: DVector<f64>,
 }
 
 impl FluidOperator {
@@ -141,15 +158,30 @@ impl FluidOperator {
                 a[(i, j)] = kress + PI / n as f64 * (ld - lm);
             }
         }
+        // b_k = (2/n) sum_j psi_j sin(k t_j); Gamma(t) = sum_k b_k (1 - cos k t)/k.
+        let sine = DMatrix::from_fn(m, m, |k, j| 2.0 / n as f64 * ((k + 1) as f64 * t[j]).sin());
+        let anti = DMatrix::from_fn(m, m, |i, k| {
+            (1.0 - ((k + 1) as f64 * t[i]).cos()) / (k + 1) as f64
+        });
+        let end = DVector::from_fn(m, |k, _| {
+            if (k + 1) % 2 == 1 {
+                2.0 / (k + 1) as f64
+            } else {
+                0.0
+            }
+        });
+        let gamma = &anti * &sine;
+        let gamma1 = sine.transpose() * end;
         FluidOperator {
             n,
             lx,
             ly,
-            t,
             s,
             du,
             x,
             lu: a.lu(),
+            gamma,
+            gamma1,
         }
     }
 
@@ -163,24 +195,11 @@ impl FluidOperator {
         let m = self.n - 1;
         let f = DVector::from_iterator(m, (0..m).map(|i| -q[i] + self.x[i].0 * q1 / self.lx));
         let psi = self.lu.solve(&f)?;
-        let b: Vec<f64> = (1..self.n)
-            .map(|k| {
-                2.0 / self.n as f64
-                    * (0..m)
-                        .map(|j| psi[j] * (k as f64 * self.t[j]).sin())
-                        .sum::<f64>()
-            })
-            .collect();
-        let gamma_at = |t: f64| {
-            b.iter()
-                .enumerate()
-                .map(|(k, bk)| bk * (1.0 - ((k + 1) as f64 * t).cos()) / (k + 1) as f64)
-                .sum::<f64>()
-        };
-        let gamma1 = gamma_at(PI);
+        let gamma = &self.gamma * &psi;
+        let gamma1 = self.gamma1.dot(&psi);
         let xgamma = PI / self.n as f64 * (0..m).map(|j| self.x[j].0 * psi[j]).sum::<f64>();
         let mu0 = (-self.ly * q1 - self.lx * gamma1 + xgamma) / self.lx;
-        Some((0..m).map(|i| mu0 + gamma_at(self.t[i])).collect())
+        Some(gamma.iter().map(|g| mu0 + g).collect())
     }
 
     /// $\mu$ for a normal velocity given as a function of $s$, its cumulative flux computed by

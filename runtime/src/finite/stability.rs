@@ -65,7 +65,190 @@ pub struct FiniteSpectrum {
     pub mass_asymmetry: f64,
 }
 
-/// Rayleigh–Ritz linear stability at finite Δ about `about`.
+/// The lambda-independent parts of the Rayleigh–Ritz problem at one $(\Delta, L_y)$: the base
+/// state, the reduced stiffness and the reduced sheet and fluid masses. The fluid operator and
+/// $M_f$ do not depend on $\lambda$, so a sweep in $\lambda$ costs one small eigen-solve each.
+#[derive(Clone, Debug)]
+pub struct FiniteProblem {
+    about: About,
+    grid: Grid,
+    z: DMatrix<f64>,
+    yh: DMatrix<f64>,
+    kr: DMatrix<f64>,
+    msr: DMatrix<f64>,
+    mfr: DMatrix<f64>,
+    mass_asymmetry: f64,
+}
+
+impl FiniteProblem {
+    /// Assemble for `about` at excess length `delta` and chamber height `ly`.
+    pub fn new(
+        delta: Excess,
+        ly: f64,
+        about: About,
+        res: Resolution,
+        kin: Kinematics,
+    ) -> Result<FiniteProblem, Error> {
+        let ly = crate::params::positive("L_y", ly)?;
+        let base = Elastica::mode(delta, about.mode(), res.base)?;
+        let lx = 1.0 - delta.get();
+        let (min_y, max_y) = (0..=200)
+            .map(|i| base.position(i as f64 / 200.0).1)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+                (a.min(y), b.max(y))
+            });
+        if max_y - min_y >= ly {
+            return Err(Error::Numerical {
+                what: "finite stability",
+                why: format!(
+                    "the sheet spans {:.4} in y, not inside the chamber height L_y = {ly}",
+                    max_y - min_y
+                ),
+            });
+        }
+        let grid = Grid::new((4 * res.basis).clamp(96, 256));
+        let n1 = grid.len();
+        let nb = res.basis.clamp(4, 128);
+        let th = DVector::from_iterator(n1, grid.s.iter().map(|&s| base.angle(s)));
+        let (sn, cs) = (th.map(f64::sin), th.map(f64::cos));
+        let phi = DMatrix::from_fn(n1, nb, |i, k| (k as f64 * PI * grid.s[i]).cos());
+        let dphi = DMatrix::from_fn(n1, nb, |i, k| {
+            -(k as f64 * PI) * (k as f64 * PI * grid.s[i]).sin()
+        });
+        let xh = -(&grid.int * DMatrix::from_fn(n1, nb, |i, k| sn[i] * phi[(i, k)]));
+        let yh = &grid.int * DMatrix::from_fn(n1, nb, |i, k| cs[i] * phi[(i, k)]);
+        let eta = DMatrix::from_fn(n1, nb, |i, k| -sn[i] * xh[(i, k)] + cs[i] * yh[(i, k)]);
+        let fluid_input = match kin {
+            Kinematics::Consistent => eta.clone(),
+            Kinematics::Printed => DMatrix::from_fn(n1, nb, |i, k| cs[i] * yh[(i, k)]),
+        };
+        let w = DVector::from_column_slice(&grid.w);
+        let gram = |a: &DMatrix<f64>, b: &DMatrix<f64>| {
+            DMatrix::from_fn(nb, nb, |j, k| {
+                (0..n1).map(|i| w[i] * a[(i, j)] * b[(i, k)]).sum::<f64>()
+            })
+        };
+        let fx = base.fx0;
+        let k_mat = gram(&dphi, &dphi)
+            - gram(
+                &DMatrix::from_fn(n1, nb, |i, k| fx * cs[i] * phi[(i, k)]),
+                &phi,
+            );
+        let ms = gram(&xh, &xh) + gram(&yh, &yh);
+        // Fluid: mu[u_n] on the graded nodes, u_n interpolated from the Chebyshev grid.
+        let op = FluidOperator::new(|s| base.position(s), lx, ly, res.fluid, 6.0);
+        let wf = op.weights();
+        let at_nodes = |col: DVector<f64>| -> Vec<f64> {
+            op.s.iter().map(|&s| grid.interpolate(&col, s)).collect()
+        };
+        let mut eta_nodes = Vec::with_capacity(nb);
+        let mut mu_nodes = Vec::with_capacity(nb);
+        for k in 0..nb {
+            let un = fluid_input.column(k).into_owned();
+            let q = &grid.int * &un;
+            let q1 = q[n1 - 1];
+            let mu = op.mu(&at_nodes(q), q1).ok_or_else(|| Error::Numerical {
+                what: "finite stability",
+                why: "singular fluid operator".into(),
+            })?;
+            eta_nodes.push(at_nodes(eta.column(k).into_owned()));
+            mu_nodes.push(mu);
+        }
+        let mut mf = DMatrix::from_fn(nb, nb, |j, k| {
+            -(0..wf.len())
+                .map(|i| wf[i] * eta_nodes[j][i] * mu_nodes[k][i])
+                .sum::<f64>()
+        });
+        let mass_asymmetry = (&mf - mf.transpose()).amax() / mf.amax();
+        if kin == Kinematics::Consistent {
+            mf = (&mf + mf.transpose()) * 0.5;
+        }
+        // End conditions x_hat(1) = y_hat(1) = 0: null space of G by SVD and a completed basis.
+        let g = DMatrix::from_fn(2, nb, |r, k| {
+            if r == 0 {
+                xh[(n1 - 1, k)]
+            } else {
+                yh[(n1 - 1, k)]
+            }
+        });
+        let svd = g.transpose().svd(true, false);
+        let u = svd.u.ok_or_else(|| Error::Numerical {
+            what: "finite stability",
+            why: "SVD failed".into(),
+        })?;
+        let smax = svd.singular_values.max();
+        let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
+        order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
+        let rank = svd
+            .singular_values
+            .iter()
+            .filter(|&&s| s > 1e-12 * smax)
+            .count();
+        let mut q = DMatrix::identity(nb, nb);
+        for (c, &i) in order.iter().take(rank).enumerate() {
+            q.set_column(c, &u.column(i));
+        }
+        let z = q.qr().q().columns(rank, nb - rank).into_owned();
+        let sym = |m: DMatrix<f64>| (&m + m.transpose()) * 0.5;
+        Ok(FiniteProblem {
+            about,
+            kr: sym(z.transpose() * &k_mat * &z),
+            msr: sym(z.transpose() * &ms * &z),
+            mfr: sym(z.transpose() * &mf * &z),
+            z,
+            yh,
+            grid,
+            mass_asymmetry,
+        })
+    }
+
+    /// The spectrum at mass ratio `lambda`.
+    pub fn at(&self, lambda: f64) -> Result<FiniteSpectrum, Error> {
+        let lambda = crate::params::positive("lambda", lambda)?;
+        let mr = &self.msr + &self.mfr / lambda;
+        let chol = mr.cholesky().ok_or_else(|| Error::Numerical { what: "finite stability", why: "the mass matrix is not positive definite (increase the fluid resolution: n >= 4 basis)".into() })?;
+        let li = chol.l().try_inverse().ok_or_else(|| Error::Numerical {
+            what: "finite stability",
+            why: "singular Cholesky factor".into(),
+        })?;
+        let a = &li * &self.kr * li.transpose();
+        let eig = ((&a + a.transpose()) * 0.5).symmetric_eigen();
+        let mut pairs: Vec<(f64, DVector<f64>)> = (0..eig.eigenvalues.len())
+            .map(|i| {
+                (
+                    eig.eigenvalues[i],
+                    &self.z * (li.transpose() * eig.eigenvectors.column(i)),
+                )
+            })
+            .collect();
+        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let principal = match self.about {
+            About::Second => pairs.first(),
+            About::First => pairs.iter().find(|p| p.0 > 0.0),
+        }
+        .ok_or_else(|| Error::Numerical {
+            what: "finite stability",
+            why: "no eigenvalue of the requested kind".into(),
+        })?;
+        let rate = principal.0.abs().sqrt();
+        let yhat = &self.yh * &principal.1;
+        let norm = self
+            .grid
+            .interpolate(&yhat, self.about.normalization_point());
+        let shape = (0..=40)
+            .map(|i| i as f64 / 40.0)
+            .map(|s| (s, self.grid.interpolate(&yhat, s) / norm))
+            .collect();
+        Ok(FiniteSpectrum {
+            mu: pairs.iter().map(|p| p.0).collect(),
+            rate,
+            shape,
+            mass_asymmetry: self.mass_asymmetry,
+        })
+    }
+}
+
+/// Rayleigh–Ritz linear stability at finite Δ about `about` (one $\lambda$).
 pub fn rayleigh_ritz(
     delta: Excess,
     chamber: Chamber,
@@ -73,143 +256,7 @@ pub fn rayleigh_ritz(
     res: Resolution,
     kin: Kinematics,
 ) -> Result<FiniteSpectrum, Error> {
-    let base = Elastica::mode(delta, about.mode(), res.base)?;
-    let lx = 1.0 - delta.get();
-    let grid = Grid::new((4 * res.basis).clamp(96, 256));
-    let n1 = grid.len();
-    let nb = res.basis.max(4);
-    let th = DVector::from_iterator(n1, grid.s.iter().map(|&s| base.angle(s)));
-    let (sn, cs) = (th.map(f64::sin), th.map(f64::cos));
-    let phi = DMatrix::from_fn(n1, nb, |i, k| (k as f64 * PI * grid.s[i]).cos());
-    let dphi = DMatrix::from_fn(n1, nb, |i, k| {
-        -(k as f64 * PI) * (k as f64 * PI * grid.s[i]).sin()
-    });
-    let xh = -(&grid.int * DMatrix::from_fn(n1, nb, |i, k| sn[i] * phi[(i, k)]));
-    let yh = &grid.int * DMatrix::from_fn(n1, nb, |i, k| cs[i] * phi[(i, k)]);
-    let eta = DMatrix::from_fn(n1, nb, |i, k| -sn[i] * xh[(i, k)] + cs[i] * yh[(i, k)]);
-    let fluid_input = match kin {
-        Kinematics::Consistent => eta.clone(),
-        Kinematics::Printed => DMatrix::from_fn(n1, nb, |i, k| cs[i] * yh[(i, k)]),
-    };
-    let w = DVector::from_column_slice(&grid.w);
-    let gram = |a: &DMatrix<f64>, b: &DMatrix<f64>| {
-        DMatrix::from_fn(nb, nb, |j, k| {
-            (0..n1).map(|i| w[i] * a[(i, j)] * b[(i, k)]).sum::<f64>()
-        })
-    };
-    let fx = base.fx0;
-    let k_mat = gram(&dphi, &dphi)
-        - gram(
-            &DMatrix::from_fn(n1, nb, |i, k| fx * cs[i] * phi[(i, k)]),
-            &phi,
-        );
-    let ms = gram(&xh, &xh) + gram(&yh, &yh);
-    // Fluid: mu[u_n] on the graded nodes, u_n interpolated from the Chebyshev grid.
-    let op = FluidOperator::new(|s| base.position(s), lx, chamber.ly(), res.fluid, 6.0);
-    let wf = op.weights();
-    let at_nodes = |col: DVector<f64>| -> Vec<f64> {
-        op.s.iter().map(|&s| grid.interpolate(&col, s)).collect()
-    };
-    let mut eta_nodes = Vec::with_capacity(nb);
-    let mut mu_nodes = Vec::with_capacity(nb);
-    for k in 0..nb {
-        let un = fluid_input.column(k).into_owned();
-        let q = &grid.int * &un;
-        let q1 = q[n1 - 1];
-        let mu = op.mu(&at_nodes(q), q1).ok_or_else(|| Error::Numerical {
-            what: "finite stability",
-            why: "singular fluid operator".into(),
-        })?;
-        eta_nodes.push(at_nodes(eta.column(k).into_owned()));
-        mu_nodes.push(mu);
-    }
-    let mut mf = DMatrix::from_fn(nb, nb, |j, k| {
-        -(0..wf.len())
-            .map(|i| wf[i] * eta_nodes[j][i] * mu_nodes[k][i])
-            .sum::<f64>()
-    });
-    let mass_asymmetry = (&mf - mf.transpose()).amax() / mf.amax();
-    if kin == Kinematics::Consistent {
-        mf = (&mf + mf.transpose()) * 0.5;
-    }
-    let mass = &ms + &mf / chamber.lambda();
-    // End conditions x_hat(1) = y_hat(1) = 0: null space by SVD.
-    let g = DMatrix::from_fn(2, nb, |r, k| {
-        if r == 0 {
-            xh[(n1 - 1, k)]
-        } else {
-            yh[(n1 - 1, k)]
-        }
-    });
-    let svd = g.transpose().svd(true, false);
-    let u = svd.u.ok_or_else(|| Error::Numerical {
-        what: "finite stability",
-        why: "SVD failed".into(),
-    })?;
-    let smax = svd.singular_values.max();
-    let rank = svd
-        .singular_values
-        .iter()
-        .filter(|&&s| s > 1e-12 * smax)
-        .count();
-    // Left singular vectors of G^T beyond its rank span the null space of G.
-    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
-    order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
-    let full = {
-        // Complete U to an orthonormal basis of R^nb.
-        let mut q = DMatrix::identity(nb, nb);
-        for (c, &i) in order.iter().take(rank).enumerate() {
-            q.set_column(c, &u.column(i));
-        }
-        q.qr().q()
-    };
-    let z = full.columns(rank, nb - rank).into_owned();
-    let kr = z.transpose() * &k_mat * &z;
-    let mr = z.transpose() * &mass * &z;
-    let mr = (&mr + mr.transpose()) * 0.5;
-    let chol = mr.cholesky().ok_or_else(|| Error::Numerical {
-        what: "finite stability",
-        why:
-            "the mass matrix is not positive definite (increase the fluid resolution: n >= 4 basis)"
-                .into(),
-    })?;
-    let l = chol.l();
-    let li = l.clone().try_inverse().ok_or_else(|| Error::Numerical {
-        what: "finite stability",
-        why: "singular Cholesky factor".into(),
-    })?;
-    let a = &li * ((&kr + kr.transpose()) * 0.5) * li.transpose();
-    let eig = ((&a + a.transpose()) * 0.5).symmetric_eigen();
-    let mut pairs: Vec<(f64, DVector<f64>)> = (0..eig.eigenvalues.len())
-        .map(|i| {
-            (
-                eig.eigenvalues[i],
-                &z * (li.transpose() * eig.eigenvectors.column(i)),
-            )
-        })
-        .collect();
-    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let principal = match about {
-        About::Second => pairs.first(),
-        About::First => pairs.iter().find(|p| p.0 > 0.0),
-    }
-    .ok_or_else(|| Error::Numerical {
-        what: "finite stability",
-        why: "no eigenvalue of the requested kind".into(),
-    })?;
-    let rate = principal.0.abs().sqrt();
-    let yhat = &yh * &principal.1;
-    let norm = grid.interpolate(&yhat, about.normalization_point());
-    let shape = (0..=40)
-        .map(|i| i as f64 / 40.0)
-        .map(|s| (s, grid.interpolate(&yhat, s) / norm))
-        .collect();
-    Ok(FiniteSpectrum {
-        mu: pairs.iter().map(|p| p.0).collect(),
-        rate,
-        shape,
-        mass_asymmetry,
-    })
+    FiniteProblem::new(delta, chamber.ly(), about, res, kin)?.at(chamber.lambda())
 }
 
 #[cfg(test)]
@@ -261,6 +308,37 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn bad_input_is_a_typed_error() {
+        let d = Excess::new(0.1).unwrap();
+        // A chamber lower than the sheet's excursion.
+        assert!(FiniteProblem::new(
+            d,
+            0.05,
+            About::First,
+            Resolution::default(),
+            Kinematics::Consistent
+        )
+        .is_err());
+        assert!(FiniteProblem::new(
+            d,
+            f64::NAN,
+            About::First,
+            Resolution::default(),
+            Kinematics::Consistent
+        )
+        .is_err());
+        let p = FiniteProblem::new(
+            d,
+            2.0,
+            About::Second,
+            Resolution::default(),
+            Kinematics::Consistent,
+        )
+        .unwrap();
+        assert!(p.at(-1.0).is_err() && p.at(0.3).is_ok());
     }
 
     #[test]
