@@ -63,6 +63,9 @@ pub struct FiniteSpectrum {
     /// $\max|M_f - M_f^T|/\max|M_f|$ of the discrete added mass before symmetrization: round-off
     /// for the consistent kinematics (reciprocity), O(Delta) for the printed one.
     pub mass_asymmetry: f64,
+    /// Compressibility $\hat v_{du}/\hat{\bar p}_{ud}$ of the principal mode; `None` where the
+    /// mean pressure difference vanishes (first-mode oscillations).
+    pub beta: Option<f64>,
 }
 
 /// The lambda-independent parts of the Rayleigh–Ritz problem at one $(\Delta, L_y)$: the base
@@ -74,6 +77,12 @@ pub struct FiniteProblem {
     grid: Grid,
     z: DMatrix<f64>,
     yh: DMatrix<f64>,
+    /// Normal displacement and potential jump of each basis function on the fluid nodes,
+    /// with the nodes' weights and cos(theta_0): for beta of the eigenmode.
+    eta_nodes: DMatrix<f64>,
+    mu_nodes: DMatrix<f64>,
+    fluid_w: Vec<f64>,
+    fluid_cos: Vec<f64>,
     kr: DMatrix<f64>,
     msr: DMatrix<f64>,
     mfr: DMatrix<f64>,
@@ -190,8 +199,14 @@ impl FiniteProblem {
         }
         let z = q.qr().q().columns(rank, nb - rank).into_owned();
         let sym = |m: DMatrix<f64>| (&m + m.transpose()) * 0.5;
+        let nf = wf.len();
+        let fluid_cos: Vec<f64> = op.s.iter().map(|&s| base.angle(s).cos()).collect();
         Ok(FiniteProblem {
             about,
+            eta_nodes: DMatrix::from_fn(nf, nb, |i, k| eta_nodes[k][i]),
+            mu_nodes: DMatrix::from_fn(nf, nb, |i, k| mu_nodes[k][i]),
+            fluid_w: wf,
+            fluid_cos,
             kr: sym(z.transpose() * &k_mat * &z),
             msr: sym(z.transpose() * &ms * &z),
             mfr: sym(z.transpose() * &mf * &z),
@@ -231,6 +246,18 @@ impl FiniteProblem {
             why: "no eigenvalue of the requested kind".into(),
         })?;
         let rate = principal.0.abs().sqrt();
+        // beta = v_hat/pbar_hat: v_hat = 2 int eta ds, pbar = int (p_u - p_d) dx along the sheet
+        // with p_u - p_d = -(sigma^2/lambda) mu[eta] = (mu_eig/lambda) mu[eta].
+        let eta = &self.eta_nodes * &principal.1;
+        let mu = &self.mu_nodes * &principal.1;
+        let v: f64 = (0..eta.len()).map(|i| 2.0 * self.fluid_w[i] * eta[i]).sum();
+        let pbar: f64 = (0..eta.len())
+            .map(|i| self.fluid_w[i] * self.fluid_cos[i] * principal.0 / lambda * mu[i])
+            .sum();
+        let scale: f64 = (0..eta.len())
+            .map(|i| self.fluid_w[i] * (principal.0 / lambda * mu[i]).abs())
+            .sum();
+        let beta = (pbar.abs() > 1e-10 * scale).then(|| v / pbar);
         let yhat = &self.yh * &principal.1;
         let norm = self
             .grid
@@ -244,6 +271,7 @@ impl FiniteProblem {
             rate,
             shape,
             mass_asymmetry: self.mass_asymmetry,
+            beta,
         })
     }
 }
@@ -307,6 +335,44 @@ mod tests {
                     "{about:?} lambda={lambda}: {ea:e} -> {eb:e}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn compressibility_approaches_the_small_amplitude_value() {
+        for lambda in [0.1, 10.0] {
+            let m = ModalMatrices::new(
+                Truncation::with_fluid_modes(32, 512).unwrap(),
+                Chamber::new(lambda, 2.0).unwrap(),
+            );
+            let s = crate::stability::Spectrum::new(&m, About::Second, Excess::new(0.01).unwrap())
+                .unwrap();
+            let small = crate::stability::compressibility(&m, s.principal().unwrap()).unwrap();
+            let fin = rayleigh_ritz(
+                Excess::new(1e-3).unwrap(),
+                Chamber::new(lambda, 2.0).unwrap(),
+                About::Second,
+                Resolution::default(),
+                Kinematics::Consistent,
+            )
+            .unwrap();
+            let b = fin.beta.unwrap();
+            assert!(
+                ((b - small) / small).abs() < 2e-2,
+                "lambda={lambda}: {b} vs {small}"
+            );
+            let first = rayleigh_ritz(
+                Excess::new(0.01).unwrap(),
+                Chamber::new(lambda, 2.0).unwrap(),
+                About::First,
+                Resolution::default(),
+                Kinematics::Consistent,
+            )
+            .unwrap();
+            assert!(
+                first.beta.is_none(),
+                "first-mode oscillation carries no mean pressure"
+            );
         }
     }
 
