@@ -6,7 +6,7 @@
 //! Tasks: sigma about the second mode for 1000 log-spaced lambdas in [1e-3, 1e3] at N = 8 and
 //! N = 64 (L_y = 2); 200 simulations to t_p at N = 2 (rtol 1e-10, events); one stability solve
 //! at N = 512; and the finite-Delta model (no baseline): one Rayleigh-Ritz solve converged to
-//! ~1e-8 and a sweep of 100 lambdas reusing the fluid operator.
+//! ~1e-8, the strong-form cross-check, and a sweep of 100 lambdas reusing the fluid operator.
 
 use fluttering_runtime::dynamics::{simulate, Options};
 use fluttering_runtime::matrices::{AddedMass, ModalMatrices};
@@ -82,6 +82,26 @@ fn finite_one() -> f64 {
         About::Second,
         res,
         Kinematics::Consistent,
+    )
+    .unwrap()
+    .rate
+}
+
+/// The same solve in strong form (collocation degree 48, 240 panels): the cross-check's cost.
+fn finite_strong() -> f64 {
+    use fluttering_runtime::finite::stability::Resolution;
+    use fluttering_runtime::finite::strong_form::strong_form;
+    let res = Resolution {
+        basis: 48,
+        fluid: 240,
+        base: 64,
+    };
+    strong_form(
+        Excess::new(0.1).unwrap(),
+        Chamber::new(0.1, 2.0).unwrap(),
+        About::Second,
+        48,
+        res,
     )
     .unwrap()
     .rate
@@ -170,6 +190,16 @@ fn main() {
             median(
                 || {
                     black_box(finite_one());
+                },
+                5,
+            ),
+        ),
+        (
+            "finite_strong",
+            "finite-Delta strong form (deg 48)",
+            median(
+                || {
+                    black_box(finite_strong());
                 },
                 5,
             ),

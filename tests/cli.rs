@@ -256,3 +256,35 @@ fn dimensional_keys() {
     }
     assert!(v["reynolds"].is_null());
 }
+
+#[test]
+fn finite_stability_cross_checks_its_two_discretizations() {
+    let v = json(&[
+        "stability",
+        "--finite",
+        "--about",
+        "2",
+        "--lambda",
+        "0.1",
+        "--delta",
+        "0.1",
+        "--cross-check",
+    ]);
+    let sigma = v["sigma"].as_f64().unwrap();
+    let strong = v["strong_form_rate"].as_f64().unwrap();
+    // Rayleigh-Ritz at 32 cosines converges like Nb^-5 (measured 4.5e-9 from the strong form).
+    assert!((sigma - strong).abs() < 2e-8 * sigma, "{sigma} vs {strong}");
+    assert!(v["beta"].as_f64().unwrap() > 0.0);
+    let plain = json(&["stability", "--finite", "--about", "1", "--lambda", "1"]);
+    assert!(plain["strong_form_rate"].is_null() && plain["beta"].is_null());
+    // --cross-check needs --finite.
+    let out = run(&[
+        "stability",
+        "--about",
+        "2",
+        "--lambda",
+        "1",
+        "--cross-check",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -48,6 +48,10 @@ pub struct Args {
     /// Excess length Delta (finite model only).
     #[arg(long, default_value_t = 0.01)]
     pub delta: f64,
+    /// Also solve the finite model in strong form (Chebyshev collocation of degree 2 x basis)
+    /// and report its rate and the relative difference: the two discretizations' agreement.
+    #[arg(long, requires = "finite")]
+    pub cross_check: bool,
 }
 
 #[derive(Serialize)]
@@ -64,6 +68,9 @@ struct FiniteOutput {
     mu: Vec<f64>,
     shape: Vec<[f64; 2]>,
     mass_asymmetry: f64,
+    beta: Option<f64>,
+    strong_form_rate: Option<f64>,
+    discretization_difference: Option<f64>,
 }
 
 fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
@@ -82,9 +89,22 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         ..Resolution::default()
     };
     let delta = Excess::new(args.delta)?;
-    args.model.chamber(args.lambda)?;
+    let chamber = args.model.chamber(args.lambda)?;
     let s = FiniteProblem::new(delta, args.model.ly, about, res, Kinematics::Consistent)?
         .at(args.lambda)?;
+    let strong = if args.cross_check {
+        let sf = fluttering_runtime::finite::strong_form::strong_form(
+            delta,
+            chamber,
+            about,
+            2 * args.basis,
+            res,
+        )?;
+        Some(sf.rate)
+    } else {
+        None
+    };
+    let difference = strong.map(|r| (r - s.rate).abs() / s.rate);
     let out = FiniteOutput {
         model: "finite",
         about: about.mode() as u8,
@@ -98,6 +118,9 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         mu: s.mu.clone(),
         shape: s.shape.iter().map(|&(a, b)| [a, b]).collect(),
         mass_asymmetry: s.mass_asymmetry,
+        beta: s.beta,
+        strong_form_rate: strong,
+        discretization_difference: difference,
     };
     let title = format!("finite-Delta linear stability about mode {}, Delta = {}, lambda = {}, L_y = {}, basis {}, fluid panels {}", out.about, out.delta, out.lambda, out.ly, res.basis, res.fluid);
     let mut t = Table::new(title, &["quantity", "value"]);
@@ -111,6 +134,13 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         num(s.rate),
     ]);
     t.push(vec!["added-mass asymmetry".into(), num(s.mass_asymmetry)]);
+    if let Some(b) = s.beta {
+        t.push(vec!["beta".into(), num(b)]);
+    }
+    if let (Some(r), Some(d)) = (strong, difference) {
+        t.push(vec!["strong-form rate".into(), num(r)]);
+        t.push(vec!["relative difference".into(), num(d)]);
+    }
     let mut sh = Table::new("eigenfunction y_hat(s)", &["s", "y_hat"]);
     for (a, b) in s.shape.iter().step_by(4) {
         sh.push(vec![num(*a), num(*b)]);

@@ -74,6 +74,46 @@ impl Green {
         }
         g - 2.0 / self.p * sum
     }
+
+    /// $\nabla G$ and the Hessian $(G_{xx}, G_{xy}, G_{yy})$ at $(r_x, r_y)$, $r \ne 0$: with
+    /// $a = \pi r_x/P$, $b = \pi r_y/P$, $D = \sinh^2b + \sin^2a$, the log part has
+    /// $\nabla = (\sin 2a, \sinh 2b)/(4PD)$ and
+    /// $\partial_{xx} = \frac{\pi}{4P^2}\frac{2D\cos 2a - \sin^2 2a}{D^2}$,
+    /// $\partial_{yy} = \frac{\pi}{4P^2}\frac{2D\cosh 2b - \sinh^2 2b}{D^2}$,
+    /// $\partial_{xy} = -\frac{\pi}{4P^2}\frac{\sin 2a\sinh 2b}{D^2}$; the series term by term.
+    pub fn derivatives(&self, rx: f64, ry: f64) -> ([f64; 2], [f64; 3]) {
+        let ry = ry - self.ly * (ry / self.ly).round();
+        let p = self.p;
+        let (a, b) = (PI * rx / p, PI * ry / p);
+        let d = b.sinh().powi(2) + a.sin().powi(2);
+        let (s2a, c2a, sh2b, ch2b) = (
+            (2.0 * a).sin(),
+            (2.0 * a).cos(),
+            (2.0 * b).sinh(),
+            (2.0 * b).cosh(),
+        );
+        let h = PI / (4.0 * p * p * d * d);
+        let mut grad = [
+            s2a / (4.0 * p * d),
+            sh2b / (4.0 * p * d) - ry / (p * self.ly),
+        ];
+        let mut hess = [
+            h * (2.0 * d * c2a - s2a * s2a),
+            -h * s2a * sh2b,
+            h * (2.0 * d * ch2b - sh2b * sh2b) - 1.0 / (p * self.ly),
+        ];
+        for &(k, c) in &self.series {
+            let (sx, cx) = (k * rx).sin_cos();
+            let (shy, chy) = ((k * ry).sinh(), (k * ry).cosh());
+            let f = 2.0 / p * c;
+            grad[0] += f * k * sx * chy;
+            grad[1] -= f * k * cx * shy;
+            hess[0] += f * k * k * cx * chy;
+            hess[1] += f * k * k * sx * shy;
+            hess[2] -= f * k * k * cx * chy;
+        }
+        (grad, hess)
+    }
 }
 
 /// Kress' sigmoid grading of order `p` on $[0, 2\pi]$ and its derivative.
@@ -93,6 +133,9 @@ fn grading(tau: f64, p: f64) -> (f64, f64) {
 #[derive(Clone, Debug)]
 pub struct FluidOperator {
     n: usize,
+    green: Green,
+    /// Grading order.
+    p: f64,
     lx: f64,
     ly: f64,
     /// Arclengths $s_j = u(t_j)/\pi$.
@@ -174,6 +217,8 @@ impl FluidOperator {
         let gamma1 = sine.transpose() * end;
         FluidOperator {
             n,
+            green,
+            p,
             lx,
             ly,
             s,
@@ -190,6 +235,50 @@ impl FluidOperator {
         self.du.iter().map(|d| d / self.n as f64).collect()
     }
 
+    /// The loop parameter $t \in [0, \pi]$ of arclength `s`: the inverse of $s = u(t)/\pi$
+    /// (monotone), by bisection to round-off.
+    pub fn parameter(&self, s: f64) -> f64 {
+        let (mut a, mut b) = (0.0, PI);
+        for _ in 0..64 {
+            let m = 0.5 * (a + b);
+            if grading(2.0 * m, self.p).0 / (2.0 * PI) < s {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        0.5 * (a + b)
+    }
+
+    /// The matrix $P$ with $\int_0^{s_i} h\,ds \approx \sum_j P_{ij} h(s_j)$ for the targets
+    /// $s_i$ and nodal values $h(s_j)$: the cosine-series antiderivative of the even loop function
+    /// $g(t) = h(s(t))\,u'(t)/\pi$, whose coefficients $a_m = \frac{2}{n}\sum_j g_j\cos(mt_j)$ are
+    /// exact trapezoid sums because $u'$ vanishes to high order at the corners,
+    /// $\int_0^s h = \frac{a_0}{2}t + \sum_{m=1}^{n} c_m a_m \sin(mt)/m$ ($c_n = \frac12$).
+    pub fn antiderivative(&self, targets: &[f64]) -> DMatrix<f64> {
+        let n = self.n;
+        let t: Vec<f64> = targets
+            .iter()
+            .map(|&s| self.parameter(s.clamp(0.0, 1.0)))
+            .collect();
+        // sin(m t_i)/m (c_m folded in) times cos(m t_j) u'(t_j): one matrix product.
+        let sines = DMatrix::from_fn(targets.len(), n, |i, m| {
+            let mf = (m + 1) as f64;
+            let c = if m + 1 == n { 0.5 } else { 1.0 };
+            c * (mf * t[i]).sin() / mf
+        });
+        let cosines = DMatrix::from_fn(n, n - 1, |m, j| {
+            ((m + 1) as f64 * (j + 1) as f64 * PI / n as f64).cos()
+        });
+        let mut p = sines * cosines;
+        for i in 0..targets.len() {
+            for j in 0..n - 1 {
+                p[(i, j)] = 2.0 / n as f64 * self.du[j] / PI * (t[i] / 2.0 + p[(i, j)]);
+            }
+        }
+        p
+    }
+
     /// $\mu$ at the nodes from $Q(s_j) = \int_0^{s_j}u_n$ and the net flux $Q(1)$.
     pub fn mu(&self, q: &[f64], q1: f64) -> Option<Vec<f64>> {
         let m = self.n - 1;
@@ -200,6 +289,30 @@ impl FluidOperator {
         let xgamma = PI / self.n as f64 * (0..m).map(|j| self.x[j].0 * psi[j]).sum::<f64>();
         let mu0 = (-self.ly * q1 - self.lx * gamma1 + xgamma) / self.lx;
         Some(gamma.iter().map(|g| mu0 + g).collect())
+    }
+
+    /// The potential (up to a constant) and velocity at a point `at` off the sheet, from the jump
+    /// `mu` and the unit normals at the nodes: the double layer
+    /// $\phi(\mathbf x) = -\int_0^1\mu\,\partial_{n'}G_N(\mathbf x, \mathbf x(s'))\,ds'
+    /// = \int_0^1\mu\,[\nabla G(\mathbf x - \mathbf x')\cdot\mathbf n' +
+    /// \nabla G(\mathbf x - R\mathbf x')\cdot R\mathbf n']\,ds'$ and its gradient (the Hessian of
+    /// $G$), by the nodes' quadrature: accurate a few panel lengths away from the sheet (closer,
+    /// it would need product integration).
+    pub fn field(&self, mu: &[f64], normals: &[(f64, f64)], at: (f64, f64)) -> (f64, [f64; 2]) {
+        let w = self.weights();
+        let (mut phi, mut vel) = (0.0, [0.0; 2]);
+        for j in 0..self.s.len() {
+            let (xj, yj) = self.x[j];
+            let (nx, ny) = normals[j];
+            for (rx, ry, mx) in [(at.0 - xj, at.1 - yj, nx), (at.0 + xj, at.1 - yj, -nx)] {
+                let (g, h) = self.green.derivatives(rx, ry);
+                let c = w[j] * mu[j];
+                phi += c * (g[0] * mx + g[1] * ny);
+                vel[0] += c * (h[0] * mx + h[1] * ny);
+                vel[1] += c * (h[1] * mx + h[2] * ny);
+            }
+        }
+        (phi, vel)
     }
 
     /// $\mu$ for a normal velocity given as a function of $s$, its cumulative flux computed by
@@ -244,6 +357,93 @@ mod tests {
             worst = worst.max((mu[i] - exact).abs());
         }
         assert!(worst < 1e-12, "flat sheet: max error {worst:e}");
+    }
+
+    #[test]
+    fn antiderivative_on_the_graded_nodes() {
+        let op = FluidOperator::new(|s| (s, 0.0), 1.0, 2.0, 128, 6.0);
+        for s in [0.0, 0.013, 0.5, 0.77, 1.0] {
+            assert!((op.parameter(s) / PI - s).abs() < 0.5, "t(s) in [0, pi]");
+        }
+        let targets = [0.013, 0.31, 0.5, 0.93, 1.0];
+        let p = op.antiderivative(&targets);
+        // A smooth h and a corner-singular one (the wedge exponent 0.43 of Delta = 0.1).
+        type Pair = (fn(f64) -> f64, fn(f64) -> f64);
+        let cases: [Pair; 2] = [
+            (|s| (3.0 * s).cos(), |s| (3.0 * s).sin() / 3.0),
+            (|s| s.powf(0.43), |s| s.powf(1.43) / 1.43),
+        ];
+        for (h, exact) in cases {
+            let hv = DVector::from_iterator(op.s.len(), op.s.iter().map(|&s| h(s)));
+            let got = &p * hv;
+            for (i, &s) in targets.iter().enumerate() {
+                assert!(
+                    (got[i] - exact(s)).abs() < 1e-10,
+                    "s = {s}: {} vs {}",
+                    got[i],
+                    exact(s)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn green_derivatives_match_differences() {
+        let g = Green::new(0.9, 2.0);
+        let h = 1e-5;
+        for (x, y) in [(0.3, 0.2), (-1.1, 0.9), (0.05, -0.7)] {
+            let (grad, hess) = g.derivatives(x, y);
+            let dx = (g.eval(x + h, y) - g.eval(x - h, y)) / (2.0 * h);
+            let dy = (g.eval(x, y + h) - g.eval(x, y - h)) / (2.0 * h);
+            let gx = |x: f64, y: f64| g.derivatives(x, y).0;
+            let dxx = (gx(x + h, y)[0] - gx(x - h, y)[0]) / (2.0 * h);
+            let dxy = (gx(x, y + h)[0] - gx(x, y - h)[0]) / (2.0 * h);
+            let dyy = (gx(x, y + h)[1] - gx(x, y - h)[1]) / (2.0 * h);
+            for (a, b) in [
+                (grad[0], dx),
+                (grad[1], dy),
+                (hess[0], dxx),
+                (hess[1], dxy),
+                (hess[2], dyy),
+            ] {
+                assert!((a - b).abs() < 1e-8, "({x}, {y}): {a} vs {b}");
+            }
+            // Laplace's equation with the background: G_xx + G_yy = -1/(P L_y).
+            assert!((hess[0] + hess[2] + 1.0 / (1.8 * 2.0)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn off_sheet_field_of_a_flat_sheet() {
+        // Above the flat sheet (0 < y < Ly, periodic): u_n = v0 + v1 cos(pi x) gives
+        // phi = v0 y + v1 cos(pi x) sinh(pi (y - Ly/2))/(pi cosh(pi Ly/2)) + const.
+        let (lx, ly) = (1.0, 2.0);
+        let op = FluidOperator::new(|s| (s, 0.0), lx, ly, 128, 6.0);
+        let (v0, v1) = (0.3, 1.0);
+        let mu = op.mu_of(|x| v0 + v1 * (PI * x).cos()).unwrap();
+        let normals = vec![(0.0, 1.0); mu.len()];
+        let k = PI;
+        let exact = |x: f64, y: f64| {
+            let a = v1 / (k * (k * ly / 2.0).cosh());
+            let phi = v0 * y + a * (k * x).cos() * (k * (y - ly / 2.0)).sinh();
+            let u = -a * k * (k * x).sin() * (k * (y - ly / 2.0)).sinh();
+            let v = v0 + a * k * (k * x).cos() * (k * (y - ly / 2.0)).cosh();
+            (phi, [u, v])
+        };
+        let reference = (0.5, 1.0);
+        let (p_ref, _) = op.field(&mu, &normals, reference);
+        let (e_ref, _) = exact(reference.0, reference.1);
+        let mut worst = 0.0f64;
+        for (x, y) in [(0.2, 0.4), (0.7, 1.5), (0.05, 1.0), (0.9, -0.3)] {
+            let (phi, vel) = op.field(&mu, &normals, (x, y));
+            let yy = if y < 0.0 { y + ly } else { y };
+            let (e, ev) = exact(x, yy);
+            worst = worst
+                .max(((phi - p_ref) - (e - e_ref)).abs())
+                .max((vel[0] - ev[0]).abs())
+                .max((vel[1] - ev[1]).abs());
+        }
+        assert!(worst < 1e-10, "off-sheet field: max error {worst:e}");
     }
 
     #[test]

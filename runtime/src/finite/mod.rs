@@ -6,3 +6,4 @@ pub mod elliptic;
 pub mod fluid;
 pub mod stability;
 pub mod statics;
+pub mod strong_form;

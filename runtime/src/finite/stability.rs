@@ -56,6 +56,8 @@ impl Default for Resolution {
 pub struct FiniteSpectrum {
     /// All $\mu = -\sigma^2$, ascending.
     pub mu: Vec<f64>,
+    /// $\mu$ of the principal mode: $-\sigma^2$ about mode 2, $\omega^2$ about mode 1.
+    pub principal: f64,
     /// $\sigma$ (about mode 2) or $\omega$ (about mode 1).
     pub rate: f64,
     /// $\hat y(s)$ of the principal mode at 41 points $s = i/40$, normalized as the paper.
@@ -66,6 +68,8 @@ pub struct FiniteSpectrum {
     /// Compressibility $\hat v_{du}/\hat{\bar p}_{ud}$ of the principal mode; `None` where the
     /// mean pressure difference vanishes (first-mode oscillations).
     pub beta: Option<f64>,
+    /// Cosine coefficients $c_k$ of $\hat\theta$ of the principal mode, normalized as `shape`.
+    pub coefficients: DVector<f64>,
 }
 
 /// The lambda-independent parts of the Rayleigh–Ritz problem at one $(\Delta, L_y)$: the base
@@ -83,6 +87,11 @@ pub struct FiniteProblem {
     mu_nodes: DMatrix<f64>,
     fluid_w: Vec<f64>,
     fluid_cos: Vec<f64>,
+    /// The fluid operator and the unit normals at its nodes: for the eigenmodes' fields.
+    op: FluidOperator,
+    normals: Vec<(f64, f64)>,
+    /// The reference point of the pressure, $((1 - \Delta)/2, -L_y/2)$.
+    reference: (f64, f64),
     kr: DMatrix<f64>,
     msr: DMatrix<f64>,
     mfr: DMatrix<f64>,
@@ -101,20 +110,7 @@ impl FiniteProblem {
         let ly = crate::params::positive("L_y", ly)?;
         let base = Elastica::mode(delta, about.mode(), res.base)?;
         let lx = 1.0 - delta.get();
-        let (min_y, max_y) = (0..=200)
-            .map(|i| base.position(i as f64 / 200.0).1)
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
-                (a.min(y), b.max(y))
-            });
-        if max_y - min_y >= ly {
-            return Err(Error::Numerical {
-                what: "finite stability",
-                why: format!(
-                    "the sheet spans {:.4} in y, not inside the chamber height L_y = {ly}",
-                    max_y - min_y
-                ),
-            });
-        }
+        inside_the_chamber(&base, ly)?;
         let grid = Grid::new((4 * res.basis).clamp(96, 256));
         let n1 = grid.len();
         let nb = res.basis.clamp(4, 128);
@@ -193,16 +189,23 @@ impl FiniteProblem {
             .iter()
             .filter(|&&s| s > 1e-12 * smax)
             .count();
-        let mut q = DMatrix::identity(nb, nb);
-        for (c, &i) in order.iter().take(rank).enumerate() {
-            q.set_column(c, &u.column(i));
-        }
-        let z = q.qr().q().columns(rank, nb - rank).into_owned();
+        let range = DMatrix::from_fn(nb, rank, |r, c| u[(r, order[c])]);
+        let z = orthogonal_complement(&range);
         let sym = |m: DMatrix<f64>| (&m + m.transpose()) * 0.5;
         let nf = wf.len();
         let fluid_cos: Vec<f64> = op.s.iter().map(|&s| base.angle(s).cos()).collect();
+        let normals =
+            op.s.iter()
+                .map(|&s| {
+                    let (sn, cs) = base.angle(s).sin_cos();
+                    (-sn, cs)
+                })
+                .collect();
         Ok(FiniteProblem {
             about,
+            op,
+            normals,
+            reference: (lx / 2.0, -ly / 2.0),
             eta_nodes: DMatrix::from_fn(nf, nb, |i, k| eta_nodes[k][i]),
             mu_nodes: DMatrix::from_fn(nf, nb, |i, k| mu_nodes[k][i]),
             fluid_w: wf,
@@ -262,18 +265,86 @@ impl FiniteProblem {
         let norm = self
             .grid
             .interpolate(&yhat, self.about.normalization_point());
+        let coefficients = &principal.1 / norm;
         let shape = (0..=40)
             .map(|i| i as f64 / 40.0)
             .map(|s| (s, self.grid.interpolate(&yhat, s) / norm))
             .collect();
         Ok(FiniteSpectrum {
             mu: pairs.iter().map(|p| p.0).collect(),
+            principal: principal.0,
             rate,
             shape,
             mass_asymmetry: self.mass_asymmetry,
             beta,
+            coefficients,
         })
     }
+
+    /// The flow and pressure of the principal eigenmode of `spectrum` (computed by [`Self::at`]
+    /// at this `lambda`) at `points` in the chamber, off the sheet, with the convention of
+    /// [`crate::fields::grid`]: $\phi$, $u$, $v$ per unit $\sigma$ ($u_n = \hat\eta$), and
+    /// $p = -(\sigma^2/\lambda)[\phi - \phi(\mathbf x_{ref})]$ with the reference point
+    /// $((1 - \Delta)/2, -L_y/2)$ of FINITE-METHOD §1 (the potential's constant is arbitrary
+    /// here, unlike the small-amplitude Fourier solution). Accurate a few panel lengths away from
+    /// the sheet; closer, the nodes' quadrature of the double layer is not.
+    pub fn fields(
+        &self,
+        spectrum: &FiniteSpectrum,
+        lambda: f64,
+        points: &[(f64, f64)],
+    ) -> Vec<crate::fields::FieldPoint> {
+        let mu_jump = &self.mu_nodes * &spectrum.coefficients;
+        let sigma2 = -spectrum.principal;
+        let (phi_ref, _) = self
+            .op
+            .field(mu_jump.as_slice(), &self.normals, self.reference);
+        points
+            .iter()
+            .map(|&(x, y)| {
+                let (phi, [u, v]) = self.op.field(mu_jump.as_slice(), &self.normals, (x, y));
+                crate::fields::FieldPoint {
+                    x,
+                    y,
+                    phi,
+                    u,
+                    v,
+                    p: -sigma2 / lambda * (phi - phi_ref),
+                }
+            })
+            .collect()
+    }
+}
+
+/// An orthonormal basis of the orthogonal complement of the span of the `r` independent
+/// columns of `m` ($n \times r$): the last $n - r$ columns of the Householder QR of $[m \mid I]$,
+/// whose first $r$ columns span $m$.
+pub(crate) fn orthogonal_complement(m: &DMatrix<f64>) -> DMatrix<f64> {
+    let (n, r) = m.shape();
+    let mut aug = DMatrix::zeros(n, r + n);
+    aug.view_mut((0, 0), (n, r)).copy_from(m);
+    aug.view_mut((0, r), (n, n)).fill_with_identity();
+    aug.qr().q().columns(r, n - r).into_owned()
+}
+
+/// A typed error unless the sheet's excursion in $y$ is less than the chamber height: the
+/// periodic images of the sheet must not touch it.
+pub(crate) fn inside_the_chamber(base: &Elastica, ly: f64) -> Result<(), Error> {
+    let (min_y, max_y) = (0..=200)
+        .map(|i| base.position(i as f64 / 200.0).1)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+            (a.min(y), b.max(y))
+        });
+    if max_y - min_y >= ly {
+        return Err(Error::Numerical {
+            what: "finite stability",
+            why: format!(
+                "the sheet spans {:.4} in y, not inside the chamber height L_y = {ly}",
+                max_y - min_y
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// Rayleigh–Ritz linear stability at finite Δ about `about` (one $\lambda$).
@@ -374,6 +445,66 @@ mod tests {
                 "first-mode oscillation carries no mean pressure"
             );
         }
+    }
+
+    #[test]
+    fn eigenmode_fields() {
+        let lambda = 0.1;
+        let about = About::Second;
+        let p = FiniteProblem::new(
+            Excess::new(1e-3).unwrap(),
+            2.0,
+            about,
+            Resolution::default(),
+            Kinematics::Consistent,
+        )
+        .unwrap();
+        let spec = p.at(lambda).unwrap();
+        // (1) The net flux through the sheet, int eta ds, returns through y = +-Ly/2.
+        let rule = crate::fields::unit_rule(40);
+        let lx = 1.0 - 1e-3;
+        let top: Vec<(f64, f64)> = rule.iter().map(|&(x, _)| (lx * x, 1.0)).collect();
+        let across: f64 = p
+            .fields(&spec, lambda, &top)
+            .iter()
+            .zip(&rule)
+            .map(|(f, (_, w))| lx * w * f.v)
+            .sum();
+        let eta = &p.eta_nodes * &spec.coefficients;
+        let through: f64 = (0..eta.len()).map(|i| p.fluid_w[i] * eta[i]).sum();
+        assert!(
+            (across - through).abs() < 1e-9 * through.abs(),
+            "flux {across} vs {through}"
+        );
+        // (2) Delta -> 0: the small-amplitude eigenmode's flow (N = 32, M = 512), to O(Delta)
+        // (measured: relative differences 7e-4 to 3.4e-3 at Delta = 1e-3).
+        let m = ModalMatrices::new(
+            Truncation::with_fluid_modes(32, 512).unwrap(),
+            Chamber::new(lambda, 2.0).unwrap(),
+        );
+        let mode = crate::stability::Spectrum::new(&m, about, Excess::new(1e-3).unwrap())
+            .unwrap()
+            .principal()
+            .unwrap()
+            .clone();
+        let c = crate::Coefficients::new(Truncation::with_fluid_modes(32, 512).unwrap());
+        let flow = crate::fields::Flow::new(&c, 2.0, &mode.amplitudes);
+        let pts = [(0.3, 0.5), (0.6, -0.4), (0.1, 0.9), (0.8, -0.8)];
+        let fin = p.fields(&spec, lambda, &pts);
+        for (f, &(x, y)) in fin.iter().zip(&pts) {
+            let side = if y > 0.0 {
+                crate::fields::Side::Upper
+            } else {
+                crate::fields::Side::Lower
+            };
+            let [u, v] = flow.velocity(x, y, side);
+            let scale = u.hypot(v);
+            let err = (f.u - u).hypot(f.v - v) / scale;
+            assert!(err < 1e-2, "({x}, {y}): ({}, {}) vs ({u}, {v})", f.u, f.v);
+        }
+        // The pressure vanishes at the reference point and follows -(sigma^2/lambda) phi.
+        let r = p.fields(&spec, lambda, &[(lx / 2.0, -1.0)]);
+        assert!(r[0].p.abs() < 1e-12);
     }
 
     #[test]
