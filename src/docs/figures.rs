@@ -69,6 +69,7 @@ pub fn all() -> Result<Vec<Figure>, Error> {
     out.push(sigma_second()?);
     out.extend(eigenfunctions_second()?);
     out.extend(fields_figure(About::Second)?);
+    out.extend(finite_fields_figure()?);
     out.push(compressibility_figure()?);
     out.extend(sigma_first()?);
     out.extend(fields_figure(About::First)?);
@@ -373,6 +374,102 @@ fn fields_figure(about: About) -> Result<Vec<Figure>, Error> {
             label: if about == About::Second { "flow-pressures-2nd-mode" } else { "flow-pressure-1st-mode" },
             caption: format!("Pressure of the same eigenfunction, p_i = -d(phi_i)/dt/lambda (range [-{pmax:.1}, {pmax:.1}]); black: the base shape."),
             svg: plot::render_field(&FieldMap { title: format!("{name}: pressure"), bar_label: "p".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true }),
+        },
+    ])
+}
+
+/// The second-mode eigenfunction's flow and pressure at finite Delta = 0.1 (lambda = 0.1), from
+/// the boundary-integral fluid: cells within 0.02 of the sheet (about five panel lengths at 512
+/// panels, where the nodes' quadrature of the double layer is not resolved) and beyond
+/// x = L_x are blank.
+fn finite_fields_figure() -> Result<Vec<Figure>, Error> {
+    use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
+    let (delta, lambda) = (0.1, 0.1);
+    let res = Resolution {
+        fluid: 512,
+        ..Resolution::default()
+    };
+    let problem = FiniteProblem::new(
+        Excess::new(delta)?,
+        LY,
+        About::Second,
+        res,
+        Kinematics::Consistent,
+    )?;
+    let spec = problem.at(lambda)?;
+    let lx = 1.0 - delta;
+    let (nx, ny) = (60, 120);
+    let sheet = problem.sheet();
+    let centers: Vec<(f64, f64)> = (0..ny)
+        .flat_map(|j| {
+            (0..nx).map(move |i| {
+                (
+                    (i as f64 + 0.5) / nx as f64,
+                    -LY / 2.0 + LY * (j as f64 + 0.5) / ny as f64,
+                )
+            })
+        })
+        .collect();
+    let inside =
+        |&(x, y): &(f64, f64)| x < lx && sheet.iter().all(|&(a, b)| (x - a).hypot(y - b) > 0.02);
+    let kept: Vec<(f64, f64)> = centers.iter().copied().filter(inside).collect();
+    let fields = problem.fields(&spec, lambda, &kept);
+    let mut at = fields.iter();
+    let (mut speed, mut pressure) = (Vec::with_capacity(nx * ny), Vec::with_capacity(nx * ny));
+    for c in &centers {
+        match inside(c).then(|| at.next()).flatten() {
+            // Velocity per unit e^(sigma t): sigma times the field per unit sigma.
+            Some(f) => {
+                speed.push(spec.rate * f.u.hypot(f.v));
+                pressure.push(f.p);
+            }
+            None => {
+                speed.push(f64::NAN);
+                pressure.push(f64::NAN);
+            }
+        }
+    }
+    let vmax = speed
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    let arrow_pts: Vec<(f64, f64)> = (6..ny)
+        .step_by(12)
+        .flat_map(|j| (3..nx).step_by(6).map(move |i| (i, j)))
+        .map(|(i, j)| centers[j * nx + i])
+        .filter(inside)
+        .collect();
+    let arrows = problem
+        .fields(&spec, lambda, &arrow_pts)
+        .iter()
+        .map(|f| {
+            let s = 0.07 / vmax * spec.rate;
+            (f.x, f.y, f.u * s, f.v * s)
+        })
+        .collect();
+    let curve: Vec<(f64, f64)> = sheet.to_vec();
+    let pmax = pressure
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, |a, v| a.max(v.abs()));
+    let beta = spec
+        .beta
+        .map(|b| format!(", beta = {b:.4e}"))
+        .unwrap_or_default();
+    Ok(vec![
+        Figure {
+            file: "flow-2nd-mode-finite.svg".into(),
+            label: "flow-pressures-2nd-mode",
+            caption: format!("Flow of the second-mode eigenfunction at finite Delta = {delta} (elastica base state, boundary-integral fluid with 512 panels, Rayleigh-Ritz), lambda = {lambda}, L_y = 2, normalized y_hat(1/2) = 1: speed (colour, largest {vmax:.3}) and direction (arrows); sigma = {:.6}{beta}. Blank: beyond x = L_x = {lx} and within 0.02 of the sheet, where the double layer's quadrature is not resolved.", spec.rate),
+            svg: plot::render_field(&FieldMap { title: format!("finite Delta = {delta}: flow"), bar_label: "|v|".into(), nx, ny, ly: LY, values: speed, arrows, curve: curve.clone(), symmetric: false }),
+        },
+        Figure {
+            file: "pressure-2nd-mode-finite.svg".into(),
+            label: "flow-pressures-2nd-mode",
+            caption: format!("Pressure of the same eigenfunction, p = -(sigma^2/lambda)[phi - phi(L_x/2, -L_y/2)] (range [-{pmax:.1}, {pmax:.1}])."),
+            svg: plot::render_field(&FieldMap { title: format!("finite Delta = {delta}: pressure"), bar_label: "p".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true }),
         },
     ])
 }

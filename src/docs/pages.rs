@@ -58,7 +58,7 @@ pub fn pages(figures: &[Figure]) -> Result<Vec<(String, String)>, String> {
     }
     let registry = claims::registry();
     Ok(vec![
-        ("claims.md".into(), claims_page(&registry, &report, &cases)),
+        ("claims.md".into(), claims_page(&registry, &report, &cases) + &finite_lin_section().map_err(|e| e.to_string())?),
         ("labels.md".into(), labels_page(&registry, &report)),
         ("figures.md".into(), figures_page(figures)),
         ("matrices.md".into(), matrices_page()),
@@ -159,6 +159,163 @@ fn claims_page(
         );
     }
     s
+}
+
+/// The LIN claims' quantities in the finite-Delta model: the paper's N = 2 closed form, the
+/// small-amplitude model converged (N = 32, M = 512), and the finite model (Rayleigh-Ritz, 32
+/// cosines, 160 fluid panels; consistent kinematics) at Delta = 0.001, 0.01, 0.1, L_y = 2.
+fn finite_lin_section() -> Result<String, fluttering_runtime::Error> {
+    use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
+    use fluttering_runtime::finite::statics::{Elastica, DEFAULT_DEGREE};
+    use fluttering_runtime::matrices::ModalMatrices;
+    use fluttering_runtime::stability::{self as st, About, Spectrum};
+    use fluttering_runtime::{Chamber, Excess, Truncation};
+    const LY: f64 = 2.0;
+    let deltas = [0.001, 0.01, 0.1];
+    let mut s = String::new();
+    let _ = writeln!(s, "\n## LIN claims at finite Delta\n\nThe quantities of the LIN claims in the finite-Delta model (elastica base state, boundary-integral fluid, Rayleigh-Ritz with 32 cosines and 160 fluid panels, the consistent kinematic condition; L_y = 2), next to the paper's N = 2 closed form and the small-amplitude model converged in N and M (N = 32, M = 512). The corrections are O(Delta) (FIN-1, FIN-2).\n");
+    let _ = writeln!(s, "| claim | quantity | lambda | closed form (N = 2) | small amplitude | Delta = {} | Delta = {} | Delta = {} |\n|---|---|---|---|---|---|---|---|", deltas[0], deltas[1], deltas[2]);
+    let row = |s: &mut String,
+               claim: &str,
+               what: &str,
+               lambda: String,
+               closed: f64,
+               small: f64,
+               fin: &[String]| {
+        let _ = writeln!(
+            s,
+            "| {claim} | {what} | {lambda} | {} | {} | {} |",
+            num(closed),
+            num(small),
+            fin.join(" | ")
+        );
+    };
+    for (mode, name) in [(1usize, "F_x of mode 1"), (2, "F_x of mode 2")] {
+        let fin = deltas
+            .iter()
+            .map(|&d| {
+                Ok(num(
+                    Elastica::mode(Excess::new(d)?, mode, DEFAULT_DEGREE)?.fx0
+                ))
+            })
+            .collect::<Result<Vec<_>, fluttering_runtime::Error>>()?;
+        let f = (std::f64::consts::PI * mode as f64).powi(2);
+        row(&mut s, "LIN-1", name, "-".into(), f, f, &fin);
+    }
+    let problems = |about| {
+        deltas
+            .iter()
+            .map(|&d| {
+                FiniteProblem::new(
+                    Excess::new(d)?,
+                    LY,
+                    about,
+                    Resolution::default(),
+                    Kinematics::Consistent,
+                )
+            })
+            .collect::<Result<Vec<_>, fluttering_runtime::Error>>()
+    };
+    let small = |about, lambda| -> Result<(f64, Option<f64>), fluttering_runtime::Error> {
+        let m = ModalMatrices::new(
+            Truncation::with_fluid_modes(32, 512)?,
+            Chamber::new(lambda, LY)?,
+        );
+        let sp = Spectrum::new(&m, about, Excess::new(0.01)?)?;
+        let p = sp.principal().ok_or(fluttering_runtime::Error::Numerical {
+            what: "docs",
+            why: "no principal mode".into(),
+        })?;
+        let rate = if about == About::Second {
+            p.sigma.re
+        } else {
+            p.sigma.im
+        };
+        Ok((rate, st::compressibility(&m, p)))
+    };
+    let second = problems(About::Second)?;
+    for lambda in [1e-3, 0.1, 1.0, 10.0, 1e3] {
+        let fin: Vec<_> = second
+            .iter()
+            .map(|p| p.at(lambda))
+            .collect::<Result<_, _>>()?;
+        let (rate, beta) = small(About::Second, lambda)?;
+        let closed = st::growth_rate_n2(lambda, LY);
+        let rates: Vec<String> = fin.iter().map(|f| num(f.rate)).collect();
+        row(&mut s, "LIN-2", "sigma", num(lambda), closed, rate, &rates);
+        let (solid, fluid) = st::growth_rate_limits(lambda, LY);
+        if lambda == 1e3 {
+            row(
+                &mut s,
+                "LIN-4",
+                "sigma (solid-dominated limit)",
+                num(lambda),
+                solid,
+                rate,
+                &rates,
+            );
+        } else if lambda == 1e-3 {
+            row(
+                &mut s,
+                "LIN-4",
+                "sigma (fluid-dominated limit)",
+                num(lambda),
+                fluid,
+                rate,
+                &rates,
+            );
+        }
+        let betas: Vec<String> = fin
+            .iter()
+            .map(|f| f.beta.map(num).unwrap_or_else(|| "-".into()))
+            .collect();
+        row(
+            &mut s,
+            "LIN-7",
+            "beta",
+            num(lambda),
+            st::compressibility_n2(lambda, closed, LY),
+            beta.unwrap_or(f64::NAN),
+            &betas,
+        );
+    }
+    let first = problems(About::First)?;
+    for lambda in [0.1, 10.0] {
+        let fin: Vec<_> = first
+            .iter()
+            .map(|p| p.at(lambda))
+            .collect::<Result<_, _>>()?;
+        let (rate, _) = small(About::First, lambda)?;
+        row(
+            &mut s,
+            "LIN-8",
+            "omega",
+            num(lambda),
+            st::frequency_n2(lambda, LY),
+            rate,
+            &fin.iter().map(|f| num(f.rate)).collect::<Vec<_>>(),
+        );
+        let vanishes: Vec<String> = fin
+            .iter()
+            .map(|f| {
+                if f.beta.is_none() {
+                    "0".into()
+                } else {
+                    "nonzero".into()
+                }
+            })
+            .collect();
+        row(
+            &mut s,
+            "LIN-10",
+            "mean pressure of the omega mode",
+            num(lambda),
+            0.0,
+            0.0,
+            &vanishes,
+        );
+    }
+    Ok(s)
 }
 
 fn labels_page(registry: &[claims::Claim], report: &claims::Report) -> String {

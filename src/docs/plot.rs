@@ -283,17 +283,21 @@ pub fn render_field(f: &FieldMap) -> String {
             .axis_desc_style(("sans-serif", 15))
             .draw();
         let (dx, dy) = (1.0 / f.nx as f64, f.ly / f.ny as f64);
-        let _ = c.draw_series((0..f.ny).flat_map(|j| (0..f.nx).map(move |i| (i, j))).map(
-            |(i, j)| {
-                let v = f.values[j * f.nx + i];
-                let x = i as f64 * dx;
-                let y = -f.ly / 2.0 + j as f64 * dy;
-                Rectangle::new(
-                    [(x, y), (x + dx, y + dy)],
-                    ViridisRGB::get_color_normalized(v, lo, hi).filled(),
-                )
-            },
-        ));
+        // Non-finite values (outside the chamber, or masked) are left blank.
+        let _ = c.draw_series(
+            (0..f.ny)
+                .flat_map(|j| (0..f.nx).map(move |i| (i, j)))
+                .filter(|&(i, j)| f.values[j * f.nx + i].is_finite())
+                .map(|(i, j)| {
+                    let v = f.values[j * f.nx + i];
+                    let x = i as f64 * dx;
+                    let y = -f.ly / 2.0 + j as f64 * dy;
+                    Rectangle::new(
+                        [(x, y), (x + dx, y + dy)],
+                        ViridisRGB::get_color_normalized(v, lo, hi).filled(),
+                    )
+                }),
+        );
         for &(x, y, u, v) in &f.arrows {
             let (x1, y1) = (x + u, y + v);
             let _ = c.draw_series(std::iter::once(PathElement::new(

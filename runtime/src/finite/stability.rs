@@ -281,6 +281,11 @@ impl FiniteProblem {
         })
     }
 
+    /// The sheet's points at the fluid nodes (the base shape).
+    pub fn sheet(&self) -> &[(f64, f64)] {
+        &self.op.x
+    }
+
     /// The flow and pressure of the principal eigenmode of `spectrum` (computed by [`Self::at`]
     /// at this `lambda`) at `points` in the chamber, off the sheet, with the convention of
     /// [`crate::fields::grid`]: $\phi$, $u$, $v$ per unit $\sigma$ ($u_n = \hat\eta$), and
