@@ -193,3 +193,33 @@ fn results_are_bit_identical_across_runs() {
         assert_eq!(x.closed_form.to_bits(), y.closed_form.to_bits(), "{}", x.id);
     }
 }
+
+proptest! {
+    // Each case assembles a boundary-integral operator: few, small cases.
+    #![proptest_config(ProptestConfig { cases: 12, .. ProptestConfig::default() })]
+
+    /// The finite-Delta model: adversarial Delta, lambda, L_y and resolutions (sizes 0, 1, 10^6
+    /// included) give finite values or a typed error, never a panic or an unbounded allocation.
+    #[test]
+    fn finite_model_returns_finite_values_or_errors(
+        delta in prop_oneof![adversarial(), Just(0.999), Just(0.5), 1e-4f64..0.3],
+        lambda in adversarial(),
+        ly in prop_oneof![adversarial(), Just(2.0)],
+        basis in prop_oneof![sizes(), Just(16usize)],
+        fluid in prop_oneof![sizes(), Just(80usize)],
+        degree in prop_oneof![sizes(), Just(24usize)],
+    ) {
+        use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
+        use fluttering_runtime::finite::strong_form::strong_form;
+        use fluttering_runtime::finite::statics::Elastica;
+        let Ok(d) = Excess::new(delta) else { return Ok(()) };
+        finite_or_err(Elastica::mode(d, 2, degree), |e| vec![e.fx0, e.energy()])?;
+        let res = Resolution { basis, fluid, base: 32 };
+        if let Ok(p) = FiniteProblem::new(d, ly, About::Second, res, Kinematics::Consistent) {
+            finite_or_err(p.at(lambda), |s| vec![s.rate])?;
+        }
+        if let Ok(ch) = Chamber::new(lambda, ly) {
+            finite_or_err(strong_form(d, ch, About::First, degree, res), |s| vec![s.rate])?;
+        }
+    }
+}

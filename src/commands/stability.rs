@@ -42,7 +42,7 @@ pub struct Args {
     /// instead of the small-amplitude one.
     #[arg(long)]
     pub finite: bool,
-    /// Cosine basis functions of the finite model (fluid panels: 5 per basis function).
+    /// Cosine basis functions of the finite model, 4 to 128 (fluid panels: 5 per basis function).
     #[arg(long, default_value_t = 32)]
     pub basis: usize,
     /// Excess length Delta (finite model only).
@@ -76,13 +76,6 @@ struct FiniteOutput {
 fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
     use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
     let about = args.about.about();
-    if !(8..=128).contains(&args.basis) {
-        return Err(Error::Parameter {
-            name: "basis",
-            value: args.basis as f64,
-            range: "in 8..=128".into(),
-        });
-    }
     let res = Resolution {
         basis: args.basis,
         fluid: 5 * args.basis,

@@ -41,6 +41,25 @@ pub struct Resolution {
     pub base: usize,
 }
 
+impl Resolution {
+    /// A typed error unless `basis` is in 4..=128, `fluid` in 16..=2048 (the dense BIE is
+    /// O(n^2) in memory) and `base` in 8..=256, and the fluid resolves the basis (`fluid` >=
+    /// 4 `basis`: below that the discrete added mass loses definiteness, FINITE-METHOD §8.6).
+    pub fn check(self) -> Result<Resolution, Error> {
+        let within = |name, v: usize, lo: usize, hi: usize| {
+            if (lo..=hi).contains(&v) {
+                Ok(())
+            } else {
+                Err(Error::parameter(name, v as f64, format!("in {lo}..={hi}")))
+            }
+        };
+        within("basis", self.basis, 4, 128)?;
+        within("fluid panels", self.fluid, 16.max(4 * self.basis), 2048)?;
+        within("base degree", self.base, 8, 256)?;
+        Ok(self)
+    }
+}
+
 impl Default for Resolution {
     fn default() -> Self {
         Resolution {
@@ -108,12 +127,13 @@ impl FiniteProblem {
         kin: Kinematics,
     ) -> Result<FiniteProblem, Error> {
         let ly = crate::params::positive("L_y", ly)?;
+        let res = res.check()?;
         let base = Elastica::mode(delta, about.mode(), res.base)?;
         let lx = 1.0 - delta.get();
         inside_the_chamber(&base, ly)?;
         let grid = Grid::new((4 * res.basis).clamp(96, 256));
         let n1 = grid.len();
-        let nb = res.basis.clamp(4, 128);
+        let nb = res.basis;
         let th = DVector::from_iterator(n1, grid.s.iter().map(|&s| base.angle(s)));
         let (sn, cs) = (th.map(f64::sin), th.map(f64::cos));
         let phi = DMatrix::from_fn(n1, nb, |i, k| (k as f64 * PI * grid.s[i]).cos());

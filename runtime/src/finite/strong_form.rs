@@ -46,7 +46,7 @@ fn numerical(why: &str) -> Error {
 
 /// The strong-form solve with `degree` Chebyshev intervals for $\hat\theta$ (48 to 64 are
 /// converged to about 1e-10) and the base state and fluid resolution of `res` (its `basis` is
-/// not used here).
+/// not used here). `degree` must be in 8..=256; `res.fluid` in 16..=2048.
 pub fn strong_form(
     delta: Excess,
     chamber: Chamber,
@@ -55,10 +55,15 @@ pub fn strong_form(
     res: Resolution,
 ) -> Result<StrongSpectrum, Error> {
     let (lambda, ly) = (chamber.lambda(), chamber.ly());
+    if !(8..=256).contains(&degree) {
+        return Err(Error::parameter("degree", degree as f64, "in 8..=256"));
+    }
+    // The strong form has no cosine basis: check the fluid and base against the smallest one.
+    let res = Resolution { basis: 4, ..res }.check()?;
     let base = Elastica::mode(delta, about.mode(), res.base)?;
     inside_the_chamber(&base, ly)?;
     let lx = 1.0 - delta.get();
-    let grid = Grid::new(degree.clamp(8, 256));
+    let grid = Grid::new(degree);
     let n1 = grid.len();
     let (sn, cs): (Vec<f64>, Vec<f64>) = grid.s.iter().map(|&s| base.angle(s).sin_cos()).unzip();
     let xh = -(&grid.int * DMatrix::from_diagonal(&DVector::from_column_slice(&sn)));
