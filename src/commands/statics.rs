@@ -13,8 +13,8 @@ pub struct Args {
     /// Sheet modes N of the projection.
     #[arg(long, default_value_t = 8)]
     pub n: usize,
-    /// The finite-Delta elastica (Chebyshev collocation, asymmetric branch) instead of the
-    /// small-amplitude model.
+    /// The finite-Delta elastica (Chebyshev collocation and Newton, on the branch the
+    /// small-amplitude model picks for v_du(0)) instead of the small-amplitude model.
     #[arg(long)]
     pub finite: bool,
 }
@@ -25,6 +25,7 @@ struct FiniteOutput {
     delta: f64,
     v0: f64,
     degree: usize,
+    branch: Branch,
     fx: f64,
     fy: f64,
     p_ud: f64,
@@ -50,6 +51,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         delta: e.delta,
         v0: v0.get(),
         degree: DEFAULT_DEGREE,
+        branch: e.branch(),
         fx: e.fx0,
         fy: e.fy0,
         p_ud: e.p_ud,
@@ -60,8 +62,8 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
     };
     let mut t = Table::new(
         format!(
-            "finite-Delta elastica, Delta = {}, v_du(0) = {}, Chebyshev degree {}",
-            out.delta, out.v0, out.degree
+            "finite-Delta elastica, Delta = {}, v_du(0) = {}, Chebyshev degree {}, {:?} branch",
+            out.delta, out.v0, out.degree, out.branch
         ),
         &["quantity", "value"],
     );

@@ -21,6 +21,10 @@ use crate::{Chamber, Error, Excess};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
 
+/// Iteration bound of the dense eigen and singular-value solvers (nalgebra's default is
+/// unbounded, which loops forever on a non-finite matrix).
+pub(crate) const MAX_SWEEPS: usize = 10_000;
+
 /// Which linearized kinematic condition.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kinematics {
@@ -196,16 +200,18 @@ impl FiniteProblem {
                 yh[(n1 - 1, k)]
             }
         });
-        let svd = g.transpose().svd(true, false);
-        let u = svd.u.ok_or_else(|| Error::Numerical {
-            what: "finite stability",
-            why: "SVD failed".into(),
-        })?;
-        let smax = svd.singular_values.max();
-        let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
-        order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
-        let rank = svd
-            .singular_values
+        let (u, singular_values) = g
+            .transpose()
+            .try_svd(true, false, f64::EPSILON, MAX_SWEEPS)
+            .and_then(|svd| Some((svd.u?, svd.singular_values)))
+            .ok_or_else(|| Error::Numerical {
+                what: "finite stability",
+                why: "the SVD of the end conditions did not converge".into(),
+            })?;
+        let smax = singular_values.max();
+        let mut order: Vec<usize> = (0..singular_values.len()).collect();
+        order.sort_by(|&a, &b| singular_values[b].total_cmp(&singular_values[a]));
+        let rank = singular_values
             .iter()
             .filter(|&&s| s > 1e-12 * smax)
             .count();
@@ -250,7 +256,12 @@ impl FiniteProblem {
             why: "singular Cholesky factor".into(),
         })?;
         let a = &li * &self.kr * li.transpose();
-        let eig = ((&a + a.transpose()) * 0.5).symmetric_eigen();
+        let eig =
+            nalgebra::SymmetricEigen::try_new((&a + a.transpose()) * 0.5, f64::EPSILON, MAX_SWEEPS)
+                .ok_or_else(|| Error::Numerical {
+                    what: "finite stability",
+                    why: "the symmetric eigen-solve did not converge".into(),
+                })?;
         let mut pairs: Vec<(f64, DVector<f64>)> = (0..eig.eigenvalues.len())
             .map(|i| {
                 (
@@ -352,22 +363,39 @@ pub(crate) fn orthogonal_complement(m: &DMatrix<f64>) -> DMatrix<f64> {
     aug.qr().q().columns(r, n - r).into_owned()
 }
 
-/// A typed error unless the sheet's excursion in $y$ is less than the chamber height: the
-/// periodic images of the sheet must not touch it.
+/// A typed error unless the sheet lies inside the chamber: its excursion in $y$ less than the
+/// chamber height (the periodic images must not touch it) and $0 \le x \le L_x$ between the
+/// walls (past an end angle of 90 degrees the elastica would cross them).
 pub(crate) fn inside_the_chamber(base: &Elastica, ly: f64) -> Result<(), Error> {
-    let (min_y, max_y) = (0..=200)
-        .map(|i| base.position(i as f64 / 200.0).1)
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
-            (a.min(y), b.max(y))
+    let lx = 1.0 - base.delta;
+    let pts: Vec<(f64, f64)> = (0..=400).map(|i| base.position(i as f64 / 400.0)).collect();
+    let (min_y, max_y) = pts
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.1), b.max(p.1))
         });
-    if max_y - min_y >= ly {
-        return Err(Error::Numerical {
+    let (min_x, max_x) = pts
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.0), b.max(p.0))
+        });
+    let fail = |why: String| {
+        Err(Error::Numerical {
             what: "finite stability",
-            why: format!(
-                "the sheet spans {:.4} in y, not inside the chamber height L_y = {ly}",
-                max_y - min_y
-            ),
-        });
+            why,
+        })
+    };
+    if (max_y - min_y).is_nan() || max_y - min_y >= ly {
+        return fail(format!(
+            "the sheet spans {:.4} in y, not inside the chamber height L_y = {ly}",
+            max_y - min_y
+        ));
+    }
+    let tol = 1e-9 * lx.max(1e-300);
+    if min_x.is_nan() || max_x.is_nan() || min_x < -tol || max_x > lx + tol {
+        return fail(format!(
+            "the sheet leaves the walls: x spans [{min_x:.4}, {max_x:.4}], the chamber [0, {lx:.4}]"
+        ));
     }
     Ok(())
 }

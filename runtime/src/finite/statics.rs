@@ -37,6 +37,47 @@ pub struct Elastica {
     pub iterations: usize,
 }
 
+/// $x - \sin x$ without cancellation (its Taylor series below $x = 1/2$).
+fn x_minus_sin(x: f64) -> f64 {
+    if x.abs() < 0.5 {
+        // x^3/3! - x^5/5! + ...: terms to x^17 leave < 1e-20 relative.
+        let (mut term, mut sum) = (x * x * x / 6.0, 0.0);
+        for k in 1..=8 {
+            sum += term;
+            term *= -x * x / ((2 * k + 2) * (2 * k + 3)) as f64;
+        }
+        sum
+    } else {
+        x - x.sin()
+    }
+}
+
+/// The largest volume difference $v_{du} = 2\int y\,dx$ an inextensible sheet of length 1
+/// between walls $1 - \Delta$ apart can hold: the circular arc (Dido's problem), half-angle
+/// $\alpha$ with $\sin\alpha/\alpha = 1 - \Delta$,
+/// $v_{max} = (2\alpha - \sin 2\alpha)/(4\alpha^2) = \sqrt{2\Delta/3}\,(1 - 1.05\Delta + \dots)$,
+/// below the small-amplitude limit. `None` for $\Delta > 1 - 2/\pi$, where the arc would pass the
+/// walls. (At $\Delta = 0.05$, $v_{max} = 0.964\,v_{du}^{cr}$: the small-amplitude symmetric
+/// branch is out of reach there.)
+pub fn volume_limit(delta: Excess) -> Option<f64> {
+    let d = delta.get();
+    if d > 1.0 - 2.0 / PI {
+        return None;
+    }
+    // Delta(alpha) = (alpha - sin alpha)/alpha increases on (0, pi/2]: bisection.
+    let (mut lo, mut hi) = (0.0, PI / 2.0);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if x_minus_sin(mid) / mid < d {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let a = 0.5 * (lo + hi);
+    Some(x_minus_sin(2.0 * a) / (4.0 * a * a))
+}
+
 /// What is held fixed.
 #[derive(Clone, Copy, Debug)]
 enum Fixed {
@@ -179,28 +220,59 @@ impl Elastica {
         )
     }
 
-    /// The asymmetric-branch equilibrium holding the volume difference $v_{du}(0) = 2\int y\cos\theta$,
-    /// from the small-amplitude shape (eq. asym-branch-static) by Newton on $(\theta, F_0, p_{ud})$.
+    /// The equilibrium holding the volume difference $v_{du}(0) = 2\int y\cos\theta$, on the
+    /// branch the small-amplitude model picks for it (asymmetric for $v_{du} \le v_{du}^{cr}$,
+    /// symmetric above), by Newton on $(\theta, F_0, p_{ud})$ from that branch's small-amplitude
+    /// shape (eqs. asym-branch-static, sym-branch-static-1): $F_0 = (4\pi^2, p/2)$ on the
+    /// asymmetric branch, $(F_x, pL_x/2)$ on the symmetric one ($F_y$ antisymmetric about the
+    /// middle). Close to $v_{du}^{cr}$, where the finite-$\Delta$ branch point has moved by
+    /// O($\Delta$), Newton may land on the other branch: [`Self::branch`] says which it found.
     pub fn with_volume(v0: InitialVolume, degree: usize) -> Result<Elastica, Error> {
+        if let Some(limit) = volume_limit(v0.delta()) {
+            if v0.get() >= limit {
+                return Err(Error::parameter(
+                    "v_du(0)",
+                    v0.get(),
+                    format!(
+                        "below {limit}, the circular arc's volume at this Delta (finite model)"
+                    ),
+                ));
+            }
+        }
         let grid = Grid::new(degree.clamp(8, 256));
         let d = v0.delta().get();
-        let p = crate::statics::asymmetric_pressure(v0.get());
+        let small = crate::statics::StaticState::solve(v0)?;
+        let p = small.p_ud();
+        let (fx, fy) = match small.branch() {
+            crate::statics::Branch::Asymmetric => (4.0 * PI * PI, p / 2.0),
+            crate::statics::Branch::Symmetric => (small.fx(), p * (1.0 - d) / 2.0),
+        };
         let ys = DVector::from_iterator(
             grid.len(),
-            grid.s
-                .iter()
-                .map(|s| crate::statics::asymmetric_shape(d, p, *s)),
+            grid.s.iter().map(|&s| match small.branch() {
+                crate::statics::Branch::Asymmetric => crate::statics::asymmetric_shape(d, p, s),
+                crate::statics::Branch::Symmetric => {
+                    crate::statics::symmetric_shape(d, small.z(), s)
+                }
+            }),
         );
         let theta = (&grid.d1 * ys).map(f64::atan);
-        solve(
-            grid,
-            d,
-            Fixed::Volume(v0.get()),
-            theta,
-            4.0 * PI * PI,
-            p / 2.0,
-            p,
-        )
+        solve(grid, d, Fixed::Volume(v0.get()), theta, fx, fy, p)
+    }
+
+    /// Which branch this equilibrium is on: symmetric when $y(1 - s) = y(s)$ (to 1e-8 of the
+    /// crest), asymmetric otherwise.
+    pub fn branch(&self) -> crate::statics::Branch {
+        let crest = self.y.amax().max(f64::MIN_POSITIVE);
+        let odd = (0..=20)
+            .map(|i| i as f64 / 40.0)
+            .map(|s| (self.position(s).1 - self.position(1.0 - s).1).abs())
+            .fold(0.0, f64::max);
+        if odd <= 1e-8 * crest {
+            crate::statics::Branch::Symmetric
+        } else {
+            crate::statics::Branch::Asymmetric
+        }
     }
 
     /// $\theta$ at the nodes.
@@ -357,6 +429,72 @@ mod tests {
     }
 
     #[test]
+    fn symmetric_branch_approaches_the_small_amplitude_one_linearly() {
+        // Halfway between v_cr and v_lim is on the symmetric branch. Compared as a curve: at the
+        // finite F_x, eqs. sym-branch-static-2/3 give v_du and p_ud with O(Delta) relative
+        // corrections. (At fixed v_du the F_x itself moves by about 300 Delta: v_du(F_x) is
+        // flat on this branch.)
+        let rel = |delta: f64| {
+            let d = Excess::new(delta).unwrap();
+            let (cr, lim) = (
+                crate::statics::v_critical(delta),
+                crate::statics::v_limit(delta),
+            );
+            let v = 0.5 * (cr + lim);
+            let v0 = InitialVolume::new(d, v).unwrap();
+            let small = crate::statics::StaticState::solve(v0).unwrap();
+            assert_eq!(small.branch(), crate::statics::Branch::Symmetric);
+            let e = Elastica::with_volume(v0, 64).unwrap();
+            assert_eq!(e.branch(), crate::statics::Branch::Symmetric);
+            assert!((e.volume() - v).abs() < 1e-13);
+            let z = e.fx0 / 4.0;
+            let (vs, ps) = (
+                crate::statics::symmetric_volume(z) * delta.sqrt(),
+                crate::statics::symmetric_pressure(z) * delta.sqrt(),
+            );
+            ((v - vs) / vs, (e.p_ud - ps) / ps)
+        };
+        // Measured: v -1.07e-4, -1.06e-3; p 2.4e-4, -5.1e-4 at Delta = 1e-4, 1e-3 (the p
+        // coefficient changes because the two Delta sit at different F_x on the branch).
+        for delta in [1e-4, 1e-3] {
+            let (ev, ep) = rel(delta);
+            assert!(
+                ev.abs() < 3.0 * delta && ep.abs() < 3.0 * delta,
+                "Delta = {delta}: {ev:e}, {ep:e}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_volume_limit_is_the_circular_arc() {
+        // Against scipy's brentq on the direct sin(a)/a = 1 - Delta (same session; its
+        // cancellation and xtol = 2e-12 limit it to ~1e-12 relative at Delta = 1e-4).
+        for (d, v) in [
+            (1e-4, 0.00816410850442719),
+            (0.01, 0.08079399666563765),
+            (0.1, 0.23161940675704012),
+        ] {
+            let got = volume_limit(Excess::new(d).unwrap()).unwrap();
+            assert!((got - v).abs() < 1e-10 * v, "{d}: {got} vs {v}");
+        }
+        // Below the small-amplitude sqrt(2 Delta/3) by about 1.05 Delta.
+        let d = 1e-6;
+        let r = volume_limit(Excess::new(d).unwrap()).unwrap() / (2.0 * d / 3.0).sqrt();
+        assert!(((1.0 - r) / d - 1.05).abs() < 0.01, "{r}");
+        assert!(volume_limit(Excess::new(0.5).unwrap()).is_none());
+        // The elastica reaches close to it, and beyond it is a typed error.
+        let dd = Excess::new(0.01).unwrap();
+        let lim = volume_limit(dd).unwrap();
+        let near = Elastica::with_volume(InitialVolume::new(dd, 0.995 * lim).unwrap(), 64).unwrap();
+        assert!(
+            near.fx0 < 0.0,
+            "strong tension near the arc: F_x = {}",
+            near.fx0
+        );
+        assert!(Elastica::with_volume(InitialVolume::new(dd, 1.001 * lim).unwrap(), 64).is_err());
+    }
+
+    #[test]
     fn prescribed_volume_on_the_asymmetric_branch() {
         let d = Excess::new(0.01).unwrap();
         let v0 = InitialVolume::from_ratio(d, 0.5).unwrap();
@@ -365,5 +503,6 @@ mod tests {
         // Close to the small-amplitude p_ud (O(Delta) correction).
         let ps = crate::statics::asymmetric_pressure(v0.get());
         assert!((e.p_ud - ps).abs() < 0.05 * ps, "{} vs {ps}", e.p_ud);
+        assert_eq!(e.branch(), crate::statics::Branch::Asymmetric);
     }
 }

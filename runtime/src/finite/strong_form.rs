@@ -20,7 +20,7 @@
 
 use super::chebyshev::Grid;
 use super::fluid::FluidOperator;
-use super::stability::{inside_the_chamber, orthogonal_complement, Resolution};
+use super::stability::{inside_the_chamber, orthogonal_complement, Resolution, MAX_SWEEPS};
 use super::statics::Elastica;
 use crate::stability::About;
 use crate::{Chamber, Error, Excess};
@@ -116,7 +116,13 @@ pub fn strong_form(
         .lu()
         .solve(&b)
         .ok_or_else(|| numerical("the static operator is singular (a neutral base state)"))?;
-    let mut mus: Vec<f64> = c
+    if !c.iter().all(|v| v.is_finite()) {
+        return Err(numerical(
+            "non-finite operator (is the sheet inside the chamber?)",
+        ));
+    }
+    let mut mus: Vec<f64> = nalgebra::Schur::try_new(c, f64::EPSILON, MAX_SWEEPS)
+        .ok_or_else(|| numerical("the Schur decomposition did not converge"))?
         .complex_eigenvalues()
         .iter()
         .filter(|nu| nu.re != 0.0 && nu.im.abs() <= 1e-8 * nu.norm())
@@ -129,7 +135,9 @@ pub fn strong_form(
     }
     .ok_or_else(|| numerical("no eigenvalue of the requested kind"))?;
     // The eigenvector: the null vector of A - sigma^2 B.
-    let svd = (&a + &b * principal).svd(false, true);
+    let svd = (&a + &b * principal)
+        .try_svd(false, true, f64::EPSILON, MAX_SWEEPS)
+        .ok_or_else(|| numerical("the SVD of the eigenvector did not converge"))?;
     let v_t = svd.v_t.ok_or_else(|| numerical("SVD failed"))?;
     let k = svd.singular_values.imin();
     let theta = &null * v_t.row(k).transpose();
