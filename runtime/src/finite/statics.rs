@@ -57,8 +57,8 @@ fn x_minus_sin(x: f64) -> f64 {
 /// $\alpha$ with $\sin\alpha/\alpha = 1 - \Delta$,
 /// $v_{max} = (2\alpha - \sin 2\alpha)/(4\alpha^2) = \sqrt{2\Delta/3}\,(1 - 1.05\Delta + \dots)$,
 /// below the small-amplitude limit. `None` for $\Delta > 1 - 2/\pi$, where the arc would pass the
-/// walls. (At $\Delta = 0.05$, $v_{max} = 0.964\,v_{du}^{cr}$: the small-amplitude symmetric
-/// branch is out of reach there.)
+/// walls. It falls below $v_{du}^{cr}$ from $\Delta = 0.0163$ ($0.964\,v_{du}^{cr}$ at
+/// $\Delta = 0.05$): beyond that the small-amplitude symmetric branch is out of reach.
 pub fn volume_limit(delta: Excess) -> Option<f64> {
     let d = delta.get();
     if d > 1.0 - 2.0 / PI {
