@@ -13,8 +13,9 @@
 //! $\hat\theta'' + F_x\cos\theta_0\hat\theta + \hat F_x(0)\sin\theta_0 - \hat F_y(0)\cos\theta_0
 //! = \sigma^2(Y\cos\theta_0 - X\sin\theta_0)$ at the interior points, with
 //! $\hat\theta'(0) = \hat\theta'(1) = 0$ and $\hat x(1) = \hat y(1) = 0$: a generalized
-//! eigenproblem $A z = \sigma^2 B z$ ($B$ singular: the boundary rows and the two forces),
-//! solved as the eigenvalues $\nu = 1/\sigma^2$ of $A^{-1}B$. The fluid integrals are done on the
+//! eigenproblem $A z = \sigma^2 B z$. The four conditions and the two forces are eliminated
+//! first (null-space basis and row projection), which removes $B$'s singular part, and the
+//! reduced pencil is solved as the eigenvalues $\nu = 1/\sigma^2$ of $A^{-1}B$. The fluid integrals are done on the
 //! graded fluid nodes ([`FluidOperator::antiderivative`]), where $\mu$'s wall-contact
 //! singularities are resolved, not on the Chebyshev grid.
 
@@ -44,8 +45,8 @@ fn numerical(why: &str) -> Error {
     }
 }
 
-/// The strong-form solve with `degree` Chebyshev intervals for $\hat\theta$ (48 to 64 are
-/// converged to about 1e-10) and the base state and fluid resolution of `res` (its `basis` is
+/// The strong-form solve with `degree` Chebyshev intervals for $\hat\theta$ (measured at
+/// Delta = 0.1: 3e-10 at 32, 1e-11 at 48 to 64) and the base state and fluid resolution of `res` (its `basis` is
 /// not used here). `degree` must be in 8..=256; `res.fluid` in 16..=2048.
 pub fn strong_form(
     delta: Excess,
