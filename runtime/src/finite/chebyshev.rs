@@ -3,6 +3,15 @@
 //!
 //! Written here (about 100 lines) because the crates that offer Chebyshev tools work on
 //! coefficients or `[-1, 1]` only, and the Newton solver needs the dense matrices themselves.
+//!
+//! ```
+//! use fluttering_runtime::finite::chebyshev::Grid;
+//! use nalgebra::DVector;
+//! let g = Grid::new(32);
+//! let f = DVector::from_iterator(g.len(), g.s.iter().map(|s| s.exp()));
+//! let integral: f64 = g.w.iter().zip(f.iter()).map(|(w, f)| w * f).sum();
+//! assert!((integral - (1f64.exp() - 1.0)).abs() < 1e-14);
+//! ```
 
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;

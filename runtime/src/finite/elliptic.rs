@@ -1,6 +1,15 @@
 //! Complete elliptic integrals $K(k)$, $E(k)$ by the arithmetic–geometric mean (modulus $k$),
 //! for the exact Euler elastica. Written here: a dozen lines, quadratically convergent, and no
 //! well-kept crate offers them with the modulus convention and the accuracy needed (1e-15).
+//!
+//! ```
+//! use fluttering_runtime::finite::elliptic::complete;
+//! let (k, e) = complete(0.0);
+//! assert!((k - std::f64::consts::FRAC_PI_2).abs() < 1e-15 && (e - k).abs() < 1e-15);
+//! // Legendre's relation at k = k' = 1/sqrt(2): 2 K E - K^2 = pi/2.
+//! let (k, e) = complete(0.5f64.sqrt());
+//! assert!((2.0 * k * e - k * k - std::f64::consts::FRAC_PI_2).abs() < 1e-14);
+//! ```
 
 use std::f64::consts::PI;
 

@@ -8,6 +8,14 @@
 //! $G_A(x, y) = G(x - y) - G(x - Ry)$, $R(x, y) = (-x, y)$, and
 //! $\mu = \mu_0 + \int_0^s\gamma$, $\mu_0 = [-L_yQ(1) - L_x\Gamma(1) + \int_0^1 x\gamma]/L_x$.
 //! Written here: no crate offers this Green's function or Kress' graded log quadrature.
+//!
+//! ```
+//! use fluttering_runtime::finite::fluid::FluidOperator;
+//! // A flat sheet moving up uniformly: mu = -L_y v.
+//! let op = FluidOperator::new(|s| (s, 0.0), 1.0, 2.0, 64, 6.0);
+//! let mu = op.mu_of(|_| 1.0).unwrap();
+//! assert!(mu.iter().all(|m| (m + 2.0).abs() < 1e-12));
+//! ```
 
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;

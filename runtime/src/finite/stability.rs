@@ -12,6 +12,17 @@
 //!
 //! [`Kinematics::Consistent`] uses $u_n = \sigma\hat\eta$; [`Kinematics::Printed`] the appendix's
 //! $\partial\phi/\partial n = \sigma\hat y\cos\theta_0$, kept to measure what the printed form changes.
+//!
+//! ```
+//! use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
+//! use fluttering_runtime::stability::About;
+//! use fluttering_runtime::Excess;
+//! // Assembled once per (Delta, L_y); each lambda is then one small eigen-solve.
+//! let p = FiniteProblem::new(Excess::new(0.1)?, 2.0, About::First, Resolution::default(), Kinematics::Consistent)?;
+//! let (a, b) = (p.at(0.1)?.rate, p.at(10.0)?.rate);
+//! assert!(a < b); // omega grows with the mass ratio
+//! # Ok::<(), fluttering_runtime::Error>(())
+//! ```
 
 use super::chebyshev::Grid;
 use super::fluid::FluidOperator;

@@ -6,6 +6,17 @@
 //! unknowns $\theta(s_i)$, $F_{0x}$, $F_{0y}$ (and $p_{ud}$ on a prescribed volume) solve
 //! $\theta'' + F_x\sin\theta - F_y\cos\theta = 0$ at the interior nodes, $\theta'(0) = \theta'(1) = 0$,
 //! $\int\cos\theta = 1 - \Delta$, $\int\sin\theta = 0$ (and $2\int y\cos\theta = v_{du}$).
+//!
+//! ```
+//! use fluttering_runtime::finite::statics::{volume_limit, Elastica};
+//! use fluttering_runtime::{Excess, InitialVolume};
+//! let d = Excess::new(0.01)?;
+//! let v0 = InitialVolume::from_ratio(d, 0.5)?;
+//! let e = Elastica::with_volume(v0, 64)?;
+//! assert!((e.volume() - v0.get()).abs() < 1e-13);
+//! assert!(volume_limit(d).unwrap() < (2.0 * 0.01f64 / 3.0).sqrt()); // the circular arc
+//! # Ok::<(), fluttering_runtime::Error>(())
+//! ```
 
 use super::chebyshev::Grid;
 use crate::params::{Excess, InitialVolume};

@@ -18,6 +18,16 @@
 //! reduced pencil is solved as the eigenvalues $\nu = 1/\sigma^2$ of $A^{-1}B$. The fluid integrals are done on the
 //! graded fluid nodes ([`FluidOperator::antiderivative`]), where $\mu$'s wall-contact
 //! singularities are resolved, not on the Chebyshev grid.
+//!
+//! ```
+//! use fluttering_runtime::finite::stability::Resolution;
+//! use fluttering_runtime::finite::strong_form::strong_form;
+//! use fluttering_runtime::stability::About;
+//! use fluttering_runtime::{Chamber, Excess};
+//! let s = strong_form(Excess::new(0.1)?, Chamber::new(0.1, 2.0)?, About::Second, 48, Resolution::default())?;
+//! assert!((s.rate - 4.72935714872).abs() < 1e-9);
+//! # Ok::<(), fluttering_runtime::Error>(())
+//! ```
 
 use super::chebyshev::Grid;
 use super::fluid::FluidOperator;
