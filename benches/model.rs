@@ -68,19 +68,23 @@ fn big() -> f64 {
     s.principal().unwrap().sigma.re
 }
 
-/// One finite-Delta solve at the resolution that converges sigma to ~1e-8 (basis 48, 240 panels).
-fn finite_one() -> f64 {
-    use fluttering_runtime::finite::stability::{rayleigh_ritz, Kinematics, Resolution};
-    let res = Resolution {
+/// The finite-Delta resolution that converges sigma to ~1e-8 (48 cosines or Chebyshev
+/// intervals, 240 fluid panels).
+const FINITE: fluttering_runtime::finite::stability::Resolution =
+    fluttering_runtime::finite::stability::Resolution {
         basis: 48,
         fluid: 240,
         base: 64,
     };
+
+/// One finite-Delta Rayleigh-Ritz solve at [`FINITE`].
+fn finite_one() -> f64 {
+    use fluttering_runtime::finite::stability::{rayleigh_ritz, Kinematics};
     rayleigh_ritz(
         Excess::new(0.1).unwrap(),
         Chamber::new(0.1, 2.0).unwrap(),
         About::Second,
-        res,
+        FINITE,
         Kinematics::Consistent,
     )
     .unwrap()
@@ -89,19 +93,13 @@ fn finite_one() -> f64 {
 
 /// The same solve in strong form (collocation degree 48, 240 panels): the cross-check's cost.
 fn finite_strong() -> f64 {
-    use fluttering_runtime::finite::stability::Resolution;
     use fluttering_runtime::finite::strong_form::strong_form;
-    let res = Resolution {
-        basis: 48,
-        fluid: 240,
-        base: 64,
-    };
     strong_form(
         Excess::new(0.1).unwrap(),
         Chamber::new(0.1, 2.0).unwrap(),
         About::Second,
         48,
-        res,
+        FINITE,
     )
     .unwrap()
     .rate
@@ -109,17 +107,12 @@ fn finite_strong() -> f64 {
 
 /// 100 lambdas at one Delta, reusing the lambda-independent fluid operator and masses.
 fn finite_sweep() -> f64 {
-    use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
-    let res = Resolution {
-        basis: 48,
-        fluid: 240,
-        base: 64,
-    };
+    use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics};
     let p = FiniteProblem::new(
         Excess::new(0.1).unwrap(),
         2.0,
         About::Second,
-        res,
+        FINITE,
         Kinematics::Consistent,
     )
     .unwrap();

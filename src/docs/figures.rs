@@ -183,16 +183,7 @@ fn sigma_second() -> Result<Figure, Error> {
         .step_by(4)
         .map(|&l| Ok((l, rates_c.at(l)?)))
         .collect::<Result<_, Error>>()?;
-    let solid: Vec<(f64, f64)> = lambdas
-        .iter()
-        .filter(|&&l| l >= 1.0)
-        .map(|&l| (l, stability::growth_rate_limits(l, LY).0))
-        .collect();
-    let fluid: Vec<(f64, f64)> = lambdas
-        .iter()
-        .filter(|&&l| l <= 1.0)
-        .map(|&l| (l, stability::growth_rate_limits(l, LY).1))
-        .collect();
+    let (solid, fluid) = limit_lines(&lambdas, |l| stability::growth_rate_limits(l, LY));
     Ok(fig(
         "sigma-2nd-mode.svg",
         "sigma-2nd-mode",
@@ -244,6 +235,20 @@ fn finite_symbols(about: About) -> Result<Vec<Series>, Error> {
         ));
     }
     Ok(out)
+}
+
+type Lines = Vec<(f64, f64)>;
+
+/// The solid-dominated limit drawn for lambda >= 1 and the fluid-dominated one for lambda <= 1.
+fn limit_lines(lambdas: &[f64], limits: impl Fn(f64) -> (f64, f64)) -> (Lines, Lines) {
+    let line = |keep: fn(f64) -> bool, pick: fn((f64, f64)) -> f64| {
+        lambdas
+            .iter()
+            .filter(|&&l| keep(l))
+            .map(|&l| (l, pick(limits(l))))
+            .collect()
+    };
+    (line(|l| l >= 1.0, |p| p.0), line(|l| l <= 1.0, |p| p.1))
 }
 
 fn mode_curve(amplitudes: &[f64]) -> Vec<(f64, f64)> {
@@ -493,16 +498,10 @@ fn compressibility_figure() -> Result<Figure, Error> {
             n8.push((l, b));
         }
     }
-    let solid: Vec<(f64, f64)> = lambdas
-        .iter()
-        .filter(|&&l| l >= 1.0)
-        .map(|&l| (l, stability::compressibility_limits(l, LY).0))
-        .collect();
-    let fluid: Vec<(f64, f64)> = lambdas
-        .iter()
-        .filter(|&&l| l <= 1.0)
-        .map(|&l| (l, stability::compressibility_limits(l, LY).1))
-        .collect();
+    let (solid, fluid) = limit_lines(&lambdas, |l| {
+        let (solid, fluid, _) = stability::compressibility_limits(l, LY);
+        (solid, fluid)
+    });
     Ok(fig(
         "compressibility-2nd-mode.svg",
         "compressibility-2nd-mode",

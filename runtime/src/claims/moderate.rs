@@ -48,6 +48,20 @@ fn sim(
     )
 }
 
+/// The N = 2 run of `case` to its peak time t_p.
+fn peak(case: &Case) -> Result<Summary, Error> {
+    Ok(sim(
+        2,
+        case.lambda,
+        case.ly,
+        case.delta,
+        case.v0_ratio,
+        Until::Peak,
+        false,
+    )?
+    .0)
+}
+
 fn need(x: Option<f64>, what: &'static str) -> Result<f64, Error> {
     x.ok_or_else(|| Error::Numerical {
         what: "simulation",
@@ -78,15 +92,7 @@ fn dyn1(case: &Case) -> Result<Vec<Entry>, Error> {
 
 fn dyn2(case: &Case) -> Result<Vec<Entry>, Error> {
     let label = case.label();
-    let (s, _) = sim(
-        2,
-        case.lambda,
-        case.ly,
-        case.delta,
-        case.v0_ratio,
-        Until::Peak,
-        false,
-    )?;
+    let s = peak(case)?;
     let scale = 3.0 * PI * PI * case.delta;
     let mut out = vec![
         entry(
@@ -122,15 +128,7 @@ fn dyn3(case: &Case) -> Result<Vec<Entry>, Error> {
     let v0 = case.v0_ratio * statics::v_critical(case.delta);
     let sigma = stability::growth_rate_n2(case.lambda, case.ly);
     let integral = closed::peak_time_integral(case.delta, case.ly, sigma, v0)?;
-    let (s, _) = sim(
-        2,
-        case.lambda,
-        case.ly,
-        case.delta,
-        case.v0_ratio,
-        Until::Peak,
-        false,
-    )?;
+    let s = peak(case)?;
     Ok(vec![entry("DYN-3", "sigma-tp-analytic", &case.label(), "sigma t_p: eq. sigma-tp-analytic (tanh-sinh) vs the N = 2 simulation's first minimum of E_sh^p", Rule::Qualitative, integral, need(s.sigma_t_peak, "t_p")?)])
 }
 
@@ -233,15 +231,7 @@ fn dyn6(case: &Case) -> Result<Vec<Entry>, Error> {
 
 fn dyn7(case: &Case) -> Result<Vec<Entry>, Error> {
     let label = case.label();
-    let (s, _) = sim(
-        2,
-        case.lambda,
-        case.ly,
-        case.delta,
-        case.v0_ratio,
-        Until::Peak,
-        false,
-    )?;
+    let s = peak(case)?;
     let p = need(s.p_bar_peak, "t_p")?;
     let mut out = vec![entry(
         "DYN-7a",

@@ -109,21 +109,37 @@ impl Grid {
     /// The interpolant of nodal `values` at `x` (barycentric formula, weights $(-1)^j$ halved at
     /// the ends).
     pub fn interpolate(&self, values: &DVector<f64>, x: f64) -> f64 {
+        self.cardinal(x).dot(values)
+    }
+
+    /// The matrix taking nodal values to the interpolant's values at `xs`.
+    pub fn interpolation_matrix(&self, xs: &[f64]) -> DMatrix<f64> {
+        let mut m = DMatrix::zeros(xs.len(), self.len());
+        for (i, &x) in xs.iter().enumerate() {
+            m.set_row(i, &self.cardinal(x).transpose());
+        }
+        m
+    }
+
+    /// The cardinal functions $\ell_j(x)$ at `x`: $w_j/(x - s_j)$ normalized to sum 1.
+    fn cardinal(&self, x: f64) -> DVector<f64> {
         let n = self.len() - 1;
-        let (mut num, mut den) = (0.0, 0.0);
+        let mut l = DVector::zeros(n + 1);
         for j in 0..=n {
             let diff = x - self.s[j];
             if diff == 0.0 {
-                return values[j];
+                l.fill(0.0);
+                l[j] = 1.0;
+                return l;
             }
             let mut wj = if j % 2 == 0 { 1.0 } else { -1.0 };
             if j == 0 || j == n {
                 wj *= 0.5;
             }
-            num += wj * values[j] / diff;
-            den += wj / diff;
+            l[j] = wj / diff;
         }
-        num / den
+        let den = l.sum();
+        l / den
     }
 }
 

@@ -289,14 +289,27 @@ impl FluidOperator {
 
     /// $\mu$ at the nodes from $Q(s_j) = \int_0^{s_j}u_n$ and the net flux $Q(1)$.
     pub fn mu(&self, q: &[f64], q1: f64) -> Option<Vec<f64>> {
+        let q = DMatrix::from_column_slice(self.s.len(), 1, q);
+        Some(self.mu_columns(&q, &[q1])?.as_slice().to_vec())
+    }
+
+    /// [`Self::mu`] for several normal velocities at once: column $k$ of `q` holds $Q(s_j)$ of
+    /// the $k$-th, `q1[k]` its net flux; one multi-right-hand-side solve.
+    pub fn mu_columns(&self, q: &DMatrix<f64>, q1: &[f64]) -> Option<DMatrix<f64>> {
         let m = self.n - 1;
-        let f = DVector::from_iterator(m, (0..m).map(|i| -q[i] + self.x[i].0 * q1 / self.lx));
+        let f = DMatrix::from_fn(m, q1.len(), |i, k| {
+            -q[(i, k)] + self.x[i].0 * q1[k] / self.lx
+        });
         let psi = self.lu.solve(&f)?;
-        let gamma = &self.gamma * &psi;
-        let gamma1 = self.gamma1.dot(&psi);
-        let xgamma = PI / self.n as f64 * (0..m).map(|j| self.x[j].0 * psi[j]).sum::<f64>();
-        let mu0 = (-self.ly * q1 - self.lx * gamma1 + xgamma) / self.lx;
-        Some(gamma.iter().map(|g| mu0 + g).collect())
+        let mut mu = &self.gamma * &psi;
+        for (k, &flux) in q1.iter().enumerate() {
+            let col = psi.column(k);
+            let gamma1 = self.gamma1.dot(&col);
+            let xgamma = PI / self.n as f64 * (0..m).map(|j| self.x[j].0 * col[j]).sum::<f64>();
+            let mu0 = (-self.ly * flux - self.lx * gamma1 + xgamma) / self.lx;
+            mu.column_mut(k).add_scalar_mut(mu0);
+        }
+        Some(mu)
     }
 
     /// The potential (up to a constant) and velocity at a point `at` off the sheet, from the jump

@@ -120,8 +120,8 @@ pub struct FiniteProblem {
     eta_nodes: DMatrix<f64>,
     mu_nodes: DMatrix<f64>,
     fluid_w: Vec<f64>,
-    fluid_cos: Vec<f64>,
-    /// The fluid operator and the unit normals at its nodes: for the eigenmodes' fields.
+    /// The fluid operator and the unit normals $(-\sin\theta_0, \cos\theta_0)$ at its nodes:
+    /// for beta and the eigenmodes' fields.
     op: FluidOperator,
     normals: Vec<(f64, f64)>,
     /// The reference point of the pressure, $((1 - \Delta)/2, -L_y/2)$.
@@ -178,25 +178,12 @@ impl FiniteProblem {
         // Fluid: mu[u_n] on the graded nodes, u_n interpolated from the Chebyshev grid.
         let op = FluidOperator::new(|s| base.position(s), lx, ly, res.fluid, 6.0);
         let wf = op.weights();
-        let at_nodes = |col: DVector<f64>| -> Vec<f64> {
-            op.s.iter().map(|&s| grid.interpolate(&col, s)).collect()
-        };
-        let mut eta_nodes = Vec::with_capacity(nb);
-        let mut mu_nodes = Vec::with_capacity(nb);
-        for k in 0..nb {
-            let un = fluid_input.column(k).into_owned();
-            let q = &grid.int * &un;
-            let q1 = q[n1 - 1];
-            let mu = op.mu(&at_nodes(q), q1).ok_or_else(|| Error::Numerical {
-                what: "finite stability",
-                why: "singular fluid operator".into(),
-            })?;
-            eta_nodes.push(at_nodes(eta.column(k).into_owned()));
-            mu_nodes.push(mu);
-        }
+        let to_nodes = grid.interpolation_matrix(&op.s);
+        let mu_nodes = jumps(&op, &grid, &to_nodes, &fluid_input)?;
+        let eta_nodes = &to_nodes * &eta;
         let mut mf = DMatrix::from_fn(nb, nb, |j, k| {
             -(0..wf.len())
-                .map(|i| wf[i] * eta_nodes[j][i] * mu_nodes[k][i])
+                .map(|i| wf[i] * eta_nodes[(i, j)] * mu_nodes[(i, k)])
                 .sum::<f64>()
         });
         let mass_asymmetry = (&mf - mf.transpose()).amax() / mf.amax();
@@ -229,8 +216,6 @@ impl FiniteProblem {
         let range = DMatrix::from_fn(nb, rank, |r, c| u[(r, order[c])]);
         let z = orthogonal_complement(&range);
         let sym = |m: DMatrix<f64>| (&m + m.transpose()) * 0.5;
-        let nf = wf.len();
-        let fluid_cos: Vec<f64> = op.s.iter().map(|&s| base.angle(s).cos()).collect();
         let normals =
             op.s.iter()
                 .map(|&s| {
@@ -243,10 +228,9 @@ impl FiniteProblem {
             op,
             normals,
             reference: (lx / 2.0, -ly / 2.0),
-            eta_nodes: DMatrix::from_fn(nf, nb, |i, k| eta_nodes[k][i]),
-            mu_nodes: DMatrix::from_fn(nf, nb, |i, k| mu_nodes[k][i]),
+            eta_nodes,
+            mu_nodes,
             fluid_w: wf,
-            fluid_cos,
             kr: sym(z.transpose() * &k_mat * &z),
             msr: sym(z.transpose() * &ms * &z),
             mfr: sym(z.transpose() * &mf * &z),
@@ -297,7 +281,7 @@ impl FiniteProblem {
         let mu = &self.mu_nodes * &principal.1;
         let v: f64 = (0..eta.len()).map(|i| 2.0 * self.fluid_w[i] * eta[i]).sum();
         let pbar: f64 = (0..eta.len())
-            .map(|i| self.fluid_w[i] * self.fluid_cos[i] * principal.0 / lambda * mu[i])
+            .map(|i| self.fluid_w[i] * self.normals[i].1 * principal.0 / lambda * mu[i])
             .sum();
         let scale: f64 = (0..eta.len())
             .map(|i| self.fluid_w[i] * (principal.0 / lambda * mu[i]).abs())
@@ -361,6 +345,24 @@ impl FiniteProblem {
             })
             .collect()
     }
+}
+
+/// $\mu$ on the nodes of `op` for each column of `un` (normal velocities on `grid`): the fluxes
+/// $Q = \int_0^s u_n$ integrated on the grid, taken to the nodes by `to_nodes` (the grid's
+/// [`Grid::interpolation_matrix`] at the nodes), and solved for all columns at once.
+pub(crate) fn jumps(
+    op: &FluidOperator,
+    grid: &Grid,
+    to_nodes: &DMatrix<f64>,
+    un: &DMatrix<f64>,
+) -> Result<DMatrix<f64>, Error> {
+    let q = &grid.int * un;
+    let q1: Vec<f64> = q.row(q.nrows() - 1).iter().copied().collect();
+    op.mu_columns(&(to_nodes * &q), &q1)
+        .ok_or_else(|| Error::Numerical {
+            what: "finite stability",
+            why: "singular fluid operator".into(),
+        })
 }
 
 /// An orthonormal basis of the orthogonal complement of the span of the `r` independent

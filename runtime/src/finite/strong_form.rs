@@ -31,7 +31,7 @@
 
 use super::chebyshev::Grid;
 use super::fluid::FluidOperator;
-use super::stability::{inside_the_chamber, orthogonal_complement, Resolution, MAX_SWEEPS};
+use super::stability::{inside_the_chamber, jumps, orthogonal_complement, Resolution, MAX_SWEEPS};
 use super::statics::Elastica;
 use crate::stability::About;
 use crate::{Chamber, Error, Excess};
@@ -80,19 +80,10 @@ pub fn strong_form(
     let xh = -(&grid.int * DMatrix::from_diagonal(&DVector::from_column_slice(&sn)));
     let yh = &grid.int * DMatrix::from_diagonal(&DVector::from_column_slice(&cs));
     let eta = DMatrix::from_fn(n1, n1, |i, j| -sn[i] * xh[(i, j)] + cs[i] * yh[(i, j)]);
-    let flux = &grid.int * &eta;
-    // mu[eta] on the fluid nodes for each nodal unit theta_hat; the flux interpolated there.
+    // mu[eta] on the fluid nodes for each nodal unit theta_hat.
     let op = FluidOperator::new(|s| base.position(s), lx, ly, res.fluid, 6.0);
     let nf = op.s.len();
-    let mut mu = DMatrix::zeros(nf, n1);
-    for j in 0..n1 {
-        let col = flux.column(j).into_owned();
-        let q: Vec<f64> = op.s.iter().map(|&s| grid.interpolate(&col, s)).collect();
-        let m = op
-            .mu(&q, col[n1 - 1])
-            .ok_or_else(|| numerical("singular fluid operator"))?;
-        mu.set_column(j, &DVector::from_vec(m));
-    }
+    let mu = jumps(&op, &grid, &grid.interpolation_matrix(&op.s), &eta)?;
     let anti = op.antiderivative(&grid.s);
     let (snf, csf): (Vec<f64>, Vec<f64>) = op.s.iter().map(|&s| base.angle(s).sin_cos()).unzip();
     let weighted = |w: &[f64]| DMatrix::from_fn(nf, n1, |i, j| w[i] * mu[(i, j)]);
