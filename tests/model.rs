@@ -63,7 +63,8 @@ proptest! {
     fn static_projections_satisfy_the_constraint(
         n in 2usize..16,
         log_delta in -4.0f64..-1.0,
-        ratio in 0.0f64..1.0174,
+        // Valid volumes only: the limit is sqrt(2 Delta/3)/v_cr = 1.0173716677... of v_cr.
+        ratio in 0.0f64..1.01737,
     ) {
         let delta = 10f64.powf(log_delta);
         let v = InitialVolume::from_ratio(Excess::new(delta).unwrap(), ratio).unwrap();
