@@ -57,30 +57,63 @@ impl Green {
 
     /// $G(r_x, r_y)$.
     pub fn eval(&self, rx: f64, ry: f64) -> f64 {
-        let ry = ry - self.ly * (ry / self.ly).round(); // into [-Ly/2, Ly/2]
-        let (a, b) = ((PI * ry / self.p).sinh(), (PI * rx / self.p).sin());
-        let g = (4.0 * (a * a + b * b)).ln() / (4.0 * PI)
-            - ry * ry / (2.0 * self.p * self.ly)
-            - self.ly / (12.0 * self.p);
-        // cos(p a) and cosh(p b) by the three-term recurrences (k_p = p k_1): two transcendental
-        // calls per evaluation instead of two per term; the kernel is the assembly's hot path.
-        let Some(&(k1, _)) = self.series.first() else {
-            return g;
+        self.kernel::<false>(rx, ry).0
+    }
+
+    /// $G$ and $\nabla G$ at $(r_x, r_y)$, $r \ne 0$, in one pass (the nonlinear stepper's
+    /// shape derivative needs both for every node pair).
+    pub fn value_and_gradient(&self, rx: f64, ry: f64) -> (f64, [f64; 2]) {
+        self.kernel::<true>(rx, ry)
+    }
+
+    /// With $a = \pi r_x/P$, $b = \pi r_y/P$ (after wrapping $r_y$ into $[-L_y/2, L_y/2]$) and
+    /// $D = \sinh^2b + \sin^2a$ (never $\cosh 2b - \cos 2a$, which cancels for the close node
+    /// pairs of the grading):
+    /// $G = \frac{\ln 4D}{4\pi} - \frac{r_y^2}{2PL_y} - \frac{L_y}{12P} - \frac2P\sum_q c_q\cos(k_qr_x)\cosh(k_qr_y)$,
+    /// $\nabla G$ term by term. $k_q r = q\,(2a, 2b)$, so $\cos, \sin, \cosh, \sinh$ of every term
+    /// come from three-term recurrences seeded by $\cos 2a = 1 - 2\sin^2a$,
+    /// $\cosh 2b = 1 + 2\sinh^2b$: three transcendental calls per evaluation instead of four per
+    /// term; the kernel is the assembly's hot path.
+    fn kernel<const GRAD: bool>(&self, rx: f64, ry: f64) -> (f64, [f64; 2]) {
+        let ry = ry - self.ly * (ry / self.ly).round();
+        let p = self.p;
+        let (sa, ca) = (PI * rx / p).sin_cos();
+        let shb = (PI * ry / p).sinh();
+        let d = shb * shb + sa * sa;
+        let mut g =
+            (4.0 * d).ln() / (4.0 * PI) - ry * ry / (2.0 * p * self.ly) - self.ly / (12.0 * p);
+        let (c1, h1) = (1.0 - 2.0 * sa * sa, 1.0 + 2.0 * shb * shb);
+        let (s1, sh1) = if GRAD {
+            (2.0 * sa * ca, 2.0 * shb * (1.0 + shb * shb).sqrt())
+        } else {
+            (0.0, 0.0)
         };
-        let (ca, chb) = ((k1 * rx).cos(), (k1 * ry).cosh());
-        let (mut c_prev, mut c_cur) = (1.0, ca);
-        let (mut h_prev, mut h_cur) = (1.0, chb);
-        let mut sum = 0.0;
-        for &(_, c) in &self.series {
-            sum += c_cur * h_cur * c;
-            let c_next = 2.0 * ca * c_cur - c_prev;
-            let h_next = 2.0 * chb * h_cur - h_prev;
-            c_prev = c_cur;
-            c_cur = c_next;
-            h_prev = h_cur;
-            h_cur = h_next;
+        let mut grad = if GRAD {
+            [s1 / (4.0 * p * d), sh1 / (4.0 * p * d) - ry / (p * self.ly)]
+        } else {
+            [0.0; 2]
+        };
+        // (cos, sin)(q 2a) and (cosh, sinh)(q 2b) at q and q - 1.
+        let (mut c, mut c_prev, mut s, mut s_prev) = (c1, 1.0, s1, 0.0);
+        let (mut h, mut h_prev, mut sh, mut sh_prev) = (h1, 1.0, sh1, 0.0);
+        let (mut sum, mut gx, mut gy) = (0.0, 0.0, 0.0);
+        for &(k, coef) in &self.series {
+            sum += coef * c * h;
+            if GRAD {
+                gx += coef * k * s * h;
+                gy += coef * k * c * sh;
+                (s, s_prev) = (2.0 * c1 * s - s_prev, s);
+                (sh, sh_prev) = (2.0 * h1 * sh - sh_prev, sh);
+            }
+            (c, c_prev) = (2.0 * c1 * c - c_prev, c);
+            (h, h_prev) = (2.0 * h1 * h - h_prev, h);
         }
-        g - 2.0 / self.p * sum
+        g -= 2.0 / p * sum;
+        if GRAD {
+            grad[0] += 2.0 / p * gx;
+            grad[1] -= 2.0 / p * gy;
+        }
+        (g, grad)
     }
 
     /// $\nabla G$ and the Hessian $(G_{xx}, G_{xy}, G_{yy})$ at $(r_x, r_y)$, $r \ne 0$: with
@@ -137,9 +170,12 @@ fn grading(tau: f64, p: f64) -> (f64, f64) {
     (w, dw)
 }
 
-/// The discretized operator on one sheet shape: $n - 1$ graded nodes.
+/// The shape-independent part of the discretization on `n` panels: the graded nodes, the Kress
+/// log weights with the parametric log subtractions, and the antiderivative matrices of $\gamma$.
+/// Built once; [`Panels::operator`] (or the nonlinear stepper, at every stage) then assembles
+/// only the shape-dependent kernel.
 #[derive(Clone, Debug)]
-pub struct FluidOperator {
+pub struct Panels {
     n: usize,
     green: Green,
     /// Grading order.
@@ -150,26 +186,55 @@ pub struct FluidOperator {
     pub s: Vec<f64>,
     /// $u'(t_j)$.
     du: Vec<f64>,
-    /// Positions $x(s_j)$.
-    pub x: Vec<(f64, f64)>,
-    lu: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    /// The matrix without the shape-dependent kernel values.
+    fixed: DMatrix<f64>,
     /// $\Gamma(s_i) = \sum_j P_{ij}\psi_j$ (the cosine-series antiderivative of the sine
-    /// series of $\psi$) and $\Gamma(1) = g_1\cdot\psi$, precomputed once.
+    /// series of $\psi$) and $\Gamma(1) = g_1\cdot\psi$.
     gamma: DMatrix<f64>,
     gamma1: DVector<f64>,
 }
 
-impl FluidOperator {
-    /// Assemble on the sheet `position(s)` ($s \in [0, 1]$, ending on $x = 0$ and $x = L_x$) with
-    /// `n` panels (n - 1 nodes) and grading order `p` (5 to 6 recommended). O(n^2) kernel
-    /// evaluations and one LU.
-    pub fn new(
-        position: impl Fn(f64) -> (f64, f64),
-        lx: f64,
-        ly: f64,
-        n: usize,
-        p: f64,
-    ) -> FluidOperator {
+/// The kernel's gradients on one shape, combined for the shape derivative of the matrix:
+/// with $\mathbf g^d_{ij} = \nabla G(\mathbf x_i - \mathbf x_j)$ ($0$ on the diagonal, whose
+/// direct term is shape independent because $|\mathbf x'| = 1$) and
+/// $\mathbf g^i_{ij} = \nabla G(x_i + x_j, y_i - y_j)$,
+/// $\delta A_{ij} = \frac{\pi}{n}[\mathbf g^d_{ij}\cdot(\delta\mathbf x_i - \delta\mathbf x_j) -
+/// \mathbf g^i_{ij}\cdot(\delta x_i + \delta x_j, \delta y_i - \delta y_j)]$, so
+/// $\delta A\,\psi = \frac{\pi}{n}[\delta x\circ(X_-\psi) + \delta y\circ(Y\psi) -
+/// X_+(\delta x\circ\psi) - Y(\delta y\circ\psi)]$ with the matrices below.
+#[derive(Clone, Debug)]
+pub struct KernelGradients {
+    /// $X_- = g^d_x - g^i_x$.
+    pub x_minus: DMatrix<f64>,
+    /// $X_+ = g^d_x + g^i_x$.
+    pub x_plus: DMatrix<f64>,
+    /// $Y = g^d_y - g^i_y$.
+    pub y: DMatrix<f64>,
+}
+
+impl KernelGradients {
+    /// $\delta A\,\psi$ for the node displacements in the columns of `dx`, `dy` (one direction
+    /// per column) and one vector $\psi$: four matrix products for all directions at once.
+    pub fn apply(&self, dx: &DMatrix<f64>, dy: &DMatrix<f64>, psi: &DVector<f64>) -> DMatrix<f64> {
+        let m = psi.len();
+        let scale = PI / (m + 1) as f64;
+        let (xm, yp) = (&self.x_minus * psi, &self.y * psi);
+        let dxp = DMatrix::from_fn(m, dx.ncols(), |i, k| dx[(i, k)] * psi[i]);
+        let dyp = DMatrix::from_fn(m, dy.ncols(), |i, k| dy[(i, k)] * psi[i]);
+        let mut out = &self.x_plus * dxp + &self.y * dyp;
+        for k in 0..dx.ncols() {
+            for i in 0..m {
+                out[(i, k)] = scale * (dx[(i, k)] * xm[i] + dy[(i, k)] * yp[i] - out[(i, k)]);
+            }
+        }
+        out
+    }
+}
+
+impl Panels {
+    /// `n` panels (n - 1 nodes) with grading order `p` (5 to 6 recommended) for a chamber
+    /// `lx` by `ly`.
+    pub fn new(lx: f64, ly: f64, n: usize, p: f64) -> Panels {
         let n = n.max(4);
         let green = Green::new(lx, ly);
         let t: Vec<f64> = (1..n).map(|j| j as f64 * PI / n as f64).collect();
@@ -180,7 +245,6 @@ impl FluidOperator {
                 (w / 2.0 / PI, dw)
             })
             .unzip();
-        let x: Vec<(f64, f64)> = s.iter().map(|&sj| position(sj)).collect();
         // Kress weights R_k, k = 0..2n.
         let r: Vec<f64> = (0..2 * n)
             .map(|k| {
@@ -192,23 +256,18 @@ impl FluidOperator {
             })
             .collect();
         let m = n - 1;
-        let mut a = DMatrix::zeros(m, m);
         let log4sin2 = |d: f64| (4.0 * (d / 2.0).sin().powi(2)).ln();
-        for i in 0..m {
-            for j in 0..m {
-                let (ii, jj) = (i + 1, j + 1); // loop indices
-                let kress = (r[ii.abs_diff(jj)] - r[(ii + jj) % (2 * n)]) / (4.0 * PI);
-                let ld = if i == j {
-                    ((du[i] / PI).powi(2)).ln() / (4.0 * PI) + green.g0
-                } else {
-                    green.eval(x[i].0 - x[j].0, x[i].1 - x[j].1)
-                        - log4sin2(t[i] - t[j]) / (4.0 * PI)
-                };
-                let lm = green.eval(x[i].0 + x[j].0, x[i].1 - x[j].1)
-                    - log4sin2(t[i] + t[j]) / (4.0 * PI);
-                a[(i, j)] = kress + PI / n as f64 * (ld - lm);
-            }
-        }
+        let fixed = DMatrix::from_fn(m, m, |i, j| {
+            let (ii, jj) = (i + 1, j + 1); // loop indices
+            let kress = (r[ii.abs_diff(jj)] - r[(ii + jj) % (2 * n)]) / (4.0 * PI);
+            let ld = if i == j {
+                ((du[i] / PI).powi(2)).ln() / (4.0 * PI) + green.g0
+            } else {
+                -log4sin2(t[i] - t[j]) / (4.0 * PI)
+            };
+            let lm = -log4sin2(t[i] + t[j]) / (4.0 * PI);
+            kress + PI / n as f64 * (ld - lm)
+        });
         // b_k = (2/n) sum_j psi_j sin(k t_j); Gamma(t) = sum_k b_k (1 - cos k t)/k.
         let sine = DMatrix::from_fn(m, m, |k, j| 2.0 / n as f64 * ((k + 1) as f64 * t[j]).sin());
         let anti = DMatrix::from_fn(m, m, |i, k| {
@@ -223,7 +282,7 @@ impl FluidOperator {
         });
         let gamma = &anti * &sine;
         let gamma1 = sine.transpose() * end;
-        FluidOperator {
+        Panels {
             n,
             green,
             p,
@@ -231,16 +290,161 @@ impl FluidOperator {
             ly,
             s,
             du,
-            x,
-            lu: a.lu(),
+            fixed,
             gamma,
             gamma1,
         }
     }
 
+    /// Nodes.
+    pub fn len(&self) -> usize {
+        self.s.len()
+    }
+
+    /// Never empty (at least 3 nodes).
+    pub fn is_empty(&self) -> bool {
+        self.s.is_empty()
+    }
+
+    /// Chamber length $L_x$.
+    pub fn lx(&self) -> f64 {
+        self.lx
+    }
+
+    /// The symmetric BIE matrix on the node positions `x`, and with `gradients` also the
+    /// kernel gradients for its shape derivative. $G$ is even in each argument, so each pair
+    /// is evaluated once.
+    pub fn matrix(
+        &self,
+        x: &[(f64, f64)],
+        mut gradients: Option<&mut KernelGradients>,
+    ) -> DMatrix<f64> {
+        let m = self.len();
+        let h = PI / self.n as f64;
+        let mut a = self.fixed.clone();
+        if let Some(g) = gradients.as_deref_mut() {
+            for mat in [&mut g.x_minus, &mut g.x_plus, &mut g.y] {
+                if mat.shape() != (m, m) {
+                    *mat = DMatrix::zeros(m, m);
+                }
+            }
+        }
+        for i in 0..m {
+            for j in i..m {
+                let (xi, xj) = (x[i], x[j]);
+                let (ri, ry) = (xi.0 + xj.0, xi.1 - xj.1);
+                match gradients.as_deref_mut() {
+                    None => {
+                        let direct = if i == j {
+                            0.0
+                        } else {
+                            self.green.eval(xi.0 - xj.0, ry)
+                        };
+                        let v = h * (direct - self.green.eval(ri, ry));
+                        a[(i, j)] += v;
+                        if i != j {
+                            a[(j, i)] += v;
+                        }
+                    }
+                    Some(g) => {
+                        let (direct, gd) = if i == j {
+                            (0.0, [0.0; 2])
+                        } else {
+                            self.green.value_and_gradient(xi.0 - xj.0, ry)
+                        };
+                        let (image, gi) = self.green.value_and_gradient(ri, ry);
+                        let v = h * (direct - image);
+                        a[(i, j)] += v;
+                        // g^d is odd under i <-> j; g^i_x even, g^i_y odd.
+                        g.x_minus[(i, j)] = gd[0] - gi[0];
+                        g.x_plus[(i, j)] = gd[0] + gi[0];
+                        g.y[(i, j)] = gd[1] - gi[1];
+                        if i != j {
+                            a[(j, i)] += v;
+                            g.x_minus[(j, i)] = -gd[0] - gi[0];
+                            g.x_plus[(j, i)] = -gd[0] + gi[0];
+                            g.y[(j, i)] = -(gd[1] - gi[1]);
+                        }
+                    }
+                }
+            }
+        }
+        a
+    }
+
+    /// The right-hand sides $f = -Q + x\,Q(1)/L_x$ at the nodes `x`.
+    pub fn rhs(&self, x: &[(f64, f64)], q: &DMatrix<f64>, q1: &[f64]) -> DMatrix<f64> {
+        DMatrix::from_fn(self.len(), q1.len(), |i, k| {
+            -q[(i, k)] + x[i].0 * q1[k] / self.lx
+        })
+    }
+
+    /// $\mu = \Gamma\psi + \mu_0$ from the solutions $\psi$ of the BIE (one per column) and the net
+    /// fluxes `q1`, with $\mu_0 = [-L_yQ(1) - L_x\Gamma(1) + \int_0^1 x\gamma]/L_x$.
+    pub fn mu_from_psi(&self, x: &[(f64, f64)], psi: &DMatrix<f64>, q1: &[f64]) -> DMatrix<f64> {
+        let mut mu = &self.gamma * psi;
+        for (k, &flux) in q1.iter().enumerate() {
+            let col = psi.column(k);
+            let gamma1 = self.gamma1.dot(&col);
+            let xgamma = self.x_moment(x.iter().map(|p| p.0), col.iter().copied());
+            let mu0 = (-self.ly * flux - self.lx * gamma1 + xgamma) / self.lx;
+            mu.column_mut(k).add_scalar_mut(mu0);
+        }
+        mu
+    }
+
+    /// $\int_0^1 x\gamma\,ds = \frac{\pi}{n}\sum_j x_j\psi_j$ for the nodes' abscissae `x`.
+    pub fn x_moment(&self, x: impl Iterator<Item = f64>, psi: impl Iterator<Item = f64>) -> f64 {
+        PI / self.n as f64 * x.zip(psi).map(|(xj, p)| xj * p).sum::<f64>()
+    }
+
     /// Quadrature weights of the nodes: $\int_0^1 g\,ds \approx \sum_j g(s_j)\,u'(t_j)/n$.
     pub fn weights(&self) -> Vec<f64> {
         self.du.iter().map(|d| d / self.n as f64).collect()
+    }
+
+    /// The operator on the sheet whose node positions are `x`: one assembly and one LU.
+    pub fn operator(self, x: Vec<(f64, f64)>) -> FluidOperator {
+        let lu = self.matrix(&x, None).lu();
+        FluidOperator {
+            s: self.s.clone(),
+            x,
+            lu,
+            panels: self,
+        }
+    }
+}
+
+/// The discretized operator on one sheet shape: $n - 1$ graded nodes.
+#[derive(Clone, Debug)]
+pub struct FluidOperator {
+    panels: Panels,
+    /// Arclengths $s_j$ of the nodes.
+    pub s: Vec<f64>,
+    /// Positions $x(s_j)$.
+    pub x: Vec<(f64, f64)>,
+    lu: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+}
+
+impl FluidOperator {
+    /// Assemble on the sheet `position(s)` ($s \in [0, 1]$, ending on $x = 0$ and $x = L_x$) with
+    /// `n` panels (n - 1 nodes) and grading order `p` (5 to 6 recommended). O(n^2) kernel
+    /// evaluations and one LU.
+    pub fn new(
+        position: impl Fn(f64) -> (f64, f64),
+        lx: f64,
+        ly: f64,
+        n: usize,
+        p: f64,
+    ) -> FluidOperator {
+        let panels = Panels::new(lx, ly, n, p);
+        let x = panels.s.iter().map(|&sj| position(sj)).collect();
+        panels.operator(x)
+    }
+
+    /// Quadrature weights of the nodes: $\int_0^1 g\,ds \approx \sum_j g(s_j)\,u'(t_j)/n$.
+    pub fn weights(&self) -> Vec<f64> {
+        self.panels.weights()
     }
 
     /// The loop parameter $t \in [0, \pi]$ of arclength `s`: the inverse of $s = u(t)/\pi$
@@ -249,7 +453,7 @@ impl FluidOperator {
         let (mut a, mut b) = (0.0, PI);
         for _ in 0..64 {
             let m = 0.5 * (a + b);
-            if grading(2.0 * m, self.p).0 / (2.0 * PI) < s {
+            if grading(2.0 * m, self.panels.p).0 / (2.0 * PI) < s {
                 a = m;
             } else {
                 b = m;
@@ -264,7 +468,7 @@ impl FluidOperator {
     /// exact trapezoid sums because $u'$ vanishes to high order at the corners,
     /// $\int_0^s h = \frac{a_0}{2}t + \sum_{m=1}^{n} c_m a_m \sin(mt)/m$ ($c_n = \frac12$).
     pub fn antiderivative(&self, targets: &[f64]) -> DMatrix<f64> {
-        let n = self.n;
+        let n = self.panels.n;
         let t: Vec<f64> = targets
             .iter()
             .map(|&s| self.parameter(s.clamp(0.0, 1.0)))
@@ -281,7 +485,7 @@ impl FluidOperator {
         let mut p = sines * cosines;
         for i in 0..targets.len() {
             for j in 0..n - 1 {
-                p[(i, j)] = 2.0 / n as f64 * self.du[j] / PI * (t[i] / 2.0 + p[(i, j)]);
+                p[(i, j)] = 2.0 / n as f64 * self.panels.du[j] / PI * (t[i] / 2.0 + p[(i, j)]);
             }
         }
         p
@@ -296,20 +500,8 @@ impl FluidOperator {
     /// [`Self::mu`] for several normal velocities at once: column $k$ of `q` holds $Q(s_j)$ of
     /// the $k$-th, `q1[k]` its net flux; one multi-right-hand-side solve.
     pub fn mu_columns(&self, q: &DMatrix<f64>, q1: &[f64]) -> Option<DMatrix<f64>> {
-        let m = self.n - 1;
-        let f = DMatrix::from_fn(m, q1.len(), |i, k| {
-            -q[(i, k)] + self.x[i].0 * q1[k] / self.lx
-        });
-        let psi = self.lu.solve(&f)?;
-        let mut mu = &self.gamma * &psi;
-        for (k, &flux) in q1.iter().enumerate() {
-            let col = psi.column(k);
-            let gamma1 = self.gamma1.dot(&col);
-            let xgamma = PI / self.n as f64 * (0..m).map(|j| self.x[j].0 * col[j]).sum::<f64>();
-            let mu0 = (-self.ly * flux - self.lx * gamma1 + xgamma) / self.lx;
-            mu.column_mut(k).add_scalar_mut(mu0);
-        }
-        Some(mu)
+        let psi = self.lu.solve(&self.panels.rhs(&self.x, q, q1))?;
+        Some(self.panels.mu_from_psi(&self.x, &psi, q1))
     }
 
     /// The potential (up to a constant) and velocity at a point `at` off the sheet, from the jump
@@ -326,7 +518,7 @@ impl FluidOperator {
             let (xj, yj) = self.x[j];
             let (nx, ny) = normals[j];
             for (rx, ry, mx) in [(at.0 - xj, at.1 - yj, nx), (at.0 + xj, at.1 - yj, -nx)] {
-                let (g, h) = self.green.derivatives(rx, ry);
+                let (g, h) = self.panels.green.derivatives(rx, ry);
                 let c = w[j] * mu[j];
                 phi += c * (g[0] * mx + g[1] * ny);
                 vel[0] += c * (h[0] * mx + h[1] * ny);
@@ -414,6 +606,10 @@ mod tests {
         let h = 1e-5;
         for (x, y) in [(0.3, 0.2), (-1.1, 0.9), (0.05, -0.7)] {
             let (grad, hess) = g.derivatives(x, y);
+            // The one-pass value and gradient (recurrences) against the direct evaluations.
+            let (v, gr) = g.value_and_gradient(x, y);
+            assert!((v - g.eval(x, y)).abs() < 1e-14);
+            assert!((gr[0] - grad[0]).abs() < 1e-12 && (gr[1] - grad[1]).abs() < 1e-12);
             let dx = (g.eval(x + h, y) - g.eval(x - h, y)) / (2.0 * h);
             let dy = (g.eval(x, y + h) - g.eval(x, y - h)) / (2.0 * h);
             let gx = |x: f64, y: f64| g.derivatives(x, y).0;

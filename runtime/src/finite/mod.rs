@@ -18,6 +18,7 @@
 //! ```
 
 pub mod chebyshev;
+pub mod dynamics;
 pub mod elliptic;
 pub mod fluid;
 pub mod stability;

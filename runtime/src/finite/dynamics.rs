@@ -1,0 +1,953 @@
+//! The fully nonlinear dynamics at finite Δ (the paper's eqs. continuity-benoulli to bc-sheet,
+//! energy eq. energy-tot) by the Lagrangian route of ../shared/NONLINEAR-METHOD.md.
+//!
+//! The sheet angle is $\theta = \sum_{k<N_b} q_k\cos(k\pi s)$ (moment-free ends built in) and the
+//! sheet $\mathbf x = \int_0^s(\cos\theta, \sin\theta)$ on a Chebyshev grid. With
+//! $\mathbf J_k = \partial\mathbf x/\partial q_k = \int_0^s\phi_k\mathbf n$,
+//! $\mathbf n = (-\sin\theta, \cos\theta)$, $\mathbf t = (\cos\theta, \sin\theta)$:
+//!
+//! * kinetic energy $T = \frac12\dot q^T(M_s + M_f/\lambda)\dot q$, $M_{s,jk} = \int\mathbf J_j\cdot\mathbf J_k$,
+//!   $M_{f,jk} = -\int\eta_j\,\mu[\eta_k]$ with $\eta_k = \mathbf n\cdot\mathbf J_k$ and the fluid
+//!   operator of [`super::fluid`] **re-assembled on the current shape at every stage**;
+//! * bending energy $\Pi = \frac12\int\theta'^2 = \frac12 q^TKq$, $K = \mathrm{diag}((k\pi)^2/2)$;
+//! * constraints $g = (\int\cos\theta - L_x, \int\sin\theta) = 0$, $G = \partial g/\partial q$.
+//!
+//! Lagrange's equations with multipliers $\Lambda$ (one KKT solve per stage):
+//! $$\mathbb M\ddot q + G^T\Lambda = -Kq - c_s - c_f/\lambda,\qquad G\ddot q = -\dot G\dot q,$$
+//! $c_{s,k} = \int\mathbf J_k\cdot\mathbf a_c$ with $\mathbf a_c = -\int_0^s\dot\theta^2\mathbf t$
+//! (so $\ddot{\mathbf x} = J\ddot q + \mathbf a_c$ and $\dot G\dot q = \mathbf a_c(1)$), and
+//! $c_f = \dot M_f\dot q - \frac12\partial_q(\dot q^TM_f\dot q)$ from the **analytic shape
+//! derivative** of the discrete $M_f$ (forward mode through the BIE: the kernel gradients of
+//! [`super::fluid::KernelGradients`], $\delta A^{-1} = -A^{-1}\delta A A^{-1}$, and the explicit
+//! $q$-dependence of $\eta_k$, of the nodes in the right-hand side and in $\mu_0$); a test checks
+//! it against central differences of the re-assembled operator. $\Lambda_1 = F_x(0)$, the
+//! compressive end load.
+//!
+//! Time stepping is classical RK4 at a fixed step (by default $1/\omega_{max}$ of the initial
+//! state: the stiff top bending mode sets it), each step followed by the Euclidean projection
+//! of $q$ onto $g = 0$ (three Gauss–Newton steps) and of $\dot q$ onto $G\dot q = 0$; the drifts
+//! reported are measured before it. Events are located on the quintic Hermite interpolant of
+//! $q$ from $(q, \dot q, \ddot q)$ at both ends of a step (error $O(\Delta t^6)$, below RK4's own,
+//! with no extra right-hand sides), by Brent's method. $\bar p_{ud} = \int(p_u - p_d)\,dx$ along the
+//! sheet is the exact identity $\bar p_{ud} = (L_y/\lambda)\,dQ(1)/dt$, $Q(1) = \int u_n$.
+//!
+//! ```
+//! use fluttering_runtime::finite::dynamics::{Model, Resolution};
+//! use fluttering_runtime::{Chamber, Excess};
+//! let res = Resolution { modes: 8, fluid: 32, grid: 32 };
+//! let model = Model::new(Excess::new(0.01)?, Chamber::new(100.0, 2.0)?, res)?;
+//! // The discrete second-mode equilibrium is at rest: zero acceleration.
+//! let (q, _) = model.equilibrium(&fluttering_runtime::finite::statics::Elastica::mode(Excess::new(0.01)?, 2, 64)?, 0.0)?;
+//! let e = model.evaluate(&q, &nalgebra::DVector::zeros(8))?;
+//! assert!(e.qdd.amax() < 1e-9);
+//! # Ok::<(), fluttering_runtime::Error>(())
+//! ```
+
+use super::chebyshev::Grid;
+use super::fluid::{KernelGradients, Panels};
+use super::stability::{orthogonal_complement, MAX_SWEEPS};
+use super::statics::Elastica;
+use crate::dynamics::{Energies, Sample, Summary, Until};
+use crate::{Chamber, Error, Excess, InitialVolume};
+use nalgebra::{DMatrix, DVector};
+use std::f64::consts::PI;
+
+/// Grading order of the fluid panels (FINITE-METHOD §3).
+const GRADING: f64 = 6.0;
+
+/// Resolution of the nonlinear model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Resolution {
+    /// Cosine modes $N_b$ of $\theta$.
+    pub modes: usize,
+    /// Fluid panels $n$ ($n - 1$ graded nodes).
+    pub fluid: usize,
+    /// Chebyshev degree of the sheet's grid.
+    pub grid: usize,
+}
+
+impl Default for Resolution {
+    fn default() -> Self {
+        Resolution {
+            modes: 12,
+            fluid: 64,
+            grid: 64,
+        }
+    }
+}
+
+impl Resolution {
+    /// A typed error unless `modes` is in 4..=48, `fluid` in max(16, 4 modes)..=512 (below
+    /// 4 modes the discrete added mass loses definiteness, FINITE-METHOD §8.6) and `grid` in
+    /// max(16, 2 modes)..=256.
+    pub fn check(self) -> Result<Resolution, Error> {
+        let within = |name, v: usize, lo: usize, hi: usize| {
+            if (lo..=hi).contains(&v) {
+                Ok(())
+            } else {
+                Err(Error::parameter(name, v as f64, format!("in {lo}..={hi}")))
+            }
+        };
+        within("modes", self.modes, 4, 48)?;
+        within("fluid panels", self.fluid, 16.max(4 * self.modes), 512)?;
+        within("grid degree", self.grid, 16.max(2 * self.modes), 256)?;
+        Ok(self)
+    }
+}
+
+/// The shape quantities of one $q$ on the grid.
+struct Geometry {
+    cos: DVector<f64>,
+    sin: DVector<f64>,
+    x: DVector<f64>,
+    y: DVector<f64>,
+    /// $\mathbf J_k$ components, one column per mode.
+    jx: DMatrix<f64>,
+    jy: DMatrix<f64>,
+    /// $\eta_k = \mathbf n\cdot\mathbf J_k$.
+    eta: DMatrix<f64>,
+}
+
+/// The fluid's part of the equations on one state.
+#[derive(Clone, Debug)]
+pub struct FluidTerms {
+    /// $M_f$ as assembled (symmetric to round-off by reciprocity).
+    pub mass: DMatrix<f64>,
+    /// $\dot M_f\dot q$.
+    pub mass_rate: DVector<f64>,
+    /// $\partial_q(\dot q^TM_f\dot q)$.
+    pub energy_gradient: DVector<f64>,
+    /// $Q_k(1) = \int\eta_k$, so $Q(1) = Q_k(1)\dot q_k$.
+    flux: DVector<f64>,
+    /// $\dot q_k\,\partial_t Q_k(1)$ at fixed $\ddot q$: $dQ(1)/dt = Q_k(1)\ddot q_k$ + this.
+    flux_rate: f64,
+}
+
+/// Everything derived from one state $(q, \dot q)$.
+#[derive(Clone, Debug)]
+pub struct Evaluation {
+    /// $\ddot q$.
+    pub qdd: DVector<f64>,
+    /// $\Lambda = (F_x(0), \Lambda_y)$.
+    pub multipliers: [f64; 2],
+    /// The energies.
+    pub energies: Energies,
+    /// $\bar p_{ud} = (L_y/\lambda)\,dQ(1)/dt$.
+    pub p_bar: f64,
+    /// $v_{du} = 2\int y\cos\theta\,ds$.
+    pub v_du: f64,
+    /// $y(s = 1/2)$.
+    pub y_mid: f64,
+    /// $|g|$ (before any projection).
+    pub constraint: f64,
+}
+
+/// The discretized nonlinear model at one $(\Delta, \lambda, L_y)$ and resolution: everything
+/// that does not depend on the state.
+#[derive(Clone, Debug)]
+pub struct Model {
+    delta: f64,
+    lx: f64,
+    ly: f64,
+    lambda: f64,
+    nb: usize,
+    grid: Grid,
+    w: DVector<f64>,
+    /// The last row of the cumulative integral: $\int_0^1$ as the constraints see it.
+    end: DVector<f64>,
+    phi: DMatrix<f64>,
+    k: DVector<f64>,
+    /// Grid values to fluid nodes, and grid values to their integrals $\int_0^{s_j}$ at the nodes.
+    to_nodes: DMatrix<f64>,
+    int_nodes: DMatrix<f64>,
+    /// Grid values to the value at $s = 1/2$.
+    mid: DVector<f64>,
+    panels: Panels,
+    wf: DVector<f64>,
+}
+
+fn numerical(why: impl Into<String>) -> Error {
+    Error::Numerical {
+        what: "nonlinear dynamics",
+        why: why.into(),
+    }
+}
+
+/// $\mathrm{diag}(v)\,M$.
+fn scale_rows(v: &DVector<f64>, m: &DMatrix<f64>) -> DMatrix<f64> {
+    DMatrix::from_fn(m.nrows(), m.ncols(), |i, k| v[i] * m[(i, k)])
+}
+
+impl Model {
+    /// Assemble for excess length `delta` in `chamber` at resolution `res`.
+    pub fn new(delta: Excess, chamber: Chamber, res: Resolution) -> Result<Model, Error> {
+        let res = res.check()?;
+        let (d, ly, lambda) = (delta.get(), chamber.ly(), chamber.lambda());
+        let lx = 1.0 - d;
+        let grid = Grid::new(res.grid);
+        let nb = res.modes;
+        let phi = DMatrix::from_fn(grid.len(), nb, |i, k| (k as f64 * PI * grid.s[i]).cos());
+        let k = DVector::from_fn(nb, |j, _| (j as f64 * PI).powi(2) / 2.0);
+        let panels = Panels::new(lx, ly, res.fluid, GRADING);
+        let to_nodes = grid.interpolation_matrix(&panels.s);
+        let int_nodes = &to_nodes * &grid.int;
+        let mid = grid.interpolation_matrix(&[0.5]).row(0).transpose();
+        let end = grid.int.row(grid.len() - 1).transpose();
+        Ok(Model {
+            delta: d,
+            lx,
+            ly,
+            lambda,
+            nb,
+            w: DVector::from_column_slice(&grid.w),
+            end,
+            phi,
+            k,
+            to_nodes,
+            int_nodes,
+            mid,
+            wf: DVector::from_vec(panels.weights()),
+            panels,
+            grid,
+        })
+    }
+
+    /// Sheet modes $N_b$.
+    pub fn modes(&self) -> usize {
+        self.nb
+    }
+
+    fn geometry(&self, q: &DVector<f64>) -> Geometry {
+        let theta = &self.phi * q;
+        let (cos, sin) = (theta.map(f64::cos), theta.map(f64::sin));
+        let x = &self.grid.int * &cos;
+        let y = &self.grid.int * &sin;
+        let jx = -(&self.grid.int * scale_rows(&sin, &self.phi));
+        let jy = &self.grid.int * scale_rows(&cos, &self.phi);
+        let eta = scale_rows(&cos, &jy) - scale_rows(&sin, &jx);
+        Geometry {
+            cos,
+            sin,
+            x,
+            y,
+            jx,
+            jy,
+            eta,
+        }
+    }
+
+    /// $g(q)$ and $G(q)$.
+    fn constraints(&self, q: &DVector<f64>) -> (DVector<f64>, DMatrix<f64>) {
+        let theta = &self.phi * q;
+        let (c, s) = (theta.map(f64::cos), theta.map(f64::sin));
+        let g = DVector::from_vec(vec![self.end.dot(&c) - self.lx, self.end.dot(&s)]);
+        let gm = DMatrix::from_fn(2, self.nb, |r, k| {
+            (0..c.len())
+                .map(|i| {
+                    let v = if r == 0 { -s[i] } else { c[i] };
+                    self.end[i] * v * self.phi[(i, k)]
+                })
+                .sum()
+        });
+        (g, gm)
+    }
+
+    /// The sheet at `q` (on the constraint manifold) must stay inside the chamber: its
+    /// excursion in $y$ below $L_y$ (the periodic images must not touch it) and $x$ between the
+    /// walls (to 1e-6: beyond, the end angle has passed 90 degrees). A typed error otherwise.
+    fn inside(&self, q: &DVector<f64>) -> Result<(), Error> {
+        let geo = self.geometry(q);
+        let span = geo.y.max() - geo.y.min();
+        let tol = 1e-6 * self.lx;
+        let inside = span < self.ly && geo.x.min() > -tol && geo.x.max() < self.lx + tol;
+        if !inside {
+            return Err(numerical(format!(
+                "the sheet left the chamber (y spans {span:.4} of L_y = {}, x in [{:e}, {}] of [0, {}])",
+                self.ly,
+                geo.x.min(),
+                geo.x.max(),
+                self.lx
+            )));
+        }
+        Ok(())
+    }
+
+    fn node_positions(&self, geo: &Geometry) -> Vec<(f64, f64)> {
+        let (xn, yn) = (&self.to_nodes * &geo.x, &self.to_nodes * &geo.y);
+        xn.iter().zip(yn.iter()).map(|(&a, &b)| (a, b)).collect()
+    }
+
+    /// The fluid mass matrix on the shape $q$, re-assembled (no derivatives).
+    pub fn fluid_mass(&self, q: &DVector<f64>) -> Result<DMatrix<f64>, Error> {
+        let geo = self.geometry(q);
+        let xs = self.node_positions(&geo);
+        let lu = self.panels.matrix(&xs, None).lu();
+        let flux: Vec<f64> = (geo.eta.transpose() * &self.end).iter().copied().collect();
+        let psi = lu
+            .solve(&self.panels.rhs(&xs, &(&self.int_nodes * &geo.eta), &flux))
+            .ok_or_else(|| numerical("singular fluid operator"))?;
+        let mu = self.panels.mu_from_psi(&xs, &psi, &flux);
+        Ok(-((&self.to_nodes * &geo.eta).transpose() * scale_rows(&self.wf, &mu)))
+    }
+
+    /// $M_f$, $\dot M_f\dot q$ and $\partial_q(\dot q^TM_f\dot q)$ at $(q, \dot q)$ (see the module
+    /// docs). With $u = E\dot q$ the nodes' normal velocity, $\mu_v$ its jump and $\psi_v$ its
+    /// BIE solution, for each mode $m$ (the shape moving along $\phi_m$ at fixed $\dot q$):
+    /// $\partial_m\eta\,\dot q = -\phi_m(\mathbf t\cdot\dot{\mathbf x}) - \mathbf n\cdot\int_0^s\phi_m\dot\theta\mathbf t$,
+    /// $\partial_m\psi_v = A^{-1}(\partial_mf - \partial_mA\,\psi_v)$ and
+    /// $\partial_m\mu_v = \Gamma\partial_m\psi_v + \partial_m\mu_0$; then
+    /// $\partial_m(\dot q^TM_f\dot q) = -\langle\partial_m\eta\,\dot q, \mu_v\rangle - \langle u, \partial_m\mu_v\rangle$
+    /// and $\dot M_f\dot q = -(D_{\dot q}E)^TW\mu_v - E^TW\,(\partial\mu_v\,\dot q)$ with
+    /// $D_{\dot q}\eta_k = -\dot\theta(\mathbf t\cdot\mathbf J_k) - \mathbf n\cdot\int_0^s\phi_k\dot\theta\mathbf t$.
+    pub fn fluid_terms(&self, q: &DVector<f64>, qd: &DVector<f64>) -> Result<FluidTerms, Error> {
+        self.fluid_terms_on(&self.geometry(q), qd)
+    }
+
+    fn fluid_terms_on(&self, geo: &Geometry, qd: &DVector<f64>) -> Result<FluidTerms, Error> {
+        let nb = self.nb;
+        let xs = self.node_positions(geo);
+        let mut grads = KernelGradients {
+            x_minus: DMatrix::zeros(0, 0),
+            x_plus: DMatrix::zeros(0, 0),
+            y: DMatrix::zeros(0, 0),
+        };
+        let lu = self.panels.matrix(&xs, Some(&mut grads)).lu();
+        let solve = |f: &DMatrix<f64>| {
+            lu.solve(f)
+                .ok_or_else(|| numerical("singular fluid operator"))
+        };
+        let e = &self.to_nodes * &geo.eta;
+        let flux_v = geo.eta.transpose() * &self.end;
+        let flux: Vec<f64> = flux_v.iter().copied().collect();
+        let psi = solve(&self.panels.rhs(&xs, &(&self.int_nodes * &geo.eta), &flux))?;
+        let mu = self.panels.mu_from_psi(&xs, &psi, &flux);
+        let mass = -(e.transpose() * scale_rows(&self.wf, &mu));
+        // The actual motion.
+        let (psi_v, mu_v, u) = (&psi * qd, &mu * qd, &e * qd);
+        let q1v = flux_v.dot(qd);
+        let thd = &self.phi * qd;
+        let (xd, yd) = (&geo.jx * qd, &geo.jy * qd);
+        let t_xdot = geo.cos.component_mul(&xd) + geo.sin.component_mul(&yd);
+        // n . int_0^s phi_m thetadot t: symmetric in the roles of the two modes.
+        let ic = &self.grid.int * scale_rows(&thd.component_mul(&geo.cos), &self.phi);
+        let is = &self.grid.int * scale_rows(&thd.component_mul(&geo.sin), &self.phi);
+        let n_int = scale_rows(&geo.cos, &is) - scale_rows(&geo.sin, &ic);
+        let t_j = scale_rows(&geo.cos, &geo.jx) + scale_rows(&geo.sin, &geo.jy);
+        let d_eta_dir = -scale_rows(&thd, &t_j) - &n_int; // column k: D_qd eta_k
+        let d_eta_qd = -scale_rows(&t_xdot, &self.phi) - &n_int; // column m: (d_m eta) qd
+        let de = &self.to_nodes * &d_eta_qd;
+        let dq1_v = d_eta_qd.transpose() * &self.end;
+        let dq1: Vec<f64> = dq1_v.iter().copied().collect();
+        let (dxn, dyn_) = (&self.to_nodes * &geo.jx, &self.to_nodes * &geo.jy);
+        let mut df = self.panels.rhs(&xs, &(&self.int_nodes * &d_eta_qd), &dq1);
+        df += dxn.scale(q1v / self.lx) - grads.apply(&dxn, &dyn_, &psi_v);
+        let dpsi = solve(&df)?;
+        let mut dmu = self.panels.mu_from_psi(&xs, &dpsi, &dq1);
+        for m in 0..nb {
+            let moment = self
+                .panels
+                .x_moment(dxn.column(m).iter().copied(), psi_v.iter().copied());
+            dmu.column_mut(m).add_scalar_mut(moment / self.lx);
+        }
+        let wmu = self.wf.component_mul(&mu_v);
+        let wu = self.wf.component_mul(&u);
+        let energy_gradient = -(de.transpose() * &wmu) - dmu.transpose() * &wu;
+        let mass_rate = -((&self.to_nodes * &d_eta_dir).transpose() * &wmu)
+            - e.transpose() * self.wf.component_mul(&(&dmu * qd));
+        let flux_rate = (d_eta_dir.transpose() * &self.end).dot(qd);
+        Ok(FluidTerms {
+            mass,
+            mass_rate,
+            energy_gradient,
+            flux: flux_v,
+            flux_rate,
+        })
+    }
+
+    /// The sheet mass $M_s$ on a shape.
+    fn sheet_mass(&self, geo: &Geometry) -> DMatrix<f64> {
+        geo.jx.transpose() * scale_rows(&self.w, &geo.jx)
+            + geo.jy.transpose() * scale_rows(&self.w, &geo.jy)
+    }
+
+    /// Bending energy $\frac12 q^TKq$.
+    pub fn bending(&self, q: &DVector<f64>) -> f64 {
+        0.5 * q.dot(&self.k.component_mul(q))
+    }
+
+    /// The right-hand side and everything derived from the state $(q, \dot q)$.
+    pub fn evaluate(&self, q: &DVector<f64>, qd: &DVector<f64>) -> Result<Evaluation, Error> {
+        let nb = self.nb;
+        if q.len() != nb || qd.len() != nb || q.iter().chain(qd.iter()).any(|v| !v.is_finite()) {
+            return Err(numerical(
+                "the state is not finite (the step diverged: reduce dt)",
+            ));
+        }
+        let geo = self.geometry(q);
+        let fl = self.fluid_terms_on(&geo, qd)?;
+        let ms = self.sheet_mass(&geo);
+        let thd = &self.phi * qd;
+        let th2 = thd.component_mul(&thd);
+        let acx = -(&self.grid.int * th2.component_mul(&geo.cos));
+        let acy = -(&self.grid.int * th2.component_mul(&geo.sin));
+        let cs = geo.jx.transpose() * self.w.component_mul(&acx)
+            + geo.jy.transpose() * self.w.component_mul(&acy);
+        let (g, gm) = self.constraints(q);
+        let mf_sym = (&fl.mass + fl.mass.transpose()) * 0.5;
+        let mass = &ms + &mf_sym / self.lambda;
+        // KKT: [M G^T; G 0][qdd; Lambda] = [-Kq - c_s - c_f/lambda; -a_c(1)].
+        let cf = &fl.mass_rate - &fl.energy_gradient * 0.5;
+        let mut kkt = DMatrix::zeros(nb + 2, nb + 2);
+        kkt.view_mut((0, 0), (nb, nb)).copy_from(&mass);
+        kkt.view_mut((0, nb), (nb, 2)).copy_from(&gm.transpose());
+        kkt.view_mut((nb, 0), (2, nb)).copy_from(&gm);
+        let mut rhs = DVector::zeros(nb + 2);
+        rhs.rows_mut(0, nb)
+            .copy_from(&(-(self.k.component_mul(q)) - cs - cf / self.lambda));
+        let last = acx.len() - 1;
+        rhs[nb] = -acx[last];
+        rhs[nb + 1] = -acy[last];
+        let sol = kkt.lu().solve(&rhs).ok_or_else(|| {
+            numerical("singular KKT system (mass matrix or constraints degenerate)")
+        })?;
+        let qdd = sol.rows(0, nb).into_owned();
+        let sheet_kinetic = 0.5 * qd.dot(&(&ms * qd));
+        let fluid = 0.5 * qd.dot(&(&mf_sym * qd)) / self.lambda;
+        let sheet_potential = self.bending(q);
+        let p_bar = self.ly / self.lambda * (fl.flux.dot(&qdd) + fl.flux_rate);
+        let v_du = 2.0 * self.w.dot(&geo.y.component_mul(&geo.cos));
+        Ok(Evaluation {
+            qdd,
+            multipliers: [sol[nb], sol[nb + 1]],
+            energies: Energies {
+                sheet_kinetic,
+                sheet_potential,
+                fluid,
+                total: sheet_kinetic + sheet_potential + fluid,
+            },
+            p_bar,
+            v_du,
+            y_mid: self.mid.dot(&geo.y),
+            constraint: g.amax(),
+        })
+    }
+
+    /// $y(1/2)$ and its rate $\dot y(1/2) = \int_0^{1/2}\cos\theta\,\dot\theta$.
+    fn midpoint(&self, q: &DVector<f64>, qd: &DVector<f64>) -> (f64, f64) {
+        let theta = &self.phi * q;
+        let thd = &self.phi * qd;
+        let y = &self.grid.int * theta.map(f64::sin);
+        let yd = &self.grid.int * theta.map(f64::cos).component_mul(&thd);
+        (self.mid.dot(&y), self.mid.dot(&yd))
+    }
+
+    /// Project $q$ onto $g = 0$ (Gauss–Newton) and $\dot q$ onto $G\dot q = 0$.
+    fn project(&self, q: &mut DVector<f64>, qd: &mut DVector<f64>) -> Result<(), Error> {
+        let step = |gm: &DMatrix<f64>, r: &DVector<f64>| -> Result<DVector<f64>, Error> {
+            let ggt = gm * gm.transpose();
+            let l = ggt
+                .cholesky()
+                .ok_or_else(|| numerical("degenerate constraints"))?
+                .solve(r);
+            Ok(gm.transpose() * l)
+        };
+        for _ in 0..3 {
+            let (g, gm) = self.constraints(q);
+            *q -= step(&gm, &g)?;
+        }
+        let (_, gm) = self.constraints(q);
+        *qd -= step(&gm, &(&gm * &*qd))?;
+        Ok(())
+    }
+
+    /// The discrete equilibrium in this basis holding $v_{du} = $ `v0`:
+    /// $Kq + G^T\Lambda + p_{ud}\nabla_qA = 0$, $g = 0$, $2A = v_0$ with $A = \int y\cos\theta$,
+    /// by Newton (difference Jacobian; no fluid enters) from the cosine projection of `start`
+    /// (a Chebyshev elastica): a projected Chebyshev shape is not an equilibrium of the
+    /// truncated model (NONLINEAR-METHOD §5.2). Returns $q$ and $p_{ud}$.
+    pub fn equilibrium(&self, start: &Elastica, v0: f64) -> Result<(DVector<f64>, f64), Error> {
+        let nb = self.nb;
+        let theta =
+            DVector::from_iterator(self.grid.len(), self.grid.s.iter().map(|&s| start.angle(s)));
+        let q0 = DVector::from_fn(nb, |k, _| {
+            let f = if k == 0 { 1.0 } else { 2.0 };
+            f * self.w.dot(&theta.component_mul(&self.phi.column(k)))
+        });
+        let area_gradient = |q: &DVector<f64>| {
+            let geo = self.geometry(q);
+            let area = self.w.dot(&geo.y.component_mul(&geo.cos));
+            let grad = geo.jy.transpose() * self.w.component_mul(&geo.cos)
+                - self.phi.transpose() * self.w.component_mul(&geo.y.component_mul(&geo.sin));
+            (area, grad)
+        };
+        let residual = |z: &DVector<f64>| {
+            let q = z.rows(0, nb).into_owned();
+            let (g, gm) = self.constraints(&q);
+            let (area, ga) = area_gradient(&q);
+            let mut r = DVector::zeros(nb + 3);
+            r.rows_mut(0, nb).copy_from(
+                &(self.k.component_mul(&q) + gm.transpose() * z.rows(nb, 2) + ga * z[nb + 2]),
+            );
+            r.rows_mut(nb, 2).copy_from(&g);
+            r[nb + 2] = 2.0 * area - v0;
+            r
+        };
+        // Multipliers by least squares at the start, p from the Chebyshev solution.
+        let (_, gm) = self.constraints(&q0);
+        let (_, ga) = area_gradient(&q0);
+        let f = -(self.k.component_mul(&q0) + &ga * start.p_ud);
+        let lam = (&gm * gm.transpose())
+            .lu()
+            .solve(&(&gm * f))
+            .ok_or_else(|| numerical("degenerate constraints at the start"))?;
+        let mut z = DVector::zeros(nb + 3);
+        z.rows_mut(0, nb).copy_from(&q0);
+        z.rows_mut(nb, 2).copy_from(&lam);
+        z[nb + 2] = start.p_ud;
+        let scale = self.k.amax() * q0.amax().max(self.delta.sqrt());
+        for _ in 0..40 {
+            let r = residual(&z);
+            if r.amax() < 1e-13 * scale {
+                return Ok((z.rows(0, nb).into_owned(), z[nb + 2]));
+            }
+            let mut jac = DMatrix::zeros(nb + 3, nb + 3);
+            for j in 0..nb + 3 {
+                let h = 1e-7 * z[j].abs().max(1e-3 * self.delta.sqrt());
+                let (mut zp, mut zm) = (z.clone(), z.clone());
+                zp[j] += h;
+                zm[j] -= h;
+                jac.set_column(j, &((residual(&zp) - residual(&zm)) / (2.0 * h)));
+            }
+            z -= jac
+                .lu()
+                .solve(&r)
+                .ok_or_else(|| numerical("singular Jacobian of the discrete equilibrium"))?;
+        }
+        Err(numerical(
+            "the discrete equilibrium did not converge in 40 Newton steps",
+        ))
+    }
+
+    /// The largest frequency of the linearized motion on the constraint manifold at `q`
+    /// (bending stiffness against $\mathbb M$ restricted to the null space of $G$): it sets
+    /// RK4's stable step.
+    pub fn top_frequency(&self, q: &DVector<f64>) -> Result<f64, Error> {
+        let geo = self.geometry(q);
+        let fl = self.fluid_terms_on(&geo, &DVector::zeros(self.nb))?;
+        let mass = self.sheet_mass(&geo) + (&fl.mass + fl.mass.transpose()) * (0.5 / self.lambda);
+        let (_, gm) = self.constraints(q);
+        let z = orthogonal_complement(&gm.transpose());
+        let mr = z.transpose() * mass * &z;
+        let kr = z.transpose() * DMatrix::from_diagonal(&self.k) * &z;
+        let chol = mr
+            .cholesky()
+            .ok_or_else(|| numerical("the mass matrix is not positive definite (increase the fluid panels: n >= 4 modes)"))?;
+        let li = chol
+            .l()
+            .try_inverse()
+            .ok_or_else(|| numerical("singular Cholesky factor"))?;
+        let a = &li * kr * li.transpose();
+        let eig =
+            nalgebra::SymmetricEigen::try_new((&a + a.transpose()) * 0.5, f64::EPSILON, MAX_SWEEPS)
+                .ok_or_else(|| numerical("the eigen-solve did not converge"))?;
+        Ok(eig.eigenvalues.max().max(0.0).sqrt())
+    }
+
+    /// The growth rate $\sigma$ of the stepper's own linearization about the equilibrium `q0`:
+    /// central differences of $\ddot q$ along an orthonormal basis $Z$ of the constraints'
+    /// tangent space (perturbations off it give spurious zero eigenvalues,
+    /// NONLINEAR-METHOD §5.3), $\sigma^2$ the largest eigenvalue of $Z^T\partial\ddot q/\partial q\,Z$.
+    pub fn linearized_rate(&self, q0: &DVector<f64>) -> Result<f64, Error> {
+        let (_, gm) = self.constraints(q0);
+        let z = orthogonal_complement(&gm.transpose());
+        let zero = DVector::zeros(self.nb);
+        let h = 1e-5 * self.delta.sqrt();
+        let mut d = DMatrix::zeros(z.ncols(), z.ncols());
+        for j in 0..z.ncols() {
+            let dir = z.column(j);
+            let plus = self.evaluate(&(q0 + dir * h), &zero)?.qdd;
+            let minus = self.evaluate(&(q0 - dir * h), &zero)?.qdd;
+            d.set_column(j, &(z.transpose() * (plus - minus) / (2.0 * h)));
+        }
+        let eig = d
+            .complex_eigenvalues()
+            .iter()
+            .map(|c| c.re)
+            .fold(f64::NEG_INFINITY, f64::max);
+        Ok(eig.max(0.0).sqrt())
+    }
+}
+
+/// Integration options.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// Stop condition (default: at $t_p$).
+    pub until: Until,
+    /// Fixed step; `None` for $1/\omega_{max}$ of the initial state.
+    pub dt: Option<f64>,
+    /// Record every step and event.
+    pub record: bool,
+    /// Bound on steps (default $10^6$).
+    pub max_steps: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            until: Until::Peak,
+            dt: None,
+            record: false,
+            max_steps: 1_000_000,
+        }
+    }
+}
+
+/// One step's end: state and its evaluation.
+#[derive(Clone, Debug)]
+struct Point {
+    t: f64,
+    q: DVector<f64>,
+    qd: DVector<f64>,
+    ev: Evaluation,
+}
+
+/// The quintic Hermite interpolant of $q$ (and its derivative) between `a` and `b` at `t`.
+fn hermite(a: &Point, b: &Point, t: f64) -> (DVector<f64>, DVector<f64>) {
+    let h = b.t - a.t;
+    let s = (t - a.t) / h;
+    let (s2, s3, s4, s5) = (s * s, s * s * s, s.powi(4), s.powi(5));
+    // Basis for values, first and second derivatives at both ends (and their s-derivatives).
+    let h0 = 1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5;
+    let h1 = s - 6.0 * s3 + 8.0 * s4 - 3.0 * s5;
+    let h2 = 0.5 * s2 - 1.5 * s3 + 1.5 * s4 - 0.5 * s5;
+    let h3 = 10.0 * s3 - 15.0 * s4 + 6.0 * s5;
+    let h4 = -4.0 * s3 + 7.0 * s4 - 3.0 * s5;
+    let h5 = 0.5 * s3 - s4 + 0.5 * s5;
+    let d0 = -30.0 * s2 + 60.0 * s3 - 30.0 * s4;
+    let d1 = 1.0 - 18.0 * s2 + 32.0 * s3 - 15.0 * s4;
+    let d2 = s - 4.5 * s2 + 6.0 * s3 - 2.5 * s4;
+    let d3 = 30.0 * s2 - 60.0 * s3 + 30.0 * s4;
+    let d4 = -12.0 * s2 + 28.0 * s3 - 15.0 * s4;
+    let d5 = 1.5 * s2 - 4.0 * s3 + 2.5 * s4;
+    let q = &a.q * h0
+        + &a.qd * (h * h1)
+        + &a.ev.qdd * (h * h * h2)
+        + &b.q * h3
+        + &b.qd * (h * h4)
+        + &b.ev.qdd * (h * h * h5);
+    let qd = (&a.q * d0 + &b.q * d3) / h
+        + &a.qd * d1
+        + &a.ev.qdd * (h * d2)
+        + &b.qd * d4
+        + &b.ev.qdd * (h * d5);
+    (q, qd)
+}
+
+struct RootTolerance;
+impl roots::Convergency<f64> for RootTolerance {
+    fn is_root_found(&mut self, y: f64) -> bool {
+        y == 0.0
+    }
+    fn is_converged(&mut self, a: f64, b: f64) -> bool {
+        (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs())
+    }
+    fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
+        iter >= 200
+    }
+}
+
+/// The root of `f(q, qd)` on the interpolant of the step `a` to `b`.
+fn locate(
+    a: &Point,
+    b: &Point,
+    f: impl Fn(&DVector<f64>, &DVector<f64>) -> f64,
+) -> Result<f64, Error> {
+    let g = |t: f64| {
+        let (q, qd) = hermite(a, b, t);
+        f(&q, &qd)
+    };
+    roots::find_root_brent(a.t, b.t, g, &mut RootTolerance)
+        .map_err(|e| numerical(format!("event location: {e:?}")))
+}
+
+fn sample(p: &Point) -> Sample {
+    Sample {
+        t: p.t,
+        a: p.q.iter().copied().collect(),
+        da: p.qd.iter().copied().collect(),
+        fx: p.ev.multipliers[0],
+        energies: p.ev.energies,
+        p_bar: p.ev.p_bar,
+        v_du: p.ev.v_du,
+        y_mid: p.ev.y_mid,
+    }
+}
+
+/// One RK4 step of size `dt` from `p`.
+fn rk4(model: &Model, p: &Point, dt: f64) -> Result<(DVector<f64>, DVector<f64>), Error> {
+    let (q, qd, a1) = (&p.q, &p.qd, &p.ev.qdd);
+    let stage = |dq: &DVector<f64>, dv: &DVector<f64>, f: f64| {
+        model.evaluate(&(q + dq * f), &(qd + dv * f)).map(|e| e.qdd)
+    };
+    let (k1q, k1v) = (qd.clone(), a1.clone());
+    let k2v = stage(&k1q, &k1v, dt / 2.0)?;
+    let k2q = qd + &k1v * (dt / 2.0);
+    let k3v = stage(&k2q, &k2v, dt / 2.0)?;
+    let k3q = qd + &k2v * (dt / 2.0);
+    let k4v = stage(&k3q, &k3v, dt)?;
+    let k4q = qd + &k3v * dt;
+    let q1 = q + (k1q + &k2q * 2.0 + &k3q * 2.0 + k4q) * (dt / 6.0);
+    let v1 = qd + (k1v + &k2v * 2.0 + &k3v * 2.0 + k4v) * (dt / 6.0);
+    Ok((q1, v1))
+}
+
+/// Run the nonlinear model from the discrete equilibrium holding `v0`, at rest, with the
+/// finite-$\Delta$ growth rate about the second mode (Rayleigh–Ritz in the same basis) as
+/// `sigma`. Returns the summary (the keys of the small-amplitude `simulate`) and, with
+/// `options.record`, every step.
+pub fn simulate(
+    chamber: Chamber,
+    v0: InitialVolume,
+    res: Resolution,
+    options: Options,
+) -> Result<(Summary, Vec<Sample>), Error> {
+    let delta = v0.delta();
+    let model = Model::new(delta, chamber, res)?;
+    let sigma = super::stability::rayleigh_ritz(
+        delta,
+        chamber,
+        crate::stability::About::Second,
+        super::stability::Resolution {
+            basis: res.modes,
+            fluid: res.fluid,
+            base: res.grid,
+        },
+        super::stability::Kinematics::Consistent,
+    )?
+    .rate;
+    let t_end = match options.until {
+        Until::Time(t) if t.is_finite() && t > 0.0 => t,
+        Until::Time(t) => {
+            return Err(Error::parameter(
+                "until",
+                t,
+                "a finite time > 0, or peak, or first-max",
+            ))
+        }
+        _ => {
+            if v0.get() == 0.0 {
+                return Err(numerical(
+                    "v_du(0) = 0 is the second-mode equilibrium: it never peaks",
+                ));
+            }
+            let log = (delta.get().sqrt() / v0.get()).ln().max(1.0);
+            4.0 * (log + 10.0) / sigma
+        }
+    };
+    let start = Elastica::with_volume(v0, super::statics::DEFAULT_DEGREE)?;
+    let (q0, _) = model.equilibrium(&start, v0.get())?;
+    let qd0 = DVector::zeros(model.modes());
+    let dt = match options.dt {
+        Some(dt) if dt.is_finite() && dt > 0.0 => dt,
+        Some(dt) => return Err(Error::parameter("dt", dt, "a finite step > 0")),
+        None => 1.0 / model.top_frequency(&q0)?,
+    };
+    let ev0 = model.evaluate(&q0, &qd0)?;
+    let e0 = ev0.energies.total;
+    let threshold = (ev0.energies.sheet_potential + PI * PI * delta.get()) / 2.0;
+    let mid0 = ev0.y_mid;
+    let mut cur = Point {
+        t: 0.0,
+        q: q0,
+        qd: qd0,
+        ev: ev0,
+    };
+    let mut samples = Vec::new();
+    if options.record {
+        samples.push(sample(&cur));
+    }
+    let mut summary = Summary {
+        sigma,
+        t_peak: None,
+        sigma_t_peak: None,
+        e_sheet_kinetic_peak: None,
+        e_fluid_peak: None,
+        e_sheet_potential_peak: None,
+        p_bar_peak: None,
+        midpoint_max_t: None,
+        midpoint_max: None,
+        energy_drift: 0.0,
+        constraint_drift: 0.0,
+        t_end: 0.0,
+        steps: 0,
+        evaluations: 1,
+    };
+    let bending_rate = |q: &DVector<f64>, qd: &DVector<f64>| q.dot(&model.k.component_mul(qd));
+    let mid_rate = |q: &DVector<f64>, qd: &DVector<f64>| model.midpoint(q, qd).1;
+    loop {
+        if summary.steps >= options.max_steps {
+            return Err(numerical(format!(
+                "no stop condition reached within {} steps (t = {:.4})",
+                options.max_steps, cur.t
+            )));
+        }
+        if cur.t >= t_end * (1.0 - 1e-12) {
+            if let Until::Time(_) = options.until {
+                break;
+            }
+            return Err(numerical(format!(
+                "no {} within the bounded time {t_end:.4} (4 (ln(Delta^(1/2)/v_du(0)) + 10)/sigma)",
+                if options.until == Until::Peak {
+                    "peak"
+                } else {
+                    "first maximum"
+                }
+            )));
+        }
+        let h = dt.min(t_end - cur.t);
+        let (mut q, mut qd) = rk4(&model, &cur, h)?;
+        let drift = model.constraints(&q).0.amax() / delta.get();
+        summary.constraint_drift = summary.constraint_drift.max(drift);
+        model.project(&mut q, &mut qd)?;
+        model.inside(&q).map_err(|e| match e {
+            Error::Numerical { what, why } => Error::Numerical {
+                what,
+                why: format!("{why} at t = {:.6}", cur.t + h),
+            },
+            other => other,
+        })?;
+        let ev = model.evaluate(&q, &qd)?;
+        summary.evaluations += 4;
+        summary.steps += 1;
+        let next = Point {
+            t: cur.t + h,
+            q,
+            qd,
+            ev,
+        };
+        summary.energy_drift = summary
+            .energy_drift
+            .max((next.ev.energies.total - e0).abs() / e0);
+        // Events in (cur, next].
+        let mut stop = None;
+        if summary.t_peak.is_none()
+            && bending_rate(&cur.q, &cur.qd) < 0.0
+            && bending_rate(&next.q, &next.qd) >= 0.0
+        {
+            let tp = locate(&cur, &next, bending_rate)?;
+            let (q, qd) = hermite(&cur, &next, tp);
+            let ev = model.evaluate(&q, &qd)?;
+            summary.evaluations += 1;
+            if ev.energies.sheet_potential < threshold {
+                summary.t_peak = Some(tp);
+                summary.sigma_t_peak = Some(sigma * tp);
+                summary.e_sheet_kinetic_peak = Some(ev.energies.sheet_kinetic);
+                summary.e_fluid_peak = Some(ev.energies.fluid);
+                summary.e_sheet_potential_peak = Some(ev.energies.sheet_potential);
+                summary.p_bar_peak = Some(ev.p_bar);
+                let p = Point { t: tp, q, qd, ev };
+                if options.record {
+                    samples.push(sample(&p));
+                }
+                if options.until == Until::Peak {
+                    stop = Some(p);
+                }
+            }
+        }
+        if stop.is_none()
+            && summary.midpoint_max_t.is_none()
+            && mid_rate(&cur.q, &cur.qd) > 0.0
+            && mid_rate(&next.q, &next.qd) <= 0.0
+        {
+            let tm = locate(&cur, &next, mid_rate)?;
+            let (q, qd) = hermite(&cur, &next, tm);
+            let ym = model.midpoint(&q, &qd).0;
+            if ym > mid0 {
+                summary.midpoint_max_t = Some(tm);
+                summary.midpoint_max = Some(ym);
+                if options.until == Until::FirstMax {
+                    let ev = model.evaluate(&q, &qd)?;
+                    summary.evaluations += 1;
+                    stop = Some(Point { t: tm, q, qd, ev });
+                }
+            }
+        }
+        if let Some(p) = stop {
+            if options.record && options.until == Until::FirstMax {
+                samples.push(sample(&p));
+            }
+            summary.t_end = p.t;
+            return Ok((summary, samples));
+        }
+        if options.record {
+            samples.push(sample(&next));
+        }
+        cur = next;
+    }
+    summary.t_end = cur.t;
+    Ok((summary, samples))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(delta: f64, lambda: f64, res: Resolution) -> Model {
+        Model::new(
+            Excess::new(delta).unwrap(),
+            Chamber::new(lambda, 2.0).unwrap(),
+            res,
+        )
+        .unwrap()
+    }
+
+    fn asymmetric_state(m: &Model, delta: f64, ratio: f64) -> DVector<f64> {
+        let v0 = InitialVolume::from_ratio(Excess::new(delta).unwrap(), ratio).unwrap();
+        let e = Elastica::with_volume(v0, 64).unwrap();
+        m.equilibrium(&e, v0.get()).unwrap().0
+    }
+
+    #[test]
+    fn shape_derivative_matches_differences_of_the_reassembled_operator() {
+        // Along the constraint manifold: an unconstrained direction moves the sheet's end
+        // through the wall, past the graded end nodes (1e-10 from it), where the discrete
+        // operator is not smooth; the dynamics only sees tangent directions (the normal ones
+        // are absorbed by the multipliers). Central differences along the projected curve
+        // q(h) = P(q + h z) have error O(h^2).
+        let res = Resolution {
+            modes: 8,
+            fluid: 48,
+            grid: 48,
+        };
+        let m = model(0.1, 1.0, res);
+        let q = asymmetric_state(&m, 0.1, 0.5);
+        let (_, gm) = m.constraints(&q);
+        let z = orthogonal_complement(&gm.transpose());
+        let qd = &z * DVector::from_fn(z.ncols(), |k, _| 0.3 / (1.0 + k as f64));
+        let terms = m.fluid_terms(&q, &qd).unwrap();
+        let grad = z.transpose() * &terms.energy_gradient;
+        let scale = grad.amax().max(terms.mass_rate.amax());
+        let along = |dir: &DVector<f64>, h: f64| {
+            let mut qp = &q + dir * h;
+            let mut v = DVector::zeros(8);
+            m.project(&mut qp, &mut v).unwrap();
+            m.fluid_mass(&qp).unwrap()
+        };
+        let mut errors = Vec::new();
+        for h in [1e-3, 1e-4] {
+            let mut fd = DVector::zeros(z.ncols());
+            for k in 0..z.ncols() {
+                let dir = z.column(k).into_owned();
+                let (p, n) = (along(&dir, h), along(&dir, -h));
+                fd[k] = (qd.dot(&(&p * &qd)) - qd.dot(&(&n * &qd))) / (2.0 * h);
+            }
+            let rate = (along(&qd, h) - along(&qd, -h)) * &qd / (2.0 * h);
+            let err = (&fd - &grad).amax().max((&rate - &terms.mass_rate).amax()) / scale;
+            errors.push(err);
+        }
+        println!("shape derivative vs differences: {errors:?}");
+        assert!(errors[1] < 1e-7, "{errors:?}");
+        // The difference error falls as h^2.
+        assert!(errors[0] / errors[1] > 30.0, "{errors:?}");
+    }
+}
