@@ -122,22 +122,25 @@ fn stability_and_statics_keys() {
     assert_eq!(st["amplitudes"].as_array().unwrap().len(), 4);
 }
 
+/// The JSON keys of `simulate`, the same for both models.
+const SIMULATE_KEYS: [&str; 11] = [
+    "sigma",
+    "t_peak",
+    "sigma_t_peak",
+    "e_sheet_kinetic_peak",
+    "e_fluid_peak",
+    "e_sheet_potential_peak",
+    "p_bar_peak",
+    "midpoint_max_t",
+    "midpoint_max",
+    "energy_drift",
+    "constraint_drift",
+];
+
 #[test]
 fn simulate_summary_and_csv() {
     let s = json(&["simulate", "--lambda", "100", "--n", "2"]);
-    for key in [
-        "sigma",
-        "t_peak",
-        "sigma_t_peak",
-        "e_sheet_kinetic_peak",
-        "e_fluid_peak",
-        "e_sheet_potential_peak",
-        "p_bar_peak",
-        "midpoint_max_t",
-        "midpoint_max",
-        "energy_drift",
-        "constraint_drift",
-    ] {
+    for key in SIMULATE_KEYS {
         assert!(s.get(key).is_some(), "missing {key}");
     }
     assert!(s["energy_drift"].as_f64().unwrap() < 1e-10);
@@ -150,6 +153,34 @@ fn simulate_summary_and_csv() {
         "t,a_1,a_2,da_1,da_2,fx,e_sheet_kinetic,e_sheet_potential,e_fluid,p_bar,v_du,y_mid"
     );
     assert!(text.lines().count() > 10);
+}
+
+#[test]
+fn finite_simulate_summary_and_csv() {
+    let base = [
+        "simulate", "--finite", "--lambda", "100", "--modes", "8", "--panels", "48", "--grid", "48",
+    ];
+    let s = json(&base);
+    for key in SIMULATE_KEYS {
+        assert!(s.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(s["model"], "finite");
+    // Measured 5.52758531 (sigma t_p), energy drift 3.1e-6 at this resolution.
+    assert!((s["sigma_t_peak"].as_f64().unwrap() - 5.5276).abs() < 1e-3);
+    assert!(s["energy_drift"].as_f64().unwrap() < 1e-5);
+    let mut csv = base.to_vec();
+    csv.extend(["--format", "csv", "--until", "0.05"]);
+    let out = run(&csv);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    let header = text.lines().next().unwrap();
+    assert!(header.starts_with("t,q_0,q_1,") && header.contains("q_7,dq_0,"));
+    assert!(header.ends_with("dq_7,fx,e_sheet_kinetic,e_sheet_potential,e_fluid,p_bar,v_du,y_mid"));
+    assert!(text.lines().count() > 10);
+    let mut bad = base.to_vec();
+    bad[5] = "2";
+    one_line_error(&bad, "modes");
+    one_line_error(&["simulate", "--lambda", "1", "--dt", "0.1"], "--finite");
 }
 
 #[test]

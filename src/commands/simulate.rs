@@ -1,8 +1,10 @@
-//! `fluttering simulate`: the constrained dynamics of eq. eom-An from the static shape, at rest.
+//! `fluttering simulate`: the constrained dynamics of eq. eom-An from the static shape, at rest;
+//! with `--finite`, the fully nonlinear finite-Delta model from its discrete equilibrium.
 
 use super::{Model, Volume};
 use crate::output::{num, render, Format, Table};
-use fluttering_runtime::dynamics::{simulate, Options, Until};
+use fluttering_runtime::dynamics::{simulate, Options, Sample, Summary, Until};
+use fluttering_runtime::finite::dynamics as finite;
 use fluttering_runtime::matrices::ModalMatrices;
 use fluttering_runtime::Error;
 
@@ -19,9 +21,25 @@ pub struct Args {
     /// at a time T.
     #[arg(long, default_value = "peak")]
     pub until: String,
-    /// Relative tolerance of the integrator.
+    /// Relative tolerance of the integrator (small-amplitude model).
     #[arg(long, default_value_t = 1e-12)]
     pub rtol: f64,
+    /// The fully nonlinear finite-Delta model (elastica, boundary-integral fluid re-assembled
+    /// every stage, RK4) instead of eq. eom-An; `--n` and `--fluid-modes` do not apply.
+    #[arg(long)]
+    pub finite: bool,
+    /// Cosine modes of theta in the finite model, 4 to 48.
+    #[arg(long, default_value_t = 12, requires = "finite")]
+    pub modes: usize,
+    /// Fluid panels of the finite model, 4 x modes to 512.
+    #[arg(long, default_value_t = 64, requires = "finite")]
+    pub panels: usize,
+    /// Chebyshev degree of the finite model's sheet grid, 2 x modes to 256.
+    #[arg(long, default_value_t = 64, requires = "finite")]
+    pub grid: usize,
+    /// Fixed RK4 step of the finite model (default 1/omega_max of the initial state).
+    #[arg(long, requires = "finite")]
+    pub dt: Option<f64>,
 }
 
 fn until(s: &str) -> Result<Until, Error> {
@@ -40,6 +58,9 @@ fn until(s: &str) -> Result<Until, Error> {
 }
 
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
+    if args.finite {
+        return run_finite(args, format);
+    }
     let tr = args.model.truncation()?;
     let m = ModalMatrices::new(tr, args.model.chamber(args.lambda)?);
     let v0 = args.volume.initial()?;
@@ -58,10 +79,111 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     };
     let (summary, samples) = simulate(&m, v0, options)?;
     let n = tr.sheet_modes();
+    let setup = Setup {
+        model: "small-amplitude",
+        n: Some(n),
+        fluid_modes: Some(tr.fluid_modes()),
+        modes: None,
+        panels: None,
+        grid: None,
+        dt: None,
+        lambda: args.lambda,
+        ly: args.model.ly,
+        delta: v0.delta().get(),
+        v0: v0.get(),
+        until: &args.until,
+        rtol: Some(args.rtol),
+        warning: v0.delta().warning(),
+    };
+    let title = format!(
+        "simulation, N = {n}, lambda = {}, L_y = {}, Delta = {}, v_du(0) = {}",
+        args.lambda, args.model.ly, setup.delta, setup.v0
+    );
+    Ok(report(format, &setup, &summary, &samples, ("a", 1), title))
+}
+
+fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
+    let chamber = args.model.chamber(args.lambda)?;
+    let v0 = args.volume.initial()?;
+    let res = finite::Resolution {
+        modes: args.modes,
+        fluid: args.panels,
+        grid: args.grid,
+    }
+    .check()?;
+    let options = finite::Options {
+        until: until(&args.until)?,
+        dt: args.dt,
+        record: format == Format::Csv,
+        ..finite::Options::default()
+    };
+    let run = finite::simulate(chamber, v0, res, options)?;
+    let (summary, samples) = (run.summary, run.samples);
+    let setup = Setup {
+        model: "finite",
+        n: None,
+        fluid_modes: None,
+        modes: Some(res.modes),
+        panels: Some(res.fluid),
+        grid: Some(res.grid),
+        dt: Some(run.dt),
+        lambda: args.lambda,
+        ly: args.model.ly,
+        delta: v0.delta().get(),
+        v0: v0.get(),
+        until: &args.until,
+        rtol: None,
+        warning: None,
+    };
+    let title = format!(
+        "finite-Delta nonlinear simulation, {} modes, {} panels, lambda = {}, L_y = {}, Delta = {}, v_du(0) = {}",
+        res.modes, res.fluid, args.lambda, args.model.ly, setup.delta, setup.v0
+    );
+    Ok(report(format, &setup, &summary, &samples, ("q", 0), title))
+}
+
+/// The run's parameters in the JSON output.
+#[derive(serde::Serialize)]
+struct Setup<'a> {
+    model: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    n: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fluid_modes: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    modes: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    panels: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    grid: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    dt: Option<f64>,
+    lambda: f64,
+    ly: f64,
+    delta: f64,
+    v0: f64,
+    until: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rtol: Option<f64>,
+    warning: Option<String>,
+}
+
+/// The summary table (or JSON), or with `--format csv` the time series, whose coordinate
+/// columns are named `{prefix}_{first}..` (`a_1..a_N` for the modal amplitudes, `q_0..` for the
+/// finite model's cosine coefficients of theta).
+fn report(
+    format: Format,
+    setup: &Setup,
+    summary: &Summary,
+    samples: &[Sample],
+    (prefix, first): (&str, usize),
+    title: String,
+) -> String {
     if format == Format::Csv {
+        let n = samples.first().map_or(0, |s| s.a.len());
         let mut header: Vec<String> = vec!["t".into()];
-        header.extend((1..=n).map(|i| format!("a_{i}")));
-        header.extend((1..=n).map(|i| format!("da_{i}")));
+        header.extend((first..first + n).map(|i| format!("{prefix}_{i}")));
+        header.extend((first..first + n).map(|i| format!("d{prefix}_{i}")));
         header.extend(
             [
                 "fx",
@@ -75,7 +197,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
             .map(String::from),
         );
         let mut t = Table::new("", &header.iter().map(String::as_str).collect::<Vec<_>>());
-        for s in &samples {
+        for s in samples {
             let mut row = vec![format!("{:e}", s.t)];
             row.extend(s.a.iter().chain(&s.da).map(|x| format!("{x:e}")));
             row.extend(
@@ -92,44 +214,20 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
             );
             t.push(row);
         }
-        return Ok(t.csv());
+        return t.csv();
     }
     #[derive(serde::Serialize)]
     struct Out<'a> {
-        n: usize,
-        fluid_modes: usize,
-        lambda: f64,
-        ly: f64,
-        delta: f64,
-        v0: f64,
-        until: &'a str,
-        rtol: f64,
         #[serde(flatten)]
-        summary: &'a fluttering_runtime::dynamics::Summary,
-        warning: Option<String>,
+        setup: &'a Setup<'a>,
+        #[serde(flatten)]
+        summary: &'a Summary,
     }
-    let out = Out {
-        n,
-        fluid_modes: tr.fluid_modes(),
-        lambda: args.lambda,
-        ly: args.model.ly,
-        delta: v0.delta().get(),
-        v0: v0.get(),
-        until: &args.until,
-        rtol: args.rtol,
-        summary: &summary,
-        warning: v0.delta().warning(),
-    };
+    let out = Out { setup, summary };
     let opt = |x: Option<f64>| x.map(num).unwrap_or_else(|| "not reached".into());
-    let mut t = Table::new(
-        format!(
-            "simulation, N = {n}, lambda = {}, L_y = {}, Delta = {}, v_du(0) = {}",
-            args.lambda, args.model.ly, out.delta, out.v0
-        ),
-        &["quantity", "value"],
-    );
+    let mut t = Table::new(title, &["quantity", "value"]);
     let rows: Vec<(&str, String)> = vec![
-        ("sigma (same N, M)", num(summary.sigma)),
+        ("sigma (same resolution)", num(summary.sigma)),
         ("t_peak", opt(summary.t_peak)),
         ("sigma t_peak", opt(summary.sigma_t_peak)),
         ("E_sh^k(t_p)", opt(summary.e_sheet_kinetic_peak)),
@@ -145,5 +243,5 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     for (k, v) in rows {
         t.push(vec![k.into(), v]);
     }
-    Ok(render(format, &out, &[t]))
+    render(format, &out, &[t])
 }

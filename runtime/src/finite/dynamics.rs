@@ -701,16 +701,26 @@ fn rk4(model: &Model, p: &Point, dt: f64) -> Result<(DVector<f64>, DVector<f64>)
     Ok((q1, v1))
 }
 
+/// A finished run.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// The summary (the keys of the small-amplitude `simulate`).
+    pub summary: Summary,
+    /// With `Options::record`, every step and event.
+    pub samples: Vec<Sample>,
+    /// The RK4 step used.
+    pub dt: f64,
+}
+
 /// Run the nonlinear model from the discrete equilibrium holding `v0`, at rest, with the
 /// finite-$\Delta$ growth rate about the second mode (Rayleigh–Ritz in the same basis) as
-/// `sigma`. Returns the summary (the keys of the small-amplitude `simulate`) and, with
-/// `options.record`, every step.
+/// `sigma`.
 pub fn simulate(
     chamber: Chamber,
     v0: InitialVolume,
     res: Resolution,
     options: Options,
-) -> Result<(Summary, Vec<Sample>), Error> {
+) -> Result<Run, Error> {
     let delta = v0.delta();
     let model = Model::new(delta, chamber, res)?;
     let sigma = super::stability::rayleigh_ritz(
@@ -752,6 +762,7 @@ pub fn simulate(
         Some(dt) => return Err(Error::parameter("dt", dt, "a finite step > 0")),
         None => 1.0 / model.top_frequency(&q0)?,
     };
+    model.inside(&q0)?;
     let ev0 = model.evaluate(&q0, &qd0)?;
     let e0 = ev0.energies.total;
     let threshold = (ev0.energies.sheet_potential + PI * PI * delta.get()) / 2.0;
@@ -877,7 +888,11 @@ pub fn simulate(
                 samples.push(sample(&p));
             }
             summary.t_end = p.t;
-            return Ok((summary, samples));
+            return Ok(Run {
+                summary,
+                samples,
+                dt,
+            });
         }
         if options.record {
             samples.push(sample(&next));
@@ -885,7 +900,11 @@ pub fn simulate(
         cur = next;
     }
     summary.t_end = cur.t;
-    Ok((summary, samples))
+    Ok(Run {
+        summary,
+        samples,
+        dt,
+    })
 }
 
 #[cfg(test)]
@@ -949,5 +968,221 @@ mod tests {
         assert!(errors[1] < 1e-7, "{errors:?}");
         // The difference error falls as h^2.
         assert!(errors[0] / errors[1] > 30.0, "{errors:?}");
+    }
+
+    fn quick() -> Resolution {
+        Resolution {
+            modes: 8,
+            fluid: 48,
+            grid: 48,
+        }
+    }
+
+    fn run(delta: f64, lambda: f64, res: Resolution, options: Options) -> Summary {
+        let v0 = InitialVolume::from_ratio(Excess::new(delta).unwrap(), 0.01).unwrap();
+        simulate(Chamber::new(lambda, 2.0).unwrap(), v0, res, options)
+            .unwrap()
+            .summary
+    }
+
+    #[test]
+    fn the_linearized_stepper_gives_the_finite_stability_growth_rate() {
+        // Measured: 1.4e-12 (lambda = 100) and 1.6e-11 (lambda = 0.1) at 12 modes, 64 panels.
+        let d = Excess::new(0.01).unwrap();
+        for lambda in [100.0, 0.1] {
+            let ch = Chamber::new(lambda, 2.0).unwrap();
+            let m = Model::new(d, ch, Resolution::default()).unwrap();
+            let (q2, p2) = m
+                .equilibrium(&Elastica::mode(d, 2, 64).unwrap(), 0.0)
+                .unwrap();
+            assert!(p2.abs() < 1e-12, "the second mode holds no pressure: {p2}");
+            let jac = m.linearized_rate(&q2).unwrap();
+            let rr = super::super::stability::rayleigh_ritz(
+                d,
+                ch,
+                crate::stability::About::Second,
+                super::super::stability::Resolution {
+                    basis: 12,
+                    fluid: 64,
+                    base: 64,
+                },
+                super::super::stability::Kinematics::Consistent,
+            )
+            .unwrap()
+            .rate;
+            assert!(
+                ((jac - rr) / rr).abs() < 1e-10,
+                "lambda = {lambda}: {jac} vs {rr}"
+            );
+            // The multiplier is the compressive end load of the elastica.
+            let ev = m.evaluate(&q2, &DVector::zeros(12)).unwrap();
+            let e2 = Elastica::mode(d, 2, 64).unwrap();
+            assert!((ev.multipliers[0] - e2.fx0).abs() < 1e-9 * e2.fx0);
+        }
+    }
+
+    #[test]
+    fn energy_is_conserved_with_the_rk4_order() {
+        let m = model(0.01, 100.0, quick());
+        let v0 = InitialVolume::from_ratio(Excess::new(0.01).unwrap(), 0.01).unwrap();
+        let q0 = m
+            .equilibrium(&Elastica::with_volume(v0, 64).unwrap(), v0.get())
+            .unwrap()
+            .0;
+        let dt = 1.0 / m.top_frequency(&q0).unwrap();
+        let drift = |dt: f64| {
+            run(
+                0.01,
+                100.0,
+                quick(),
+                Options {
+                    dt: Some(dt),
+                    ..Options::default()
+                },
+            )
+        };
+        let (a, b) = (drift(dt), drift(dt / 2.0));
+        // Measured: 3.1e-6 and 2.0e-7 (8 modes; 9.5e-8 at the default 12).
+        assert!(
+            a.energy_drift < 1e-5 && b.energy_drift < 1e-6,
+            "{a:?} {b:?}"
+        );
+        assert!(
+            a.energy_drift / b.energy_drift > 10.0,
+            "dt^4: {} -> {}",
+            a.energy_drift,
+            b.energy_drift
+        );
+        assert!(a.constraint_drift < 1e-6 && b.constraint_drift < a.constraint_drift);
+        // The peak time has converged in dt.
+        let (ta, tb) = (a.sigma_t_peak.unwrap(), b.sigma_t_peak.unwrap());
+        assert!((ta - tb).abs() < 1e-5, "{ta} vs {tb}");
+    }
+
+    #[test]
+    fn converged_in_the_resolution() {
+        // Measured at lambda = 100: sigma t_p 5.52758531 (8/48/48), 5.52757694 (12/64/64),
+        // 5.52757601 (16/64/64); the fluid panels and the grid change it below 1e-9.
+        let a = run(0.01, 100.0, quick(), Options::default());
+        let b = run(0.01, 100.0, Resolution::default(), Options::default());
+        let (ta, tb) = (a.sigma_t_peak.unwrap(), b.sigma_t_peak.unwrap());
+        assert!((ta - tb).abs() < 1e-4, "{ta} vs {tb}");
+        assert!(
+            (a.e_sheet_kinetic_peak.unwrap() / b.e_sheet_kinetic_peak.unwrap() - 1.0).abs() < 1e-4
+        );
+    }
+
+    #[test]
+    fn bad_input_is_a_typed_error() {
+        let d = Excess::new(0.1).unwrap();
+        let v0 = InitialVolume::from_ratio(d, 0.01).unwrap();
+        // A chamber lower than the sheet.
+        assert!(simulate(
+            Chamber::new(1.0, 0.05).unwrap(),
+            v0,
+            quick(),
+            Options::default()
+        )
+        .is_err());
+        // Resolutions out of range.
+        for res in [
+            Resolution {
+                modes: 2,
+                ..quick()
+            },
+            Resolution {
+                fluid: 20,
+                ..quick()
+            },
+            Resolution {
+                grid: 4000,
+                ..quick()
+            },
+        ] {
+            assert!(Model::new(d, Chamber::new(1.0, 2.0).unwrap(), res).is_err());
+        }
+        // A step far beyond RK4's stability diverges into a typed error, not a panic or hang.
+        let e = simulate(
+            Chamber::new(100.0, 2.0).unwrap(),
+            v0,
+            quick(),
+            Options {
+                dt: Some(0.05),
+                ..Options::default()
+            },
+        );
+        assert!(e.is_err(), "{e:?}");
+        assert!(simulate(
+            Chamber::new(100.0, 2.0).unwrap(),
+            v0,
+            quick(),
+            Options {
+                dt: Some(f64::NAN),
+                ..Options::default()
+            }
+        )
+        .is_err());
+        // Rest at the second mode never peaks.
+        let zero = InitialVolume::new(d, 0.0).unwrap();
+        assert!(simulate(
+            Chamber::new(100.0, 2.0).unwrap(),
+            zero,
+            quick(),
+            Options::default()
+        )
+        .is_err());
+    }
+
+    #[test]
+    fn small_delta_approaches_the_small_amplitude_model_linearly() {
+        // Against eq. eom-An converged in N and M (N = 12, M = 256; N = 16 changes the
+        // first maximum by < 1e-5). Measured, lambda = 100: the time of the first maximum of
+        // y(1/2) differs by 1.21e-4, 4.83e-4, 1.21e-3 at Delta = 0.001, 0.004, 0.01, and the
+        // maximum / Delta^(1/2) by 2.9e-4, 1.15e-3, 2.9e-3; lambda = 0.1: 2.07e-3, 8.25e-3,
+        // 2.06e-2 in time.
+        for lambda in [100.0, 0.1] {
+            let ch = Chamber::new(lambda, 2.0).unwrap();
+            let m = crate::matrices::ModalMatrices::new(
+                crate::Truncation::with_fluid_modes(12, 256).unwrap(),
+                ch,
+            );
+            let diff = |delta: f64| {
+                let v0 = InitialVolume::from_ratio(Excess::new(delta).unwrap(), 0.01).unwrap();
+                let until = Until::FirstMax;
+                let small = crate::dynamics::simulate(
+                    &m,
+                    v0,
+                    crate::dynamics::Options {
+                        until,
+                        ..Default::default()
+                    },
+                )
+                .unwrap()
+                .0;
+                let fin = run(
+                    delta,
+                    lambda,
+                    Resolution::default(),
+                    Options {
+                        until,
+                        ..Options::default()
+                    },
+                );
+                let t = |s: &Summary| s.midpoint_max_t.unwrap();
+                let y = |s: &Summary| s.midpoint_max.unwrap() / delta.sqrt();
+                ((t(&fin) - t(&small)) / t(&small), y(&fin) - y(&small))
+            };
+            let (a, b) = (diff(1e-3), diff(4e-3));
+            assert!(
+                a.0.abs() < 3e-3 && a.1.abs() < 3e-3,
+                "lambda {lambda}: {a:?}"
+            );
+            for (x, y) in [(a.0, b.0), (a.1, b.1)] {
+                assert!(
+                    (y / x - 4.0).abs() < 0.6,
+                    "lambda {lambda}: O(Delta)? {x} -> {y}"
+                );
+            }
+        }
     }
 }
