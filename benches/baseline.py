@@ -95,6 +95,47 @@ def big():
     return growth_rate(512, 0.1, 2.0)
 
 
+def kernel_lu(n=64, lx=0.99, ly=2.0, terms=12):
+    """The nonlinear model's hot part in vectorized NumPy: the walled, y-periodic Green's
+    function and its gradient for every node pair (direct and image), then an LU of the
+    matrix. Same formulas as finite/fluid.rs; nodes on a flat sheet (the cost does not depend
+    on the shape)."""
+    import scipy.linalg
+    p = 2.0 * lx
+    t = np.arange(1, n) * np.pi / n
+    x = lx * (1.0 - np.cos(t)) / 2.0
+    y = 0.01 * np.sin(2.0 * np.pi * x / lx)
+    k = 2.0 * np.pi * np.arange(1, terms + 1) / p
+    c = 1.0 / (k * np.expm1(k * ly))
+
+    def green(rx, ry):
+        ry = ry - ly * np.round(ry / ly)
+        a, b = np.pi * rx / p, np.pi * ry / p
+        d = np.sinh(b) ** 2 + np.sin(a) ** 2
+        d = np.where(d == 0.0, 1.0, d)
+        g = np.log(4.0 * d) / (4.0 * np.pi) - ry ** 2 / (2.0 * p * ly) - ly / (12.0 * p)
+        gx = np.sin(2 * a) / (4 * p * d)
+        gy = np.sinh(2 * b) / (4 * p * d) - ry / (p * ly)
+        kx = np.multiply.outer(rx, k)
+        ky = np.multiply.outer(ry, k)
+        g = g - 2.0 / p * np.sum(c * np.cos(kx) * np.cosh(ky), axis=-1)
+        gx = gx + 2.0 / p * np.sum(c * k * np.sin(kx) * np.cosh(ky), axis=-1)
+        gy = gy - 2.0 / p * np.sum(c * k * np.cos(kx) * np.sinh(ky), axis=-1)
+        return g, gx, gy
+
+    def assemble():
+        rxd = x[:, None] - x[None, :]
+        rxi = x[:, None] + x[None, :]
+        ry = y[:, None] - y[None, :]
+        gd, gdx, gdy = green(rxd, ry)
+        gi, gix, giy = green(rxi, ry)
+        np.fill_diagonal(gd, 0.0)
+        a = np.pi / n * (gd - gi) + np.eye(n - 1)
+        return scipy.linalg.lu_factor(a), gdx - gix, gdx + gix, gdy - giy
+
+    return assemble
+
+
 def timed(f, repeat):
     best = []
     for _ in range(repeat):
@@ -110,6 +151,7 @@ if __name__ == "__main__":
         "sweep64": timed(lambda: sweep(64), 1),
         "sims": timed(sims, 1),
         "big": timed(big, 3),
+        "kernel_lu": timed(kernel_lu(), 51),
         "check": {"sigma8_lambda1": float(growth_rate(8, 1.0, 2.0)), "tp_lambda100": float(simulate(100.0))},
     }
     print(json.dumps(out))

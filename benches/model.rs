@@ -6,7 +6,11 @@
 //! Tasks: sigma about the second mode for 1000 log-spaced lambdas in [1e-3, 1e3] at N = 8 and
 //! N = 64 (L_y = 2); 200 simulations to t_p at N = 2 (rtol 1e-10, events); one stability solve
 //! at N = 512; and the finite-Delta model (no baseline): one Rayleigh-Ritz solve converged to
-//! ~1e-8, the strong-form cross-check, and a sweep of 100 lambdas reusing the fluid operator.
+//! ~1e-8, the strong-form cross-check, and a sweep of 100 lambdas reusing the fluid operator;
+//! the nonlinear model: the figure-7 runs (Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr, to the
+//! first maximum of y(1/2, t)) at the default resolution (12 modes, 64 panels: sigma t_p
+//! converged to 4e-5), the time per right-hand side and where it goes (against the NumPy
+//! kernel assembly and LU of the baseline, the part a researcher would vectorize).
 
 use fluttering_runtime::dynamics::{simulate, Options};
 use fluttering_runtime::matrices::{AddedMass, ModalMatrices};
@@ -122,6 +126,97 @@ fn finite_sweep() -> f64 {
         .sum()
 }
 
+/// One figure-7 run to the first maximum; returns (seconds, right-hand sides).
+fn nonlinear_run(lambda: f64) -> (f64, usize) {
+    use fluttering_runtime::dynamics::Until;
+    use fluttering_runtime::finite::dynamics::{simulate, Options, Resolution};
+    let v0 = InitialVolume::from_ratio(Excess::new(0.01).unwrap(), 0.01).unwrap();
+    let t = Instant::now();
+    let run = simulate(
+        Chamber::new(lambda, 2.0).unwrap(),
+        v0,
+        Resolution::default(),
+        Options {
+            until: Until::FirstMax,
+            ..Options::default()
+        },
+    )
+    .unwrap();
+    (t.elapsed().as_secs_f64(), run.summary.evaluations)
+}
+
+/// Where one right-hand side goes (default resolution, the asymmetric state of a figure-7
+/// run with a velocity): the kernel with its gradients, its LU, the whole fluid part (both
+/// multi-right-hand-side solves and the shape derivative), and the full evaluation.
+fn rhs_breakdown() -> Vec<(&'static str, f64)> {
+    use fluttering_runtime::finite::dynamics::{Model, Resolution};
+    use fluttering_runtime::finite::fluid::{KernelGradients, Panels};
+    use fluttering_runtime::finite::statics::Elastica;
+    use fluttering_runtime::nalgebra::{DMatrix, DVector};
+    let d = Excess::new(0.01).unwrap();
+    let res = Resolution::default();
+    let model = Model::new(d, Chamber::new(0.1, 2.0).unwrap(), res).unwrap();
+    let v0 = InitialVolume::from_ratio(d, 0.01).unwrap();
+    let e = Elastica::with_volume(v0, 64).unwrap();
+    let (q, _) = model.equilibrium(&e, v0.get()).unwrap();
+    let qd = DVector::from_fn(res.modes, |k, _| 0.1 / (1.0 + k as f64));
+    let panels = Panels::new(0.99, 2.0, res.fluid, 6.0);
+    let x: Vec<(f64, f64)> = panels.s.iter().map(|&s| e.position(s)).collect();
+    let mut g = KernelGradients {
+        x_minus: DMatrix::zeros(0, 0),
+        x_plus: DMatrix::zeros(0, 0),
+        y: DMatrix::zeros(0, 0),
+    };
+    let a = panels.matrix(&x, Some(&mut g));
+    vec![
+        (
+            "kernel and gradients (63 nodes)",
+            median(
+                || {
+                    black_box(panels.matrix(&x, Some(&mut g)));
+                },
+                201,
+            ),
+        ),
+        (
+            "kernel only",
+            median(
+                || {
+                    black_box(panels.matrix(&x, None));
+                },
+                201,
+            ),
+        ),
+        (
+            "LU of the kernel",
+            median(
+                || {
+                    black_box(a.clone().lu());
+                },
+                201,
+            ),
+        ),
+        (
+            "fluid terms (M_f, shape derivative)",
+            median(
+                || {
+                    black_box(model.fluid_terms(&q, &qd).unwrap());
+                },
+                201,
+            ),
+        ),
+        (
+            "one right-hand side (all of it)",
+            median(
+                || {
+                    black_box(model.evaluate(&q, &qd).unwrap());
+                },
+                201,
+            ),
+        ),
+    ]
+}
+
 fn baseline() -> Option<serde_json::Value> {
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/baseline.py");
     let out = std::process::Command::new("python3")
@@ -208,6 +303,16 @@ fn main() {
             ),
         ),
     ];
+    let nonlinear: Vec<(f64, (f64, usize))> = [100.0, 0.1]
+        .into_iter()
+        .map(|l| {
+            let runs: Vec<(f64, usize)> = (0..3).map(|_| nonlinear_run(l)).collect();
+            let mut t: Vec<f64> = runs.iter().map(|r| r.0).collect();
+            t.sort_by(f64::total_cmp);
+            (l, (t[1], runs[0].1))
+        })
+        .collect();
+    let breakdown = rhs_breakdown();
     let base = baseline();
     println!(
         "{:<34} {:>12} {:>12} {:>9}",
@@ -219,5 +324,26 @@ fn main() {
             Some(p) => println!("{what:<34} {t:>12.3e} {p:>12.3e} {:>8.1}x", p / t),
             None => println!("{what:<34} {t:>12.3e} {:>12} {:>9}", "n/a", "n/a"),
         }
+    }
+    println!("\nnonlinear model, figure-7 runs to the first maximum (12 modes, 64 panels):");
+    for (l, (t, evals)) in &nonlinear {
+        println!(
+            "  lambda = {l:<5}: {t:.3} s, {evals} right-hand sides, {:.3} ms each",
+            1e3 * t / *evals as f64
+        );
+    }
+    println!("one right-hand side, where it goes:");
+    let py = base.as_ref().and_then(|b| b["kernel_lu"].as_f64());
+    for (what, t) in &breakdown {
+        println!("  {what:<38} {:>9.3} ms", 1e3 * t);
+    }
+    if let Some(p) = py {
+        let rust: f64 = breakdown[0].1 + breakdown[2].1;
+        println!(
+            "  NumPy kernel and gradients + LU: {:.3} ms against {:.3} ms here ({:.1}x)",
+            1e3 * p,
+            1e3 * rust,
+            p / rust
+        );
     }
 }

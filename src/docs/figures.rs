@@ -1,10 +1,13 @@
-//! The small-amplitude counterparts of the paper's figures, computed through the runtime.
+//! The paper's figures computed through the runtime: the small-amplitude model, with the
+//! finite-Delta linear stability and the nonlinear model's symbols (at
+//! [`finite::dynamics::Resolution::COARSE`]) where the paper shows them.
 
 use super::plot::{
     self, Chart, FieldMap, Legend, Series, Style, BLUE_, GREEN_, GREY_, ORANGE_, PURPLE_, RED_,
 };
 use fluttering_runtime::convergence::converged_fluid_modes;
 use fluttering_runtime::dynamics::{simulate, Options, Sample, Until};
+use fluttering_runtime::finite;
 use fluttering_runtime::matrices::{AddedMass, ModalMatrices};
 use fluttering_runtime::stability::{self, compressibility, About, GrowthRates, Spectrum};
 use fluttering_runtime::{
@@ -53,6 +56,85 @@ fn run(n: usize, lambda: f64, ratio: f64, until: Until) -> Result<Vec<Sample>, E
     )?
     .1)
 }
+
+/// A nonlinear run at Delta = 0.01, L_y = 2, v_du(0) = `ratio` v_cr (recorded with `record`),
+/// memoized: several figures show the same run.
+fn nonlinear(
+    lambda: f64,
+    ratio: f64,
+    until: Until,
+    record: bool,
+) -> Result<finite::dynamics::Run, Error> {
+    use std::collections::HashMap;
+    use std::sync::{Mutex, OnceLock};
+    static RUNS: OnceLock<Mutex<HashMap<String, finite::dynamics::Run>>> = OnceLock::new();
+    let key = format!("{lambda:e} {ratio:e} {until:?} {record}");
+    let runs = RUNS.get_or_init(|| Mutex::new(HashMap::new()));
+    if let Some(r) = runs.lock().ok().and_then(|m| m.get(&key).cloned()) {
+        return Ok(r);
+    }
+    let options = finite::dynamics::Options {
+        until,
+        record,
+        ..finite::dynamics::Options::default()
+    };
+    let run = finite::dynamics::simulate(
+        Chamber::new(lambda, LY)?,
+        InitialVolume::from_ratio(excess(), ratio)?,
+        finite::dynamics::Resolution::COARSE,
+        options,
+    )?;
+    if let Ok(mut m) = runs.lock() {
+        m.insert(key, run.clone());
+    }
+    Ok(run)
+}
+
+/// The nonlinear run to 1.3 times its first maximum of y(1/2, t), recorded.
+fn nonlinear_past_first_max(lambda: f64) -> Result<Vec<Sample>, Error> {
+    let first = nonlinear(lambda, 0.01, Until::FirstMax, false)?.summary;
+    let t = first.midpoint_max_t.unwrap_or(first.t_end) * 1.3;
+    Ok(nonlinear(lambda, 0.01, Until::Time(t), true)?.samples)
+}
+
+/// About `k` evenly spread samples (symbols on a curve).
+fn thin(samples: &[Sample], k: usize) -> impl Iterator<Item = &Sample> {
+    samples.iter().step_by((samples.len() / k.max(1)).max(1))
+}
+
+/// About `k` symbols evenly spread along the curve `points` in the plot's plane (each axis
+/// scaled to its range), the last point included: a run's fast final stretch keeps its symbols.
+fn spread(points: Vec<(f64, f64)>, k: usize) -> Vec<(f64, f64)> {
+    let range = |f: fn(&(f64, f64)) -> f64| {
+        let (lo, hi) = points
+            .iter()
+            .map(f)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        (hi - lo).max(f64::MIN_POSITIVE)
+    };
+    let (sx, sy) = (range(|p| p.0), range(|p| p.1));
+    let step = std::f64::consts::SQRT_2 / k.max(1) as f64;
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for &p in &points {
+        let far = out
+            .last()
+            .is_none_or(|q| ((p.0 - q.0) / sx).hypot((p.1 - q.1) / sy) >= step);
+        if far {
+            out.push(p);
+        }
+    }
+    if let (Some(&last), Some(&kept)) = (points.last(), out.last()) {
+        if last != kept {
+            out.push(last);
+        }
+    }
+    out
+}
+
+/// The caption's note on the nonlinear symbols.
+const NONLINEAR_NOTE: &str = "Triangles: the nonlinear finite-Delta model (8 cosine modes of theta, 48 fluid panels, RK4; see finite::dynamics).";
 
 fn fig(file: &str, label: &'static str, caption: String, chart: Chart) -> Figure {
     Figure {
@@ -574,10 +656,17 @@ fn midpoint() -> Result<Vec<Figure>, Error> {
                 color,
             ));
         }
+        let fin = nonlinear_past_first_max(lambda)?;
+        series.push(Series::new(
+            "nonlinear",
+            thin(&fin, 40).map(|s| (sigma * s.t, s.y_mid)).collect(),
+            Style::Triangles,
+            BLACK_,
+        ));
         out.push(fig(
             &format!("ysh-half-two-lambda-{tag}.svg"),
             "ysh-half-two-lambda",
-            format!("Mid-point y(1/2, t) against sigma t (sigma of eq. growth-rate-2nd-app), lambda = {lambda}, Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr, to 1.3 times the first maximum: N = 2, 3 and 16. The nonlinear symbols need the finite-amplitude model (FIN-4)."),
+            format!("Mid-point y(1/2, t) against sigma t (sigma of eq. growth-rate-2nd-app), lambda = {lambda}, Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr, to 1.3 times the first maximum: N = 2, 3 and 16 (y at x = 1/2) and the nonlinear model (y at s = 1/2, FIN-4). {NONLINEAR_NOTE}"),
             Chart { title: format!("y(1/2, t), lambda = {lambda}"), x_label: "sigma t".into(), y_label: "y(1/2, t)".into(), log_x: false, log_y: false, series, legend: Legend::LowerRight },
         ));
     }
@@ -597,12 +686,18 @@ fn energies() -> Result<Vec<Figure>, Error> {
                 .map(|x| (sigma * x.t, f(x) / scale))
                 .collect::<Vec<_>>()
         };
+        let fin = nonlinear_past_first_max(lambda)?;
+        let pick_fin = |f: &dyn Fn(&Sample) -> f64| {
+            thin(&fin, 30)
+                .map(|x| (sigma * x.t, f(x) / scale))
+                .collect::<Vec<_>>()
+        };
         out.push(fig(
             &format!("energies-{tag}.svg"),
             "energies",
-            format!("Energies against sigma t, N = 2, lambda = {lambda}, Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr, in units of pi^2 Delta."),
+            format!("Energies against sigma t, N = 2 (lines) and the nonlinear model (triangles), lambda = {lambda}, Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr, in units of pi^2 Delta. {NONLINEAR_NOTE}"),
             Chart {
-                title: format!("energies, lambda = {lambda} (N = 2)"),
+                title: format!("energies, lambda = {lambda} (N = 2 and nonlinear)"),
                 x_label: "sigma t".into(),
                 y_label: "E / (pi^2 Delta)".into(),
                 log_x: false,
@@ -612,6 +707,9 @@ fn energies() -> Result<Vec<Figure>, Error> {
                     Series::new("E_sh^k", pick(&|x| x.energies.sheet_kinetic), Style::Solid, ORANGE_),
                     Series::new("E_f", pick(&|x| x.energies.fluid), Style::Solid, GREEN_),
                     Series::new("E", pick(&|x| x.energies.total), Style::Dashed, BLACK_),
+                    Series::new("", pick_fin(&|x| x.energies.sheet_potential), Style::Triangles, BLUE_),
+                    Series::new("", pick_fin(&|x| x.energies.sheet_kinetic), Style::Triangles, ORANGE_),
+                    Series::new("", pick_fin(&|x| x.energies.fluid), Style::Triangles, GREEN_),
                 ],
                 legend: Legend::MiddleLeft,
             },
@@ -626,7 +724,8 @@ fn energies() -> Result<Vec<Figure>, Error> {
         .iter()
         .map(|&l| (l, moderate::peak_fluid_fraction(l, LY)))
         .collect();
-    let (mut sk, mut sf) = (Vec::new(), Vec::new());
+    let (mut sk, mut sf, mut nk, mut nf) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let scale = 3.0 * PI * PI * DELTA;
     for &l in lambdas.iter().step_by(5) {
         let m = mm(2, 1, l, LY)?;
         let (s, _) = simulate(
@@ -634,23 +733,27 @@ fn energies() -> Result<Vec<Figure>, Error> {
             InitialVolume::from_ratio(excess(), 0.01)?,
             Options::default(),
         )?;
-        let scale = 3.0 * PI * PI * DELTA;
         if let (Some(k), Some(f)) = (s.e_sheet_kinetic_peak, s.e_fluid_peak) {
             sk.push((l, k / scale));
             sf.push((l, f / scale));
+        }
+        let n = nonlinear(l, 0.01, Until::Peak, false)?.summary;
+        if let (Some(k), Some(f)) = (n.e_sheet_kinetic_peak, n.e_fluid_peak) {
+            nk.push((l, k / scale));
+            nf.push((l, f / scale));
         }
     }
     out.push(fig(
         "energies-c.svg",
         "energies",
-        "Kinetic energy of the sheet and of the fluid at t_p over 3 pi^2 Delta against lambda: eqs. energies-Ek-Ef-1, -2 (lines) and N = 2 simulations (symbols), Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr.".into(),
+        format!("Kinetic energy of the sheet and of the fluid at t_p over 3 pi^2 Delta against lambda: eqs. energies-Ek-Ef-1, -2 (lines), N = 2 simulations (circles, squares) and the nonlinear model (triangles, FIN-5), Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr. {NONLINEAR_NOTE}"),
         Chart {
             title: "energies at t_p (L_y = 2)".into(),
             x_label: "lambda".into(),
             y_label: "E(t_p) / (3 pi^2 Delta)".into(),
             log_x: true,
             log_y: false,
-            series: vec![Series::new("E_sh^k, eq. energies-Ek-Ef-1", kin, Style::Solid, ORANGE_), Series::new("E_f, eq. energies-Ek-Ef-2", flu, Style::Dashed, GREEN_), Series::new("E_sh^k, N = 2", sk, Style::Points, ORANGE_), Series::new("E_f, N = 2", sf, Style::Squares, GREEN_)],
+            series: vec![Series::new("E_sh^k, eq. energies-Ek-Ef-1", kin, Style::Solid, ORANGE_), Series::new("E_f, eq. energies-Ek-Ef-2", flu, Style::Dashed, GREEN_), Series::new("E_sh^k, N = 2", sk, Style::Points, ORANGE_), Series::new("E_f, N = 2", sf, Style::Squares, GREEN_), Series::new("E_sh^k, nonlinear", nk, Style::Triangles, ORANGE_), Series::new("E_f, nonlinear", nf, Style::Triangles, GREEN_)],
             legend: Legend::MiddleLeft,
         },
     ));
@@ -700,10 +803,25 @@ fn peak_time() -> Result<Vec<Figure>, Error> {
             Style::Points,
             color,
         ));
+        let mut fin = Vec::new();
+        for &l in lambdas.iter().step_by(4) {
+            if let Some(v) = nonlinear(l, ratio, Until::Peak, false)?
+                .summary
+                .sigma_t_peak
+            {
+                fin.push((l, v));
+            }
+        }
+        series.push(Series::new(
+            format!("nonlinear, v0 = {ratio} v_cr"),
+            fin,
+            Style::Triangles,
+            color,
+        ));
     }
-    let a = fig("tp-vs-lambda-a.svg", "tp-vs-lambda", "sigma t_p against lambda, Delta = 0.01, L_y = 2: the integral of eq. sigma-tp-analytic (dashed) and N = 2 simulations (circles).".into(), Chart { title: "peak time against lambda".into(), x_label: "lambda".into(), y_label: "sigma t_p".into(), log_x: true, log_y: false, series, legend: Legend::MiddleRight });
+    let a = fig("tp-vs-lambda-a.svg", "tp-vs-lambda", format!("sigma t_p against lambda, Delta = 0.01, L_y = 2: the integral of eq. sigma-tp-analytic (dashed), N = 2 simulations (circles) and the nonlinear model with its own finite-Delta sigma (triangles). {NONLINEAR_NOTE}"), Chart { title: "peak time against lambda".into(), x_label: "lambda".into(), y_label: "sigma t_p".into(), log_x: true, log_y: false, series, legend: Legend::MiddleRight });
     let ratios = logspace(1e-4, 1e-1, 13);
-    let mut sims = Vec::new();
+    let (mut sims, mut fin) = (Vec::new(), Vec::new());
     for &r in &ratios {
         let m = mm(2, 1, 100.0, LY)?;
         let (s, _) = simulate(
@@ -713,6 +831,12 @@ fn peak_time() -> Result<Vec<Figure>, Error> {
         )?;
         if let Some(v) = s.sigma_t_peak {
             sims.push((r, v));
+        }
+        if let Some(v) = nonlinear(100.0, r, Until::Peak, false)?
+            .summary
+            .sigma_t_peak
+        {
+            fin.push((r, v));
         }
     }
     let law = |c: f64| {
@@ -724,7 +848,7 @@ fn peak_time() -> Result<Vec<Figure>, Error> {
     let b = fig(
         "tp-vs-lambda-b.svg",
         "tp-vs-lambda",
-        format!("sigma t_p against v_du(0)/v_cr at lambda = 100: N = 2 simulations against eq. scaling-sigma-tp with the paper's c = 2.9, the Discussion's c = 2 and the c = {:.4} derived from eq. sigma-tp-analytic (DYN-4).", moderate::derived_peak_constant()),
+        format!("sigma t_p against v_du(0)/v_cr at lambda = 100: N = 2 simulations (circles) and the nonlinear model (triangles; FIN-3 fits its c) against eq. scaling-sigma-tp with the paper's c = 2.9, the Discussion's c = 2 and the c = {:.4} derived from eq. sigma-tp-analytic (DYN-4). {NONLINEAR_NOTE}", moderate::derived_peak_constant()),
         Chart {
             title: "peak-time law (lambda = 100)".into(),
             x_label: "v_du(0)/v_cr".into(),
@@ -733,6 +857,7 @@ fn peak_time() -> Result<Vec<Figure>, Error> {
             log_y: false,
             series: vec![
                 Series::new("N = 2 simulation", sims, Style::Points, BLACK_),
+                Series::new("nonlinear", fin, Style::Triangles, BLUE_),
                 Series::new("c = 2.9 (paper)", law(moderate::PAPER_PEAK_CONSTANT), Style::Dashed, RED_),
                 Series::new("c = 2 (eq. exp-sigma-tp-2)", law(2.0), Style::Dashed, GREEN_),
                 Series::new("c = 1.891 (derived)", law(moderate::derived_peak_constant()), Style::Solid, PURPLE_),
@@ -762,17 +887,19 @@ fn pressure_volume() -> Result<Vec<Figure>, Error> {
             (s[0].p_bar, s[0].v_du),
             (s[s.len() - 1].p_bar, s[s.len() - 1].v_du),
         ];
+        let fin = nonlinear(lambda, 0.01, Until::Peak, true)?.samples;
+        let fin = spread(fin.iter().map(|x| (x.p_bar, x.v_du)).collect(), 40);
         out.push(fig(
             &format!("pud-vs-vdu-moderate-{tag}.svg"),
             "pud-vs-vdu-moderate",
-            format!("v_du against pbar_ud for t in [0, t_p], N = 2, lambda = {lambda}, Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr (solid), the static relation (dashed), and the points t = 0 and t = t_p."),
+            format!("v_du against pbar_ud for t in [0, t_p], N = 2, lambda = {lambda}, Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr (solid), the nonlinear model (triangles), the static relation (dashed), and the points t = 0 and t = t_p of N = 2. {NONLINEAR_NOTE}"),
             Chart {
-                title: format!("pbar - v relation, lambda = {lambda} (N = 2)"),
+                title: format!("pbar - v relation, lambda = {lambda} (N = 2 and nonlinear)"),
                 x_label: "pbar_ud".into(),
                 y_label: "v_du".into(),
                 log_x: false,
                 log_y: false,
-                series: vec![Series::new("dynamic (N = 2)", dynamic, Style::Solid, BLACK_), Series::new("static", stat, Style::Dashed, GREY_), Series::new("t = 0, t_p", ends, Style::Points, BLUE_)],
+                series: vec![Series::new("dynamic (N = 2)", dynamic, Style::Solid, BLACK_), Series::new("nonlinear", fin, Style::Triangles, ORANGE_), Series::new("static", stat, Style::Dashed, GREY_), Series::new("t = 0, t_p", ends, Style::Points, BLUE_)],
                 legend: Legend::LowerLeft,
             },
         ));
@@ -782,7 +909,7 @@ fn pressure_volume() -> Result<Vec<Figure>, Error> {
         .iter()
         .map(|&l| (l, -moderate::peak_pressure(DELTA, l, LY)))
         .collect();
-    let mut sims = Vec::new();
+    let (mut sims, mut fin) = (Vec::new(), Vec::new());
     for &l in lambdas.iter().step_by(5) {
         let m = mm(2, 1, l, LY)?;
         let (s, _) = simulate(
@@ -793,12 +920,15 @@ fn pressure_volume() -> Result<Vec<Figure>, Error> {
         if let Some(p) = s.p_bar_peak {
             sims.push((l, -p));
         }
+        if let Some(p) = nonlinear(l, 0.01, Until::Peak, false)?.summary.p_bar_peak {
+            fin.push((l, -p));
+        }
     }
     out.push(fig(
         "pud-vs-vdu-moderate-c.svg",
         "pud-vs-vdu-moderate",
-        "|pbar_ud(t_p)| against lambda, Delta = 0.01, L_y = 2: eq. maximum-ave-pud (line) and N = 2 simulations (circles).".into(),
-        Chart { title: "maximum backward pressure (L_y = 2)".into(), x_label: "lambda".into(), y_label: "|pbar_ud(t_p)|".into(), log_x: true, log_y: true, series: vec![Series::new("eq. maximum-ave-pud", closed, Style::Solid, BLUE_), Series::new("N = 2 simulation", sims, Style::Points, ORANGE_)], legend: Legend::UpperRight },
+        format!("|pbar_ud(t_p)| against lambda, Delta = 0.01, L_y = 2: eq. maximum-ave-pud (line), N = 2 simulations (circles) and the nonlinear model (triangles, FIN-5). {NONLINEAR_NOTE}"),
+        Chart { title: "maximum backward pressure (L_y = 2)".into(), x_label: "lambda".into(), y_label: "|pbar_ud(t_p)|".into(), log_x: true, log_y: true, series: vec![Series::new("eq. maximum-ave-pud", closed, Style::Solid, BLUE_), Series::new("N = 2 simulation", sims, Style::Points, ORANGE_), Series::new("nonlinear", fin, Style::Triangles, BLACK_)], legend: Legend::UpperRight },
     ));
     Ok(out)
 }

@@ -12,6 +12,8 @@ pub enum Style {
     Dashed,
     Points,
     Squares,
+    /// Filled triangles: the nonlinear finite-Delta model's symbols.
+    Triangles,
 }
 
 /// One curve or point set.
@@ -187,6 +189,10 @@ pub fn render(chart: &Chart) -> String {
                             ShapeStyle::from(&color).stroke_width(2),
                         )
                 })),
+                Style::Triangles => c
+                    .draw_series(data.into_iter().map(move |p| {
+                        TriangleMarker::new(p, 5, ShapeStyle::from(&color).filled())
+                    })),
             };
             if let Ok(d) = drawn {
                 if !s.label.is_empty() {
@@ -201,6 +207,10 @@ pub fn render(chart: &Chart) -> String {
                             ShapeStyle::from(&color).stroke_width(2),
                         )
                         .into_dyn(),
+                        Style::Triangles => {
+                            TriangleMarker::new((x + 10, y), 5, ShapeStyle::from(&color).filled())
+                                .into_dyn()
+                        }
                         _ => PathElement::new(
                             vec![(x, y), (x + 20, y)],
                             ShapeStyle::from(&color).stroke_width(2),

@@ -1,10 +1,14 @@
-//! FIN: the finite-excess-length model (Rayleigh–Ritz linear stability of [`crate::finite`]).
-//! FIN-3..5 need the nonlinear time stepper and stay out of reach.
+//! FIN: the finite-excess-length model: Rayleigh–Ritz linear stability (FIN-1, 2, 6) and the
+//! nonlinear dynamics (FIN-3..5) of [`crate::finite`], at [`dynamics::Resolution::COARSE`].
 
-use super::{entry, Case, Claim, Entry, Rule, Scope, Verdict};
+use super::{entry, Case, Claim, Entry, Rule, Scope};
+use crate::dynamics::{Summary, Until};
+use crate::finite::dynamics;
 use crate::finite::stability::{rayleigh_ritz, Kinematics, Resolution};
+use crate::matrices::ModalMatrices;
 use crate::stability::About;
-use crate::{Chamber, Error, Excess};
+use crate::{moderate as closed, statics, Chamber, Error, Excess, InitialVolume, Truncation};
+use std::f64::consts::PI;
 
 const DELTAS: [f64; 4] = [0.001, 0.01, 0.05, 0.1];
 const LAMBDAS: [f64; 4] = [0.01, 0.1, 10.0, 100.0];
@@ -13,27 +17,169 @@ pub(super) fn claims() -> Vec<Claim> {
     vec![
         Claim { id: "FIN-1", labels: "sigma-2nd-mode", statement: "growth rate around the second mode increases with Delta at fixed lambda", scope: Scope::Global, run: fin1 },
         Claim { id: "FIN-2", labels: "sigma-1st-mode", statement: "first-mode frequency decreases with Delta, strongly for lambda >> 1", scope: Scope::Global, run: fin2 },
-        Claim { id: "FIN-3", labels: "scaling-sigma-tp", statement: "the nonlinear model's best fit gives c ~ 2.0", scope: Scope::Global, run: |_| Ok(out_of_reach("FIN-3")) },
-        Claim { id: "FIN-4", labels: "ysh-half-two-lambda", statement: "the two-mode solution tracks the nonlinear model up to the first maximum", scope: Scope::Global, run: |_| Ok(out_of_reach("FIN-4")) },
-        Claim { id: "FIN-5", labels: "energies-Ek-Ef, maximum-ave-pud", statement: "nonlinear energies and pbar at t_p agree with the closed forms", scope: Scope::Global, run: |_| Ok(out_of_reach("FIN-5")) },
+        Claim { id: "FIN-3", labels: "scaling-sigma-tp", statement: "the nonlinear model's best fit gives c ~ 2.0", scope: Scope::Global, run: fin3 },
+        Claim { id: "FIN-4", labels: "ysh-half-two-lambda", statement: "the two-mode solution tracks the nonlinear model up to the first maximum", scope: Scope::Global, run: fin4 },
+        Claim { id: "FIN-5", labels: "energies-Ek-Ef, maximum-ave-pud", statement: "nonlinear energies and pbar at t_p agree with the closed forms", scope: Scope::Global, run: fin5 },
         Claim { id: "FIN-6", labels: "bc-fluid-chamber1", statement: "the appendix's linearized kinematic condition (sigma y_hat + phi_x y_x = phi_y) is consistent", scope: Scope::Global, run: fin6 },
     ]
 }
 
-fn out_of_reach(id: &str) -> Vec<Entry> {
-    vec![Entry {
-        id: id.to_string(),
-        label: String::new(),
-        case: "global".into(),
-        what: "needs the nonlinear finite-amplitude time stepper (not built yet)".into(),
-        verdict: Verdict::OutOfReach,
-        closed_form: f64::NAN,
-        numeric: f64::NAN,
-        abs_err: f64::NAN,
-        rel_err: f64::NAN,
-        tolerance: f64::NAN,
-        rule: "out of reach".into(),
-    }]
+/// Delta and L_y of the paper's nonlinear runs.
+const NONLINEAR_DELTA: f64 = 0.01;
+
+/// The nonlinear run at `lambda`, `v_du(0) = ratio v_cr`, Delta = 0.01, L_y = 2.
+fn nonlinear(lambda: f64, ratio: f64, until: Until) -> Result<Summary, Error> {
+    let v0 = InitialVolume::from_ratio(Excess::new(NONLINEAR_DELTA)?, ratio)?;
+    let options = dynamics::Options {
+        until,
+        ..dynamics::Options::default()
+    };
+    Ok(dynamics::simulate(
+        Chamber::new(lambda, 2.0)?,
+        v0,
+        dynamics::Resolution::COARSE,
+        options,
+    )?
+    .summary)
+}
+
+fn need(x: Option<f64>, what: &str) -> Result<f64, Error> {
+    x.ok_or_else(|| Error::Numerical {
+        what: "claims",
+        why: format!("the nonlinear run did not reach {what}"),
+    })
+}
+
+/// c of eq. scaling-sigma-tp fitted with slope 1 (least squares in ln c) to nonlinear
+/// sigma t_p at lambda = 100 over v_du(0)/v_cr in [1e-4, 1e-1], every half decade.
+fn fin3(_: &Case) -> Result<Vec<Entry>, Error> {
+    let vcr = statics::v_critical(NONLINEAR_DELTA);
+    let ratios: Vec<f64> = (0..7).map(|k| 1e-4 * 10f64.powf(0.5 * k as f64)).collect();
+    let mut logs = Vec::new();
+    for &r in &ratios {
+        let s = nonlinear(100.0, r, Until::Peak)?;
+        logs.push(need(s.sigma_t_peak, "t_p")? - (NONLINEAR_DELTA.sqrt() / (r * vcr)).ln());
+    }
+    let c_fit = (logs.iter().sum::<f64>() / logs.len() as f64).exp();
+    let spread = logs
+        .iter()
+        .fold(0.0f64, |m, l| m.max((l - c_fit.ln()).abs()));
+    Ok(vec![entry("FIN-3", "scaling-sigma-tp", "lambda=100, L_y=2, Delta=0.01, nonlinear, v0/v_cr in [1e-4, 1e-1]", &format!("the paper's nonlinear c ~ 2.0 vs c fitted to the nonlinear model (slope 1; largest residual in ln c: {spread:.4})"), Rule::Qualitative, 2.0, c_fit)])
+}
+
+/// The first maximum of y(1/2, t), height and time: N = 2 (M = 1, the paper's figure) against
+/// the nonlinear model, lambda = 100 and 0.1, v_du(0) = 0.01 v_cr.
+fn fin4(_: &Case) -> Result<Vec<Entry>, Error> {
+    let mut out = Vec::new();
+    for lambda in [100.0, 0.1] {
+        let fin = nonlinear(lambda, 0.01, Until::FirstMax)?;
+        let m = ModalMatrices::new(Truncation::new(2)?, Chamber::new(lambda, 2.0)?);
+        let v0 = InitialVolume::from_ratio(Excess::new(NONLINEAR_DELTA)?, 0.01)?;
+        let options = crate::dynamics::Options {
+            until: Until::FirstMax,
+            ..crate::dynamics::Options::default()
+        };
+        let two = crate::dynamics::simulate(&m, v0, options)?.0;
+        let label = format!("lambda={lambda}, L_y=2, Delta=0.01, v0=0.01 v_cr");
+        out.push(entry(
+            "FIN-4a",
+            "ysh-half-two-lambda",
+            &label,
+            "the first maximum of y(1/2, t): N = 2 vs the nonlinear model",
+            Rule::Qualitative,
+            need(two.midpoint_max, "the first maximum")?,
+            need(fin.midpoint_max, "the first maximum")?,
+        ));
+        out.push(entry(
+            "FIN-4b",
+            "ysh-half-two-lambda",
+            &label,
+            "the time of the first maximum of y(1/2, t): N = 2 vs the nonlinear model",
+            Rule::Qualitative,
+            need(two.midpoint_max_t, "the first maximum")?,
+            need(fin.midpoint_max_t, "the first maximum")?,
+        ));
+    }
+    Ok(out)
+}
+
+/// Energies and pbar at t_p of the nonlinear model against eqs. energies-Ek-Ef and
+/// maximum-ave-pud (5a-c), and against eq. eom-An converged in N and M (5d-f: N = 12,
+/// M = 256), which separates the closed forms' two-mode truncation from the nonlinearity;
+/// v_du(0) = 0.01 v_cr.
+fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
+    let mut out = Vec::new();
+    let scale = 3.0 * PI * PI * NONLINEAR_DELTA;
+    for &lambda in &LAMBDAS {
+        let s = nonlinear(lambda, 0.01, Until::Peak)?;
+        let m = ModalMatrices::new(
+            Truncation::with_fluid_modes(12, 256)?,
+            Chamber::new(lambda, 2.0)?,
+        );
+        let v0 = InitialVolume::from_ratio(Excess::new(NONLINEAR_DELTA)?, 0.01)?;
+        let conv = crate::dynamics::simulate(&m, v0, crate::dynamics::Options::default())?.0;
+        let label = format!("lambda={lambda}, L_y=2, Delta=0.01, v0=0.01 v_cr, nonlinear");
+        let (ek, ef, pb) = (
+            need(s.e_sheet_kinetic_peak, "t_p")? / scale,
+            need(s.e_fluid_peak, "t_p")? / scale,
+            need(s.p_bar_peak, "t_p")?,
+        );
+        out.push(entry(
+            "FIN-5a",
+            "energies-Ek-Ef-1",
+            &label,
+            "E_sh^k(t_p)/(3 pi^2 Delta): eq. energies-Ek-Ef-1 vs the nonlinear model",
+            Rule::Qualitative,
+            closed::peak_kinetic_fraction(lambda, 2.0),
+            ek,
+        ));
+        out.push(entry(
+            "FIN-5b",
+            "energies-Ek-Ef-2",
+            &label,
+            "E_f(t_p)/(3 pi^2 Delta): eq. energies-Ek-Ef-2 vs the nonlinear model",
+            Rule::Qualitative,
+            closed::peak_fluid_fraction(lambda, 2.0),
+            ef,
+        ));
+        out.push(entry(
+            "FIN-5c",
+            "maximum-ave-pud",
+            &label,
+            "pbar_ud(t_p): eq. maximum-ave-pud vs the nonlinear model",
+            Rule::Qualitative,
+            closed::peak_pressure(NONLINEAR_DELTA, lambda, 2.0),
+            pb,
+        ));
+        out.push(entry(
+            "FIN-5d",
+            "energies-Ek-Ef-1",
+            &label,
+            "E_sh^k(t_p)/(3 pi^2 Delta): eom-An converged (N = 12, M = 256) vs the nonlinear model",
+            Rule::Qualitative,
+            need(conv.e_sheet_kinetic_peak, "t_p")? / scale,
+            ek,
+        ));
+        out.push(entry(
+            "FIN-5e",
+            "energies-Ek-Ef-2",
+            &label,
+            "E_f(t_p)/(3 pi^2 Delta): eom-An converged (N = 12, M = 256) vs the nonlinear model",
+            Rule::Qualitative,
+            need(conv.e_fluid_peak, "t_p")? / scale,
+            ef,
+        ));
+        out.push(entry(
+            "FIN-5f",
+            "maximum-ave-pud",
+            &label,
+            "pbar_ud(t_p): eom-An converged (N = 12, M = 256) vs the nonlinear model",
+            Rule::Qualitative,
+            need(conv.p_bar_peak, "t_p")?,
+            pb,
+        ));
+    }
+    Ok(out)
 }
 
 fn rates(about: About, lambda: f64, kin: Kinematics) -> Result<Vec<f64>, Error> {

@@ -77,6 +77,16 @@ impl Default for Resolution {
 }
 
 impl Resolution {
+    /// 8 modes, 48 panels, grid degree 48: the claims registry's and the figures' resolution.
+    /// Measured at Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr: sigma t_p within 8e-6 (lambda =
+    /// 100) and 2.3e-4 (lambda = 0.1) of 12 modes, 64 panels (which is within 1e-6 and 4e-5 of
+    /// 16 modes); 0.2 to 0.6 s per run to t_p for lambda in [1e-3, 1e3].
+    pub const COARSE: Resolution = Resolution {
+        modes: 8,
+        fluid: 48,
+        grid: 48,
+    };
+
     /// A typed error unless `modes` is in 4..=48, `fluid` in max(16, 4 modes)..=512 (below
     /// 4 modes the discrete added mass loses definiteness, FINITE-METHOD §8.6) and `grid` in
     /// max(16, 2 modes)..=256.
@@ -971,11 +981,7 @@ mod tests {
     }
 
     fn quick() -> Resolution {
-        Resolution {
-            modes: 8,
-            fluid: 48,
-            grid: 48,
-        }
+        Resolution::COARSE
     }
 
     fn run(delta: f64, lambda: f64, res: Resolution, options: Options) -> Summary {
