@@ -223,3 +223,32 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    // Each case runs the nonlinear stepper (a boundary-integral assembly per stage): few cases,
+    // each bounded to a short time and 200 steps.
+    #![proptest_config(ProptestConfig { cases: 32, .. ProptestConfig::default() })]
+
+    /// The nonlinear model: adversarial Delta, lambda, L_y, volume ratio, resolution and step
+    /// give finite values or a typed error (a step that diverges, a sheet leaving the chamber,
+    /// a step bound reached), never a panic or a hang.
+    #[test]
+    fn nonlinear_model_returns_finite_values_or_errors(
+        delta in prop_oneof![1 => adversarial(), 1 => Just(0.999), 1 => Just(0.3), 4 => 1e-3f64..0.1],
+        lambda in prop_oneof![1 => adversarial(), 3 => Just(1.0)],
+        ly in prop_oneof![1 => adversarial(), 3 => Just(2.0), 1 => Just(0.05)],
+        ratio in prop_oneof![1 => adversarial(), 1 => Just(1.0174), 3 => Just(0.01)],
+        modes in prop_oneof![1 => sizes(), 3 => Just(6usize)],
+        fluid in prop_oneof![1 => sizes(), 3 => Just(32usize)],
+        dt in prop_oneof![1 => adversarial().prop_map(Some), 2 => Just(None)],
+    ) {
+        use fluttering_runtime::finite::dynamics::{simulate, Options, Resolution};
+        let (Ok(d), Ok(ch)) = (Excess::new(delta), Chamber::new(lambda, ly)) else { return Ok(()) };
+        let Ok(v0) = InitialVolume::from_ratio(d, ratio) else { return Ok(()) };
+        let res = Resolution { modes, fluid, grid: 32 };
+        let options = Options { until: Until::Time(0.02), dt, record: false, max_steps: 200 };
+        finite_or_err(simulate(ch, v0, res, options), |r| {
+            vec![r.summary.energy_drift, r.summary.constraint_drift, r.dt]
+        })?;
+    }
+}

@@ -509,6 +509,12 @@ fn guide_page() -> Result<String, String> {
             &["simulate", "--lambda", "100", "--n", "2", "--format", "md"],
         ),
         (
+            "The fully nonlinear finite-Delta model to the peak time",
+            &[
+                "simulate", "--finite", "--lambda", "100", "--delta", "0.01", "--format", "md",
+            ],
+        ),
+        (
             "The paper's PET-in-water chamber in SI units",
             &[
                 "dimensional",

@@ -24,23 +24,33 @@ pub(super) fn claims() -> Vec<Claim> {
     ]
 }
 
-/// Delta and L_y of the paper's nonlinear runs.
+/// Delta of the paper's nonlinear runs (L_y = 2).
 const NONLINEAR_DELTA: f64 = 0.01;
 
 /// The nonlinear run at `lambda`, `v_du(0) = ratio v_cr`, Delta = 0.01, L_y = 2.
 fn nonlinear(lambda: f64, ratio: f64, until: Until) -> Result<Summary, Error> {
+    Ok(nonlinear_run(lambda, ratio, until, false)?.summary)
+}
+
+/// [`nonlinear`], with the recorded states when `record`.
+fn nonlinear_run(
+    lambda: f64,
+    ratio: f64,
+    until: Until,
+    record: bool,
+) -> Result<dynamics::Run, Error> {
     let v0 = InitialVolume::from_ratio(Excess::new(NONLINEAR_DELTA)?, ratio)?;
     let options = dynamics::Options {
         until,
+        record,
         ..dynamics::Options::default()
     };
-    Ok(dynamics::simulate(
+    dynamics::simulate(
         Chamber::new(lambda, 2.0)?,
         v0,
         dynamics::Resolution::COARSE,
         options,
-    )?
-    .summary)
+    )
 }
 
 fn need(x: Option<f64>, what: &str) -> Result<f64, Error> {
@@ -106,12 +116,28 @@ fn fin4(_: &Case) -> Result<Vec<Entry>, Error> {
 /// Energies and pbar at t_p of the nonlinear model against eqs. energies-Ek-Ef and
 /// maximum-ave-pud (5a-c), and against eq. eom-An converged in N and M (5d-f: N = 12,
 /// M = 256), which separates the closed forms' two-mode truncation from the nonlinearity;
-/// v_du(0) = 0.01 v_cr.
+/// v_du(0) = 0.01 v_cr. 5g: the nonlinear pbar(t_p) by its two routes, the exact identity
+/// (L_y/lambda) dQ(1)/dt against the integral of the pointwise Bernoulli pressure.
 fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
     let mut out = Vec::new();
     let scale = 3.0 * PI * PI * NONLINEAR_DELTA;
     for &lambda in &LAMBDAS {
-        let s = nonlinear(lambda, 0.01, Until::Peak)?;
+        let run = nonlinear_run(lambda, 0.01, Until::Peak, true)?;
+        let s = &run.summary;
+        let at_peak = run.samples.last().ok_or_else(|| Error::Numerical {
+            what: "claims",
+            why: "empty run".into(),
+        })?;
+        let model = dynamics::Model::new(
+            Excess::new(NONLINEAR_DELTA)?,
+            Chamber::new(lambda, 2.0)?,
+            dynamics::Resolution::COARSE,
+        )?;
+        let (q, qd) = (
+            nalgebra::DVector::from_vec(at_peak.a.clone()),
+            nalgebra::DVector::from_vec(at_peak.da.clone()),
+        );
+        let bernoulli = model.mean_pressure(&q, &model.evaluate(&q, &qd)?.pressure_jump);
         let m = ModalMatrices::new(
             Truncation::with_fluid_modes(12, 256)?,
             Chamber::new(lambda, 2.0)?,
@@ -178,6 +204,7 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
             need(conv.p_bar_peak, "t_p")?,
             pb,
         ));
+        out.push(entry("FIN-5g", "maximum-ave-pud", &label, "nonlinear pbar_ud(t_p): (L_y/lambda) dQ(1)/dt vs the integral of the Bernoulli pressure -(mu_t + gamma (v_t - x_t . t))/lambda", Rule::Identity { rtol: 1e-8, why: "two exact routes on one discretization (measured 5e-10 at t_p)" }, pb, bernoulli));
     }
     Ok(out)
 }

@@ -107,6 +107,7 @@ impl Resolution {
 
 /// The shape quantities of one $q$ on the grid.
 struct Geometry {
+    q: DVector<f64>,
     cos: DVector<f64>,
     sin: DVector<f64>,
     x: DVector<f64>,
@@ -131,6 +132,12 @@ pub struct FluidTerms {
     flux: DVector<f64>,
     /// $\dot q_k\,\partial_t Q_k(1)$ at fixed $\ddot q$: $dQ(1)/dt = Q_k(1)\ddot q_k$ + this.
     flux_rate: f64,
+    /// For the pressure jump at the nodes, $[p] = -(\dot\mu + \gamma(\bar v_t - \dot{\mathbf x}\cdot\mathbf t))/\lambda$
+    /// with $\dot\mu = \mu_k\ddot q_k$ + `mu_rate`: the jumps $\mu_k$ per mode (columns), the
+    /// rate of $\mu$ at fixed $\ddot q$, and $\gamma(\bar v_t - \dot{\mathbf x}\cdot\mathbf t)$.
+    mu: DMatrix<f64>,
+    mu_rate: DVector<f64>,
+    slip: DVector<f64>,
 }
 
 /// Everything derived from one state $(q, \dot q)$.
@@ -150,6 +157,9 @@ pub struct Evaluation {
     pub y_mid: f64,
     /// $|g|$ (before any projection).
     pub constraint: f64,
+    /// The pointwise pressure jump $p_u - p_d$ at the fluid nodes ([`Model::nodes`]) by the
+    /// Bernoulli route, $-(\dot\mu + \gamma(\bar v_t - \dot{\mathbf x}\cdot\mathbf t))/\lambda$.
+    pub pressure_jump: DVector<f64>,
 }
 
 /// The discretized nonlinear model at one $(\Delta, \lambda, L_y)$ and resolution: everything
@@ -170,6 +180,9 @@ pub struct Model {
     /// Grid values to fluid nodes, and grid values to their integrals $\int_0^{s_j}$ at the nodes.
     to_nodes: DMatrix<f64>,
     int_nodes: DMatrix<f64>,
+    /// $\phi_k$ and $\phi_k'$ at the fluid nodes (angle and curvature there).
+    phi_nodes: DMatrix<f64>,
+    dphi_nodes: DMatrix<f64>,
     /// Grid values to the value at $s = 1/2$.
     mid: DVector<f64>,
     panels: Panels,
@@ -201,6 +214,11 @@ impl Model {
         let panels = Panels::new(lx, ly, res.fluid, GRADING);
         let to_nodes = grid.interpolation_matrix(&panels.s);
         let int_nodes = &to_nodes * &grid.int;
+        let phi_nodes =
+            DMatrix::from_fn(panels.len(), nb, |i, k| (k as f64 * PI * panels.s[i]).cos());
+        let dphi_nodes = DMatrix::from_fn(panels.len(), nb, |i, k| {
+            -(k as f64 * PI) * (k as f64 * PI * panels.s[i]).sin()
+        });
         let mid = grid.interpolation_matrix(&[0.5]).row(0).transpose();
         let end = grid.int.row(grid.len() - 1).transpose();
         Ok(Model {
@@ -215,6 +233,8 @@ impl Model {
             k,
             to_nodes,
             int_nodes,
+            phi_nodes,
+            dphi_nodes,
             mid,
             wf: DVector::from_vec(panels.weights()),
             panels,
@@ -227,6 +247,11 @@ impl Model {
         self.nb
     }
 
+    /// The fluid nodes' arclengths $s_j$ and quadrature weights.
+    pub fn nodes(&self) -> (&[f64], &DVector<f64>) {
+        (&self.panels.s, &self.wf)
+    }
+
     fn geometry(&self, q: &DVector<f64>) -> Geometry {
         let theta = &self.phi * q;
         let (cos, sin) = (theta.map(f64::cos), theta.map(f64::sin));
@@ -236,6 +261,7 @@ impl Model {
         let jy = &self.grid.int * scale_rows(&cos, &self.phi);
         let eta = scale_rows(&cos, &jy) - scale_rows(&sin, &jx);
         Geometry {
+            q: q.clone(),
             cos,
             sin,
             x,
@@ -365,13 +391,40 @@ impl Model {
         let mass_rate = -((&self.to_nodes * &d_eta_dir).transpose() * &wmu)
             - e.transpose() * self.wf.component_mul(&(&dmu * qd));
         let flux_rate = (d_eta_dir.transpose() * &self.end).dot(qd);
+        // Bernoulli: the mean tangential velocity relative to the sheet's own.
+        let theta = &self.phi_nodes * &geo.q;
+        let normals: Vec<(f64, f64)> = theta.iter().map(|t| (-t.sin(), t.cos())).collect();
+        let kappa: Vec<f64> = (&self.dphi_nodes * &geo.q).iter().copied().collect();
+        let vt = self
+            .panels
+            .mean_tangential_velocity(&grads, &normals, &kappa, &psi_v, q1v);
+        let own = &self.to_nodes * &t_xdot;
+        let slip = self.panels.strength(&psi_v).component_mul(&(vt - own));
+        let mu_rate = &dmu * qd;
         Ok(FluidTerms {
             mass,
             mass_rate,
             energy_gradient,
             flux: flux_v,
             flux_rate,
+            mu,
+            mu_rate,
+            slip,
         })
+    }
+
+    /// The pressure's generalized force $\int[p]\,\eta_k\,ds$ on the shape $q$ for the jump
+    /// `jump` at the nodes. By Lagrange it equals $(M_f\ddot q + c_f)/\lambda$ along the
+    /// constraint manifold: the cross-check of the Bernoulli route.
+    pub fn pressure_force(&self, q: &DVector<f64>, jump: &DVector<f64>) -> DVector<f64> {
+        let eta = &self.to_nodes * self.geometry(q).eta;
+        eta.transpose() * self.wf.component_mul(jump)
+    }
+
+    /// $\int[p]\cos\theta\,ds = \int(p_u - p_d)\,dx$ along the sheet, for the jump at the nodes.
+    pub fn mean_pressure(&self, q: &DVector<f64>, jump: &DVector<f64>) -> f64 {
+        let cos = (&self.phi_nodes * q).map(f64::cos);
+        self.wf.component_mul(jump).dot(&cos)
     }
 
     /// The sheet mass $M_s$ on a shape.
@@ -425,6 +478,7 @@ impl Model {
         let fluid = 0.5 * qd.dot(&(&mf_sym * qd)) / self.lambda;
         let sheet_potential = self.bending(q);
         let p_bar = self.ly / self.lambda * (fl.flux.dot(&qdd) + fl.flux_rate);
+        let pressure_jump = -(&fl.mu * &qdd + &fl.mu_rate + &fl.slip) / self.lambda;
         let v_du = 2.0 * self.w.dot(&geo.y.component_mul(&geo.cos));
         Ok(Evaluation {
             qdd,
@@ -439,6 +493,7 @@ impl Model {
             v_du,
             y_mid: self.mid.dot(&geo.y),
             constraint: g.amax(),
+            pressure_jump,
         })
     }
 
@@ -1190,5 +1245,51 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn bernoulli_pressure_matches_the_lagrangian_force_and_the_mean_pressure_identity() {
+        // A state near t_p (large velocity and acceleration), lambda = 1: fluid and sheet both
+        // matter. The Bernoulli pressure [p] = -(mu_dot + gamma (v_t - x_dot . t))/lambda is
+        // independent of the Lagrangian c_f (it needs the mean tangential velocity, which the
+        // Lagrangian route never computes).
+        let d = Excess::new(0.05).unwrap();
+        let ch = Chamber::new(1.0, 2.0).unwrap();
+        let v0 = InitialVolume::from_ratio(d, 0.01).unwrap();
+        let res = Resolution::default();
+        let run = simulate(
+            ch,
+            v0,
+            res,
+            Options {
+                record: true,
+                ..Options::default()
+            },
+        )
+        .unwrap();
+        let m = Model::new(d, ch, res).unwrap();
+        let mut worst = (0.0f64, 0.0f64);
+        for s in run.samples.iter().rev().step_by(40).take(4) {
+            let (q, qd) = (
+                DVector::from_vec(s.a.clone()),
+                DVector::from_vec(s.da.clone()),
+            );
+            let ev = m.evaluate(&q, &qd).unwrap();
+            let fl = m.fluid_terms(&q, &qd).unwrap();
+            let lagrange = (&fl.mass * &ev.qdd + &fl.mass_rate - &fl.energy_gradient * 0.5) / 1.0;
+            let bernoulli = m.pressure_force(&q, &ev.pressure_jump);
+            let (_, gm) = m.constraints(&q);
+            let z = orthogonal_complement(&gm.transpose());
+            let (a, b) = (z.transpose() * &lagrange, z.transpose() * &bernoulli);
+            worst.0 = worst.0.max((&a - &b).amax() / a.amax());
+            let pbar = m.mean_pressure(&q, &ev.pressure_jump);
+            worst.1 = worst.1.max((pbar - ev.p_bar).abs() / ev.p_bar.abs());
+        }
+        println!(
+            "Bernoulli vs Lagrange: force {:e}, mean pressure {:e}",
+            worst.0, worst.1
+        );
+        // Measured: 1.0e-10 for both (12 modes, 64 panels, Delta = 0.05).
+        assert!(worst.0 < 1e-8 && worst.1 < 1e-8, "{worst:?}");
     }
 }

@@ -403,6 +403,37 @@ impl Panels {
         self.du.iter().map(|d| d / self.n as f64).collect()
     }
 
+    /// The vortex-sheet strength $\gamma = \mu'$ at the nodes from a BIE solution $\psi$
+    /// ($\psi_j = \gamma_j\,ds/dt = \gamma_j u'(t_j)/\pi$).
+    pub fn strength(&self, psi: &DVector<f64>) -> DVector<f64> {
+        DVector::from_fn(psi.len(), |j, _| PI * psi[j] / self.du[j])
+    }
+
+    /// The mean tangential velocity $\bar v_t = \frac12(v_{t,u} + v_{t,d})$ on the sheet at the
+    /// nodes, for the BIE solution $\psi$ with net flux `q1` on the shape of `gradients`. The flow
+    /// is the vortex sheet's, $\mathbf u = \nabla^\perp S = (S_y, -S_x)$ with
+    /// $S = \int\gamma G_A\,ds'$, plus the uniform returning flux $(0, Q(1)/L_x)$, so
+    /// $\bar v_t = \mathrm{PV}\,\mathbf n\cdot\nabla S + \frac{Q(1)}{L_x}\sin\theta$. The kernel
+    /// $\mathbf n\cdot\nabla G(\mathbf x_i - \mathbf x_j)$ is regular on the sheet, with the limit
+    /// $-\kappa_i/(4\pi)$ at $j = i$ (curvature $\kappa = \theta'$; the smooth part of $G$ has no
+    /// gradient at 0), so the nodes' trapezoid rule applies: `normals` $(-\sin\theta, \cos\theta)$
+    /// and `curvature` at the nodes.
+    pub fn mean_tangential_velocity(
+        &self,
+        gradients: &KernelGradients,
+        normals: &[(f64, f64)],
+        curvature: &[f64],
+        psi: &DVector<f64>,
+        q1: f64,
+    ) -> DVector<f64> {
+        let h = PI / self.n as f64;
+        let (gx, gy) = (&gradients.x_minus * psi, &gradients.y * psi);
+        DVector::from_fn(psi.len(), |i, _| {
+            let (nx, ny) = normals[i];
+            h * (nx * gx[i] + ny * gy[i] - psi[i] * curvature[i] / (4.0 * PI)) - q1 / self.lx * nx
+        })
+    }
+
     /// The operator on the sheet whose node positions are `x`: one assembly and one LU.
     pub fn operator(self, x: Vec<(f64, f64)>) -> FluidOperator {
         let lu = self.matrix(&x, None).lu();
