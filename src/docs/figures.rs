@@ -159,6 +159,7 @@ pub fn all() -> Result<Vec<Figure>, Error> {
     out.extend(energies()?);
     out.extend(peak_time()?);
     out.extend(pressure_volume()?);
+    out.push(sheet_pressure()?);
     Ok(out)
 }
 
@@ -931,4 +932,58 @@ fn pressure_volume() -> Result<Vec<Figure>, Error> {
         Chart { title: "maximum backward pressure (L_y = 2)".into(), x_label: "lambda".into(), y_label: "|pbar_ud(t_p)|".into(), log_x: true, log_y: true, series: vec![Series::new("eq. maximum-ave-pud", closed, Style::Solid, BLUE_), Series::new("N = 2 simulation", sims, Style::Points, ORANGE_), Series::new("nonlinear", fin, Style::Triangles, BLACK_)], legend: Legend::UpperRight },
     ));
     Ok(out)
+}
+
+/// The nonlinear model's pointwise pressure jump along the sheet (the Bernoulli route, checked
+/// against the Lagrangian force to 1e-10) at several times up to t_p, lambda = 0.1.
+fn sheet_pressure() -> Result<Figure, Error> {
+    use finite::dynamics::{Model, Resolution};
+    use fluttering_runtime::nalgebra::DVector;
+    let lambda = 0.1;
+    let run = nonlinear(lambda, 0.01, Until::Peak, true)?;
+    let model = Model::new(excess(), Chamber::new(lambda, LY)?, Resolution::COARSE)?;
+    let (s, _) = model.nodes();
+    let sigma = run.summary.sigma;
+    let tp = run.summary.t_peak.unwrap_or(run.summary.t_end);
+    let colors = [GREY_, BLUE_, GREEN_, ORANGE_, RED_];
+    let mut series = Vec::new();
+    for (k, f) in [0.0, 0.5, 0.8, 0.95, 1.0].into_iter().enumerate() {
+        // The recorded state closest to f t_p.
+        let Some(x) = run
+            .samples
+            .iter()
+            .min_by(|a, b| (a.t - f * tp).abs().total_cmp(&(b.t - f * tp).abs()))
+        else {
+            continue;
+        };
+        let (q, qd) = (
+            DVector::from_vec(x.a.clone()),
+            DVector::from_vec(x.da.clone()),
+        );
+        let jump = model.evaluate(&q, &qd)?.pressure_jump;
+        series.push(Series::new(
+            format!("sigma t = {:.2}", sigma * x.t),
+            s.iter().zip(jump.iter()).map(|(&s, &p)| (s, p)).collect(),
+            if f == 1.0 {
+                Style::Solid
+            } else {
+                Style::Dashed
+            },
+            colors[k],
+        ));
+    }
+    Ok(fig(
+        "sheet-pressure-nonlinear.svg",
+        "maximum-ave-pud",
+        format!("The nonlinear model's pressure jump p_u - p_d along the sheet (arclength s) at times up to t_p (solid), lambda = {lambda}, Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr: the Bernoulli route -(mu_t + gamma (v_t - x_t . t))/lambda with the mean tangential velocity v_t, whose generalized force matches the Lagrangian one and whose integral matches pbar_ud = (L_y/lambda) dQ(1)/dt to 1e-10. Beyond the paper, which gives only the mean pbar_ud. {NONLINEAR_NOTE}"),
+        Chart {
+            title: format!("pressure jump along the sheet, lambda = {lambda} (nonlinear)"),
+            x_label: "s".into(),
+            y_label: "p_u - p_d".into(),
+            log_x: false,
+            log_y: false,
+            series,
+            legend: Legend::MiddleLeft,
+        },
+    ))
 }

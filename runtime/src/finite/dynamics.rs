@@ -29,7 +29,24 @@
 //! reported are measured before it. Events are located on the quintic Hermite interpolant of
 //! $q$ from $(q, \dot q, \ddot q)$ at both ends of a step (error $O(\Delta t^6)$, below RK4's own,
 //! with no extra right-hand sides), by Brent's method. $\bar p_{ud} = \int(p_u - p_d)\,dx$ along the
-//! sheet is the exact identity $\bar p_{ud} = (L_y/\lambda)\,dQ(1)/dt$, $Q(1) = \int u_n$.
+//! sheet is the exact identity $\bar p_{ud} = (L_y/\lambda)\,dQ(1)/dt$, $Q(1) = \int u_n$; the
+//! pointwise jump $p_u - p_d = -(\dot\mu + \gamma(\bar v_t - \dot{\mathbf x}\cdot\mathbf t))/\lambda$
+//! (Bernoulli with the mean tangential velocity, [`Evaluation::pressure_jump`]) is an
+//! independent route: its generalized force equals $(M_f\ddot q + c_f)/\lambda$ and its integral
+//! $\bar p_{ud}$, both to 1e-10 (tested).
+//!
+//! Convergence (measured; Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr, sigma t_p):
+//!
+//! | modes / panels / grid, dt | lambda = 100 | lambda = 0.1 |
+//! |---|---|---|
+//! | 8 / 48 / 48, $1/\omega_{max}$ | 5.52758531 | 5.39362111 |
+//! | 12 / 64 / 64, $1/\omega_{max}$ (default) | 5.52757694 | 5.39339390 |
+//! | 12 / 64 / 64, $1/(2\omega_{max})$ | 5.52757694 | 5.39339403 |
+//! | 12 / 96 / 64 and 12 / 64 / 96 | 5.52757694 | 5.39339390 |
+//! | 16 / 64 / 64 | 5.52757601 | 5.39335230 |
+//!
+//! Energy drift over a run to t_p: 9.5e-8 (default) and 6.2e-9 at half the step (RK4's
+//! $\Delta t^4$); constraint drift before projection 3e-9.
 //!
 //! ```
 //! use fluttering_runtime::finite::dynamics::{Model, Resolution};
@@ -132,7 +149,7 @@ pub struct FluidTerms {
     flux: DVector<f64>,
     /// $\dot q_k\,\partial_t Q_k(1)$ at fixed $\ddot q$: $dQ(1)/dt = Q_k(1)\ddot q_k$ + this.
     flux_rate: f64,
-    /// For the pressure jump at the nodes, $[p] = -(\dot\mu + \gamma(\bar v_t - \dot{\mathbf x}\cdot\mathbf t))/\lambda$
+    /// For the pressure jump at the nodes, $p_u - p_d = -(\dot\mu + \gamma(\bar v_t - \dot{\mathbf x}\cdot\mathbf t))/\lambda$
     /// with $\dot\mu = \mu_k\ddot q_k$ + `mu_rate`: the jumps $\mu_k$ per mode (columns), the
     /// rate of $\mu$ at fixed $\ddot q$, and $\gamma(\bar v_t - \dot{\mathbf x}\cdot\mathbf t)$.
     mu: DMatrix<f64>,
@@ -413,7 +430,7 @@ impl Model {
         })
     }
 
-    /// The pressure's generalized force $\int[p]\,\eta_k\,ds$ on the shape $q$ for the jump
+    /// The pressure's generalized force $\int(p_u - p_d)\,\eta_k\,ds$ on the shape $q$ for the jump
     /// `jump` at the nodes. By Lagrange it equals $(M_f\ddot q + c_f)/\lambda$ along the
     /// constraint manifold: the cross-check of the Bernoulli route.
     pub fn pressure_force(&self, q: &DVector<f64>, jump: &DVector<f64>) -> DVector<f64> {
@@ -421,7 +438,7 @@ impl Model {
         eta.transpose() * self.wf.component_mul(jump)
     }
 
-    /// $\int[p]\cos\theta\,ds = \int(p_u - p_d)\,dx$ along the sheet, for the jump at the nodes.
+    /// $\int(p_u - p_d)\cos\theta\,ds = \int(p_u - p_d)\,dx$ along the sheet, for the jump at the nodes.
     pub fn mean_pressure(&self, q: &DVector<f64>, jump: &DVector<f64>) -> f64 {
         let cos = (&self.phi_nodes * q).map(f64::cos);
         self.wf.component_mul(jump).dot(&cos)
@@ -520,7 +537,14 @@ impl Model {
             let (g, gm) = self.constraints(q);
             *q -= step(&gm, &g)?;
         }
-        let (_, gm) = self.constraints(q);
+        let (g, gm) = self.constraints(q);
+        let converged = g.amax() <= 1e-10 * self.lx; // false for NaN too
+        if !converged {
+            return Err(numerical(format!(
+                "the constraint projection did not converge (|g| = {:e} after 3 Gauss-Newton steps): reduce dt",
+                g.amax()
+            )));
+        }
         *qd -= step(&gm, &(&gm * &*qd))?;
         Ok(())
     }
