@@ -339,7 +339,8 @@ pub struct Summary {
     pub evaluations: usize,
 }
 
-struct RootTolerance;
+/// Brent's stopping rule for event times: converged to 4 ulp (shared with the nonlinear stepper).
+pub(crate) struct RootTolerance;
 impl roots::Convergency<f64> for RootTolerance {
     fn is_root_found(&mut self, y: f64) -> bool {
         y == 0.0

@@ -64,7 +64,7 @@ use super::chebyshev::Grid;
 use super::fluid::{KernelGradients, Panels};
 use super::stability::{orthogonal_complement, MAX_SWEEPS};
 use super::statics::Elastica;
-use crate::dynamics::{Energies, Sample, Summary, Until};
+use crate::dynamics::{Energies, RootTolerance, Sample, Summary, Until};
 use crate::{Chamber, Error, Excess, InitialVolume};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
@@ -330,17 +330,9 @@ impl Model {
         xn.iter().zip(yn.iter()).map(|(&a, &b)| (a, b)).collect()
     }
 
-    /// The fluid mass matrix on the shape $q$, re-assembled (no derivatives).
+    /// The fluid mass matrix on the shape $q$, re-assembled.
     pub fn fluid_mass(&self, q: &DVector<f64>) -> Result<DMatrix<f64>, Error> {
-        let geo = self.geometry(q);
-        let xs = self.node_positions(&geo);
-        let lu = self.panels.matrix(&xs, None).lu();
-        let flux: Vec<f64> = (geo.eta.transpose() * &self.end).iter().copied().collect();
-        let psi = lu
-            .solve(&self.panels.rhs(&xs, &(&self.int_nodes * &geo.eta), &flux))
-            .ok_or_else(|| numerical("singular fluid operator"))?;
-        let mu = self.panels.mu_from_psi(&xs, &psi, &flux);
-        Ok(-((&self.to_nodes * &geo.eta).transpose() * scale_rows(&self.wf, &mu)))
+        Ok(self.fluid_terms(q, &DVector::zeros(self.nb))?.mass)
     }
 
     /// $M_f$, $\dot M_f\dot q$ and $\partial_q(\dot q^TM_f\dot q)$ at $(q, \dot q)$ (see the module
@@ -730,19 +722,6 @@ fn hermite(a: &Point, b: &Point, t: f64) -> (DVector<f64>, DVector<f64>) {
         + &b.qd * d4
         + &b.ev.qdd * (h * d5);
     (q, qd)
-}
-
-struct RootTolerance;
-impl roots::Convergency<f64> for RootTolerance {
-    fn is_root_found(&mut self, y: f64) -> bool {
-        y == 0.0
-    }
-    fn is_converged(&mut self, a: f64, b: f64) -> bool {
-        (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs())
-    }
-    fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
-        iter >= 200
-    }
 }
 
 /// The root of `f(q, qd)` on the interpolant of the step `a` to `b`.
@@ -1315,5 +1294,33 @@ mod tests {
         );
         // Measured: 1.0e-10 for both (12 modes, 64 panels, Delta = 0.05).
         assert!(worst.0 < 1e-8 && worst.1 < 1e-8, "{worst:?}");
+    }
+
+    #[test]
+    fn the_event_interpolant_is_exact_for_quintics() {
+        // q(t) = t^5 - 2 t^3 + t on [0.3, 0.7], both components.
+        let f = |t: f64| t.powi(5) - 2.0 * t.powi(3) + t;
+        let df = |t: f64| 5.0 * t.powi(4) - 6.0 * t * t + 1.0;
+        let ddf = |t: f64| 20.0 * t.powi(3) - 12.0 * t;
+        let m = model(0.01, 1.0, Resolution::COARSE);
+        let q0 = asymmetric_state(&m, 0.01, 0.5);
+        let ev = m.evaluate(&q0, &DVector::zeros(8)).unwrap();
+        let at = |t: f64| Point {
+            t,
+            q: DVector::from_element(2, f(t)),
+            qd: DVector::from_element(2, df(t)),
+            ev: Evaluation {
+                qdd: DVector::from_element(2, ddf(t)),
+                ..ev.clone()
+            },
+        };
+        let (a, b) = (at(0.3), at(0.7));
+        for t in [0.3, 0.41, 0.5, 0.66, 0.7] {
+            let (q, qd) = hermite(&a, &b, t);
+            assert!(
+                (q[0] - f(t)).abs() < 1e-14 && (qd[1] - df(t)).abs() < 1e-13,
+                "t = {t}"
+            );
+        }
     }
 }
