@@ -7,6 +7,7 @@ use fluttering_runtime::dynamics::{simulate, Options, Sample, Summary, Until};
 use fluttering_runtime::finite::dynamics as finite;
 use fluttering_runtime::matrices::ModalMatrices;
 use fluttering_runtime::Error;
+use std::io::IsTerminal;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -117,7 +118,20 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         record: format == Format::Csv,
         ..finite::Options::default()
     };
-    let run = finite::simulate(chamber, v0, res, options)?;
+    // Progress on a terminal (a fine run takes minutes): the time reached, a few times a second.
+    let on_terminal = std::io::stderr().is_terminal();
+    let mut last = std::time::Instant::now();
+    let mut progress = |t: f64, bound: f64| {
+        if on_terminal && last.elapsed().as_secs_f64() > 0.25 {
+            eprint!("\rnonlinear run: t = {t:.4} (bound {bound:.4})");
+            last = std::time::Instant::now();
+        }
+    };
+    let run = finite::simulate_with_progress(chamber, v0, res, options, &mut progress);
+    if on_terminal {
+        eprint!("\r{:60}\r", "");
+    }
+    let run = run?;
     let (summary, samples) = (run.summary, run.samples);
     let setup = Setup {
         model: "finite",

@@ -789,6 +789,18 @@ pub fn simulate(
     res: Resolution,
     options: Options,
 ) -> Result<Run, Error> {
+    simulate_with_progress(chamber, v0, res, options, &mut |_, _| {})
+}
+
+/// [`simulate`], calling `progress(t, bound)` after every step (`bound` is the stop time, or
+/// for the events the bounded time within which they must occur).
+pub fn simulate_with_progress(
+    chamber: Chamber,
+    v0: InitialVolume,
+    res: Resolution,
+    options: Options,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<Run, Error> {
     let delta = v0.delta();
     let model = Model::new(delta, chamber, res)?;
     let sigma = super::stability::rayleigh_ritz(
@@ -966,6 +978,7 @@ pub fn simulate(
             samples.push(sample(&next));
         }
         cur = next;
+        progress(cur.t, t_end);
     }
     summary.t_end = cur.t;
     Ok(Run {
