@@ -20,7 +20,7 @@
 //! derivative** of the discrete $M_f$ (forward mode through the BIE: the kernel gradients of
 //! [`super::fluid::KernelGradients`], $\delta A^{-1} = -A^{-1}\delta A A^{-1}$, and the explicit
 //! $q$-dependence of $\eta_k$, of the nodes in the right-hand side and in $\mu_0$); a test checks
-//! it against central differences of the re-assembled operator. $\Lambda_1 = F_x(0)$, the
+//! it against central differences of the re-assembled operator. $\Lambda_1$ is the
 //! compressive end load.
 //!
 //! Time stepping is classical RK4 at a fixed step (by default $1/\omega_{max}$ of the initial
@@ -162,7 +162,9 @@ pub struct FluidTerms {
 pub struct Evaluation {
     /// $\ddot q$.
     pub qdd: DVector<f64>,
-    /// $\Lambda = (F_x(0), \Lambda_y)$.
+    /// The multipliers $\Lambda$ of the end conditions $x(1) = L_x$, $y(1) = 0$: $\Lambda_1$ is the
+    /// compressive end load at the wall $x = L_x$ (the $F_x$ of the statics, constant along a
+    /// static sheet).
     pub multipliers: [f64; 2],
     /// The energies.
     pub energies: Energies,
@@ -1334,6 +1336,51 @@ mod tests {
                 (q[0] - f(t)).abs() < 1e-14 && (qd[1] - df(t)).abs() < 1e-13,
                 "t = {t}"
             );
+        }
+    }
+
+    #[test]
+    fn the_discrete_equilibrium_matches_the_chebyshev_elastica() {
+        // The cosine-basis equilibrium holding v_du(0) against the Chebyshev solution of
+        // finite::statics (itself O(Delta) from the small-amplitude branch, tested there).
+        // Measured relative differences in p_ud at 8 / 12 / 16 modes: 9.2e-6 / 1.2e-6 / 3.0e-7
+        // (Delta = 0.01, v0 = 0.01 v_cr), 1.1e-5 / 1.6e-6 / 3.8e-7 (Delta = 0.1, 0.3 v_cr): the
+        // algebraic convergence of a cosine series whose third derivative does not vanish at
+        // the ends under pressure. Bending energy and shape follow (2.9e-7, 3.8e-6 Delta^(1/2)
+        // at 12 modes).
+        for (delta, ratio) in [(0.01, 0.01), (0.01, 0.5), (0.1, 0.3)] {
+            let v0 = InitialVolume::from_ratio(Excess::new(delta).unwrap(), ratio).unwrap();
+            let e = Elastica::with_volume(v0, 64).unwrap();
+            let solve = |modes: usize| {
+                let m = model(
+                    delta,
+                    1.0,
+                    Resolution {
+                        modes,
+                        fluid: 64,
+                        grid: 64,
+                    },
+                );
+                let (q, p) = m.equilibrium(&e, v0.get()).unwrap();
+                (m, q, p)
+            };
+            let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+            let (m, q, p) = solve(12);
+            assert!(
+                rel(p, e.p_ud) < 1e-5,
+                "Delta {delta}, ratio {ratio}: p {p} vs {}",
+                e.p_ud
+            );
+            assert!(rel(m.bending(&q), e.energy()) < 2e-6);
+            let ev = m.evaluate(&q, &DVector::zeros(12)).unwrap();
+            assert!((ev.v_du - v0.get()).abs() < 1e-13);
+            for s in [0.1, 0.37, 0.5, 0.81] {
+                let theta = (&m.phi * &q).map(f64::sin);
+                let y = (m.grid.interpolation_matrix(&[s]) * (&m.grid.int * theta))[0];
+                assert!((y - e.position(s).1).abs() < 2e-5 * delta.sqrt(), "s = {s}");
+            }
+            let (p8, p16) = (solve(8).2, solve(16).2);
+            assert!(rel(p16, e.p_ud) < rel(p8, e.p_ud) / 10.0);
         }
     }
 }
