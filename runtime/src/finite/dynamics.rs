@@ -636,11 +636,12 @@ impl Model {
         Ok(eig.eigenvalues.max().max(0.0).sqrt())
     }
 
-    /// The growth rate $\sigma$ of the stepper's own linearization about the equilibrium `q0`:
+    /// The spectrum of the stepper's own linearization about the equilibrium `q0` (at rest):
     /// central differences of $\ddot q$ along an orthonormal basis $Z$ of the constraints'
     /// tangent space (perturbations off it give spurious zero eigenvalues,
-    /// NONLINEAR-METHOD §5.3), $\sigma^2$ the largest eigenvalue of $Z^T\partial\ddot q/\partial q\,Z$.
-    pub fn linearized_rate(&self, q0: &DVector<f64>) -> Result<f64, Error> {
+    /// NONLINEAR-METHOD §5.3), the eigenvalues of $Z^T\partial\ddot q/\partial q\,Z$ ascending
+    /// ($\sigma^2 > 0$ for growth, $-\omega^2$ for oscillation).
+    pub fn linearized_spectrum(&self, q0: &DVector<f64>) -> Result<Vec<f64>, Error> {
         let (_, gm) = self.constraints(q0);
         let z = orthogonal_complement(&gm.transpose());
         let zero = DVector::zeros(self.nb);
@@ -652,12 +653,15 @@ impl Model {
             let minus = self.evaluate(&(q0 - dir * h), &zero)?.qdd;
             d.set_column(j, &(z.transpose() * (plus - minus) / (2.0 * h)));
         }
-        let eig = d
-            .complex_eigenvalues()
-            .iter()
-            .map(|c| c.re)
-            .fold(f64::NEG_INFINITY, f64::max);
-        Ok(eig.max(0.0).sqrt())
+        let mut eig: Vec<f64> = d.complex_eigenvalues().iter().map(|c| c.re).collect();
+        eig.sort_by(f64::total_cmp);
+        Ok(eig)
+    }
+
+    /// The growth rate $\sigma$ of [`Self::linearized_spectrum`] (its largest eigenvalue).
+    pub fn linearized_rate(&self, q0: &DVector<f64>) -> Result<f64, Error> {
+        let top = self.linearized_spectrum(q0)?.last().copied().unwrap_or(0.0);
+        Ok(top.max(0.0).sqrt())
     }
 }
 
@@ -1067,6 +1071,7 @@ mod tests {
     #[test]
     fn the_linearized_stepper_gives_the_finite_stability_growth_rate() {
         // Measured: 1.4e-12 (lambda = 100) and 1.6e-11 (lambda = 0.1) at 12 modes, 64 panels.
+        // The second mode at Delta = 0.01, the first at Delta = 0.1.
         let d = Excess::new(0.01).unwrap();
         for lambda in [100.0, 0.1] {
             let ch = Chamber::new(lambda, 2.0).unwrap();
@@ -1092,6 +1097,32 @@ mod tests {
             assert!(
                 ((jac - rr) / rr).abs() < 1e-10,
                 "lambda = {lambda}: {jac} vs {rr}"
+            );
+            // About the first mode at a larger Delta: the lowest frequency (measured 2.9e-11 at
+            // lambda = 100, 1.5e-10 at 0.1; omega = 30.3959, 12.5754 at Delta = 0.1).
+            let d1 = Excess::new(0.1).unwrap();
+            let m1 = Model::new(d1, ch, Resolution::default()).unwrap();
+            let e1 = Elastica::mode(d1, 1, 64).unwrap();
+            let (q1, p1) = m1.equilibrium(&e1, e1.volume()).unwrap();
+            assert!(p1.abs() < 1e-8, "the first mode holds no pressure: {p1}");
+            let spec = m1.linearized_spectrum(&q1).unwrap();
+            let omega = (-spec.last().copied().unwrap()).sqrt();
+            let rr1 = super::super::stability::rayleigh_ritz(
+                d1,
+                ch,
+                crate::stability::About::First,
+                super::super::stability::Resolution {
+                    basis: 12,
+                    fluid: 64,
+                    base: 64,
+                },
+                super::super::stability::Kinematics::Consistent,
+            )
+            .unwrap()
+            .rate;
+            assert!(
+                ((omega - rr1) / rr1).abs() < 1e-8,
+                "lambda = {lambda}: omega {omega} vs {rr1}"
             );
             // The multiplier is the compressive end load of the elastica.
             let ev = m.evaluate(&q2, &DVector::zeros(12)).unwrap();
