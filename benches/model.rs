@@ -152,7 +152,7 @@ fn rhs_breakdown() -> Vec<(&'static str, f64)> {
     use fluttering_runtime::finite::dynamics::{Model, Resolution};
     use fluttering_runtime::finite::fluid::{KernelGradients, Panels};
     use fluttering_runtime::finite::statics::Elastica;
-    use fluttering_runtime::nalgebra::{DMatrix, DVector};
+    use fluttering_runtime::nalgebra::DVector;
     let d = Excess::new(0.01).unwrap();
     let res = Resolution::default();
     let model = Model::new(d, Chamber::new(0.1, 2.0).unwrap(), res).unwrap();
@@ -162,11 +162,7 @@ fn rhs_breakdown() -> Vec<(&'static str, f64)> {
     let qd = DVector::from_fn(res.modes, |k, _| 0.1 / (1.0 + k as f64));
     let panels = Panels::new(0.99, 2.0, res.fluid, 6.0);
     let x: Vec<(f64, f64)> = panels.s.iter().map(|&s| e.position(s)).collect();
-    let mut g = KernelGradients {
-        x_minus: DMatrix::zeros(0, 0),
-        x_plus: DMatrix::zeros(0, 0),
-        y: DMatrix::zeros(0, 0),
-    };
+    let mut g = KernelGradients::default();
     let a = panels.matrix(&x, Some(&mut g));
     vec![
         (

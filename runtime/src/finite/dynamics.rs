@@ -353,11 +353,7 @@ impl Model {
     fn fluid_terms_on(&self, geo: &Geometry, qd: &DVector<f64>) -> Result<FluidTerms, Error> {
         let nb = self.nb;
         let xs = self.node_positions(geo);
-        let mut grads = KernelGradients {
-            x_minus: DMatrix::zeros(0, 0),
-            x_plus: DMatrix::zeros(0, 0),
-            y: DMatrix::zeros(0, 0),
-        };
+        let mut grads = KernelGradients::default();
         let lu = self.panels.matrix(&xs, Some(&mut grads)).lu();
         let solve = |f: &DMatrix<f64>| {
             lu.solve(f)

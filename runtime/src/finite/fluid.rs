@@ -202,7 +202,7 @@ pub struct Panels {
 /// \mathbf g^i_{ij}\cdot(\delta x_i + \delta x_j, \delta y_i - \delta y_j)]$, so
 /// $\delta A\,\psi = \frac{\pi}{n}[\delta x\circ(X_-\psi) + \delta y\circ(Y\psi) -
 /// X_+(\delta x\circ\psi) - Y(\delta y\circ\psi)]$ with the matrices below.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct KernelGradients {
     /// $X_- = g^d_x - g^i_x$.
     pub x_minus: DMatrix<f64>,
@@ -311,8 +311,9 @@ impl Panels {
         self.lx
     }
 
-    /// The symmetric BIE matrix on the node positions `x`, and with `gradients` also the
-    /// kernel gradients for its shape derivative. $G$ is even in each argument, so each pair
+    /// The symmetric BIE matrix on the node positions `x`, and with `gradients` (any, e.g.
+    /// `KernelGradients::default()`; resized here) also the kernel gradients for its shape
+    /// derivative. $G$ is even in each argument, so each pair
     /// is evaluated once.
     pub fn matrix(
         &self,
