@@ -1,6 +1,7 @@
 //! FIN: the finite-excess-length model: Rayleigh–Ritz linear stability (FIN-1, 2, 6) and the
 //! nonlinear dynamics (FIN-3..5) of [`crate::finite`], at [`dynamics::Resolution::COARSE`].
 
+use super::moderate::need;
 use super::{entry, Case, Claim, Entry, Rule, Scope};
 use crate::dynamics::{Summary, Until};
 use crate::finite::dynamics;
@@ -51,13 +52,6 @@ fn nonlinear_run(
         dynamics::Resolution::COARSE,
         options,
     )
-}
-
-fn need(x: Option<f64>, what: &str) -> Result<f64, Error> {
-    x.ok_or_else(|| Error::Numerical {
-        what: "claims",
-        why: format!("the nonlinear run did not reach {what}"),
-    })
 }
 
 /// c of eq. scaling-sigma-tp fitted with slope 1 (least squares in ln c) to nonlinear

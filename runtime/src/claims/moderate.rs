@@ -62,7 +62,8 @@ fn peak(case: &Case) -> Result<Summary, Error> {
     .0)
 }
 
-fn need(x: Option<f64>, what: &'static str) -> Result<f64, Error> {
+/// The value of an event a run must have reached, or an error naming it.
+pub(super) fn need(x: Option<f64>, what: &'static str) -> Result<f64, Error> {
     x.ok_or_else(|| Error::Numerical {
         what: "simulation",
         why: format!("{what} not reached"),
