@@ -339,6 +339,76 @@ pub struct Summary {
     pub evaluations: usize,
 }
 
+impl Summary {
+    /// A run at growth rate `sigma` that has reached nothing yet.
+    pub(crate) fn new(sigma: f64) -> Summary {
+        Summary {
+            sigma,
+            t_peak: None,
+            sigma_t_peak: None,
+            e_sheet_kinetic_peak: None,
+            e_fluid_peak: None,
+            e_sheet_potential_peak: None,
+            p_bar_peak: None,
+            midpoint_max_t: None,
+            midpoint_max: None,
+            energy_drift: 0.0,
+            constraint_drift: 0.0,
+            t_end: 0.0,
+            steps: 0,
+            evaluations: 0,
+        }
+    }
+
+    /// Record the peak time `t` with the energies and $\bar p_{ud}$ there.
+    pub(crate) fn record_peak(&mut self, t: f64, energies: Energies, p_bar: f64) {
+        self.t_peak = Some(t);
+        self.sigma_t_peak = Some(self.sigma * t);
+        self.e_sheet_kinetic_peak = Some(energies.sheet_kinetic);
+        self.e_fluid_peak = Some(energies.fluid);
+        self.e_sheet_potential_peak = Some(energies.sheet_potential);
+        self.p_bar_peak = Some(p_bar);
+    }
+}
+
+/// When a run stops at the latest: the time of [`Until::Time`], or for the events the bound
+/// $4(\ln(\Delta^{1/2}/v_{du}(0)) + 10)/\sigma$ ($\sigma t_p \sim \ln(c\Delta^{1/2}/v_{du}(0))$ with
+/// $c \sim 3$: four times that, plus margin). $v_{du}(0) = 0$ is the second-mode equilibrium and
+/// never peaks: an error. Shared with the nonlinear stepper.
+pub(crate) fn stop_time(until: Until, v0: InitialVolume, sigma: f64) -> Result<f64, Error> {
+    match until {
+        Until::Time(t) if t.is_finite() && t > 0.0 => Ok(t),
+        Until::Time(t) => Err(Error::parameter(
+            "until",
+            t,
+            "a finite time > 0, or peak, or first-max",
+        )),
+        _ if v0.get() == 0.0 => Err(Error::Numerical {
+            what: "simulation",
+            why: "v_du(0) = 0 is the second-mode equilibrium: it never peaks".into(),
+        }),
+        _ => {
+            let log = (v0.delta().get().sqrt() / v0.get()).ln().max(1.0);
+            Ok(4.0 * (log + 10.0) / sigma)
+        }
+    }
+}
+
+/// The error of a run that reached its bound `t_end` without the event `until` asks for.
+pub(crate) fn unreached(until: Until, t_end: f64) -> Error {
+    Error::Numerical {
+        what: "simulation",
+        why: format!(
+            "no {} by t = {t_end} (4 (ln(Delta^(1/2)/v_du(0)) + 10)/sigma)",
+            if until == Until::Peak {
+                "peak of the sheet's energy release"
+            } else {
+                "maximum of y(1/2, t)"
+            }
+        ),
+    }
+}
+
 /// Brent's stopping rule for event times: converged to 4 ulp (shared with the nonlinear stepper).
 pub(crate) struct RootTolerance;
 impl roots::Convergency<f64> for RootTolerance {
@@ -379,29 +449,7 @@ pub fn simulate(
     let mut model = Model::new(m, delta)?;
     let n = model.sheet_modes();
     let sigma = stability::growth_rate(m)?;
-    let t_end = match options.until {
-        Until::Time(t) => {
-            if !(t.is_finite() && t > 0.0) {
-                return Err(Error::parameter(
-                    "until",
-                    t,
-                    "a finite time > 0, or peak, or first-max",
-                ));
-            }
-            t
-        }
-        _ => {
-            if v0.get() == 0.0 {
-                return Err(Error::Numerical {
-                    what: "simulation",
-                    why: "v_du(0) = 0 is the second-mode equilibrium: it never peaks".into(),
-                });
-            }
-            // sigma t_p ~ ln(c Delta^(1/2)/v_du(0)) with c ~ 3: allow four times that, plus margin.
-            let log = (delta.get().sqrt() / v0.get()).ln().max(1.0);
-            4.0 * (log + 10.0) / sigma
-        }
-    };
+    let t_end = stop_time(options.until, v0, sigma)?;
     let a0 = StaticState::solve(v0)?.amplitudes(m.truncation())?;
     let mut y = vec![0.0; 2 * n];
     y[..n].copy_from_slice(&a0);
@@ -430,22 +478,7 @@ pub fn simulate(
     if options.record {
         record(&mut model, 0.0, &y, &mut samples);
     }
-    let mut summary = Summary {
-        sigma,
-        t_peak: None,
-        sigma_t_peak: None,
-        e_sheet_kinetic_peak: None,
-        e_fluid_peak: None,
-        e_sheet_potential_peak: None,
-        p_bar_peak: None,
-        midpoint_max_t: None,
-        midpoint_max: None,
-        energy_drift: 0.0,
-        constraint_drift: 0.0,
-        t_end: 0.0,
-        steps: 0,
-        evaluations: 0,
-    };
+    let mut summary = Summary::new(sigma);
     let mut start = y.clone();
     let mut buf = vec![0.0; 2 * n];
     let mut done = false;
@@ -454,17 +487,7 @@ pub fn simulate(
             if matches!(options.until, Until::Time(_)) {
                 break;
             }
-            return Err(Error::Numerical {
-                what: "simulation",
-                why: format!(
-                    "no {} by t = {t_end} (4 (ln(Delta^(1/2)/v_du(0)) + 10)/sigma)",
-                    if options.until == Until::Peak {
-                        "peak of the sheet's energy release"
-                    } else {
-                        "maximum of y(1/2, t)"
-                    }
-                ),
-            });
+            return Err(unreached(options.until, t_end));
         }
         solver.step(&mut model, t_end)?;
         let end = solver.y().to_vec();
@@ -505,12 +528,7 @@ pub fn simulate(
             if is_peak {
                 let en = model.energies(a, da);
                 let (p, _) = model.pressure_and_volume(a, da);
-                summary.t_peak = Some(t);
-                summary.sigma_t_peak = Some(sigma * t);
-                summary.e_sheet_kinetic_peak = Some(en.sheet_kinetic);
-                summary.e_fluid_peak = Some(en.fluid);
-                summary.e_sheet_potential_peak = Some(en.sheet_potential);
-                summary.p_bar_peak = Some(p);
+                summary.record_peak(t, en, p);
             } else {
                 summary.midpoint_max_t = Some(t);
                 summary.midpoint_max = Some(model.midpoint(a));

@@ -1,7 +1,7 @@
 //! FIN: the finite-excess-length model: Rayleigh–Ritz linear stability (FIN-1, 2, 6) and the
 //! nonlinear dynamics (FIN-3..5) of [`crate::finite`], at [`dynamics::Resolution::COARSE`].
 
-use super::moderate::need;
+use super::moderate::{first_maxima, need, sim};
 use super::{entry, Case, Claim, Entry, Rule, Scope};
 use crate::dynamics::{Summary, Until};
 use crate::finite::dynamics;
@@ -77,32 +77,24 @@ fn fin4(_: &Case) -> Result<Vec<Entry>, Error> {
     let mut out = Vec::new();
     for lambda in [100.0, 0.1] {
         let fin = nonlinear(lambda, 0.01, Until::FirstMax)?;
-        let m = ModalMatrices::new(Truncation::new(2)?, Chamber::new(lambda, 2.0)?);
-        let v0 = InitialVolume::from_ratio(Excess::new(NONLINEAR_DELTA)?, 0.01)?;
-        let options = crate::dynamics::Options {
-            until: Until::FirstMax,
-            ..crate::dynamics::Options::default()
-        };
-        let two = crate::dynamics::simulate(&m, v0, options)?.0;
+        let two = sim(
+            2,
+            lambda,
+            2.0,
+            NONLINEAR_DELTA,
+            0.01,
+            Until::FirstMax,
+            false,
+        )?
+        .0;
         let label = format!("lambda={lambda}, L_y=2, Delta=0.01, v0=0.01 v_cr");
-        out.push(entry(
-            "FIN-4a",
-            "ysh-half-two-lambda",
+        out.extend(first_maxima(
+            ["FIN-4a", "FIN-4b"],
             &label,
-            "the first maximum of y(1/2, t): N = 2 vs the nonlinear model",
-            Rule::Qualitative,
-            need(two.midpoint_max, "the first maximum")?,
-            need(fin.midpoint_max, "the first maximum")?,
-        ));
-        out.push(entry(
-            "FIN-4b",
-            "ysh-half-two-lambda",
-            &label,
-            "the time of the first maximum of y(1/2, t): N = 2 vs the nonlinear model",
-            Rule::Qualitative,
-            need(two.midpoint_max_t, "the first maximum")?,
-            need(fin.midpoint_max_t, "the first maximum")?,
-        ));
+            "N = 2 vs the nonlinear model",
+            &two,
+            &fin,
+        )?);
     }
     Ok(out)
 }

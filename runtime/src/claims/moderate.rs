@@ -27,7 +27,7 @@ pub(super) fn claims() -> Vec<Claim> {
     ]
 }
 
-fn sim(
+pub(super) fn sim(
     n: usize,
     lambda: f64,
     ly: f64,
@@ -320,24 +320,44 @@ fn dyn9(_: &Case) -> Result<Vec<Entry>, Error> {
         let (a, _) = sim(2, lambda, 2.0, 0.01, 0.01, Until::FirstMax, false)?;
         let (b, _) = sim(3, lambda, 2.0, 0.01, 0.01, Until::FirstMax, false)?;
         let label = format!("lambda={lambda}, L_y=2, Delta=0.01, v0=0.01 v_cr");
-        out.push(entry(
-            "DYN-9a",
-            "ysh-half-two-lambda",
+        out.extend(first_maxima(
+            ["DYN-9a", "DYN-9b"],
             &label,
-            "first maximum of y(1/2, t): N = 2 vs N = 3",
+            "N = 2 vs N = 3",
+            &a,
+            &b,
+        )?);
+    }
+    Ok(out)
+}
+
+/// The first maximum of y(1/2, t) of two runs `a` and `b` (figure ysh-half-two-lambda),
+/// height and time, compared as `versus`.
+pub(super) fn first_maxima(
+    ids: [&str; 2],
+    label: &str,
+    versus: &str,
+    a: &Summary,
+    b: &Summary,
+) -> Result<[Entry; 2], Error> {
+    Ok([
+        entry(
+            ids[0],
+            "ysh-half-two-lambda",
+            label,
+            &format!("first maximum of y(1/2, t): {versus}"),
             Rule::Qualitative,
             need(a.midpoint_max, "first maximum")?,
             need(b.midpoint_max, "first maximum")?,
-        ));
-        out.push(entry(
-            "DYN-9b",
+        ),
+        entry(
+            ids[1],
             "ysh-half-two-lambda",
-            &label,
-            "time of that maximum: N = 2 vs N = 3",
+            label,
+            &format!("time of that maximum: {versus}"),
             Rule::Qualitative,
             need(a.midpoint_max_t, "first maximum")?,
             need(b.midpoint_max_t, "first maximum")?,
-        ));
-    }
-    Ok(out)
+        ),
+    ])
 }

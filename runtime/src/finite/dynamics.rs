@@ -62,9 +62,9 @@
 
 use super::chebyshev::Grid;
 use super::fluid::{KernelGradients, Panels};
-use super::stability::{orthogonal_complement, MAX_SWEEPS};
+use super::stability::{orthogonal_complement, within, MAX_SWEEPS};
 use super::statics::Elastica;
-use crate::dynamics::{Energies, RootTolerance, Sample, Summary, Until};
+use crate::dynamics::{stop_time, unreached, Energies, RootTolerance, Sample, Summary, Until};
 use crate::{Chamber, Error, Excess, InitialVolume};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
@@ -104,17 +104,20 @@ impl Resolution {
         grid: 48,
     };
 
+    /// The Rayleigh–Ritz resolution in the same basis: `modes` cosines, `fluid` panels, the
+    /// base state on the same grid degree.
+    pub fn stability(self) -> super::stability::Resolution {
+        super::stability::Resolution {
+            basis: self.modes,
+            fluid: self.fluid,
+            base: self.grid,
+        }
+    }
+
     /// A typed error unless `modes` is in 4..=48, `fluid` in max(16, 4 modes)..=512 (below
     /// 4 modes the discrete added mass loses definiteness, FINITE-METHOD §8.6) and `grid` in
     /// max(16, 2 modes)..=256.
     pub fn check(self) -> Result<Resolution, Error> {
-        let within = |name, v: usize, lo: usize, hi: usize| {
-            if (lo..=hi).contains(&v) {
-                Ok(())
-            } else {
-                Err(Error::parameter(name, v as f64, format!("in {lo}..={hi}")))
-            }
-        };
         within("modes", self.modes, 4, 48)?;
         within("fluid panels", self.fluid, 16.max(4 * self.modes), 512)?;
         within("grid degree", self.grid, 16.max(2 * self.modes), 256)?;
@@ -809,33 +812,11 @@ pub fn simulate_with_progress(
         delta,
         chamber,
         crate::stability::About::Second,
-        super::stability::Resolution {
-            basis: res.modes,
-            fluid: res.fluid,
-            base: res.grid,
-        },
+        res.stability(),
         super::stability::Kinematics::Consistent,
     )?
     .rate;
-    let t_end = match options.until {
-        Until::Time(t) if t.is_finite() && t > 0.0 => t,
-        Until::Time(t) => {
-            return Err(Error::parameter(
-                "until",
-                t,
-                "a finite time > 0, or peak, or first-max",
-            ))
-        }
-        _ => {
-            if v0.get() == 0.0 {
-                return Err(numerical(
-                    "v_du(0) = 0 is the second-mode equilibrium: it never peaks",
-                ));
-            }
-            let log = (delta.get().sqrt() / v0.get()).ln().max(1.0);
-            4.0 * (log + 10.0) / sigma
-        }
-    };
+    let t_end = stop_time(options.until, v0, sigma)?;
     let start = Elastica::with_volume(v0, super::statics::DEFAULT_DEGREE)?;
     let (q0, _) = model.equilibrium(&start, v0.get())?;
     let qd0 = DVector::zeros(model.modes());
@@ -859,22 +840,8 @@ pub fn simulate_with_progress(
     if options.record {
         samples.push(sample(&cur));
     }
-    let mut summary = Summary {
-        sigma,
-        t_peak: None,
-        sigma_t_peak: None,
-        e_sheet_kinetic_peak: None,
-        e_fluid_peak: None,
-        e_sheet_potential_peak: None,
-        p_bar_peak: None,
-        midpoint_max_t: None,
-        midpoint_max: None,
-        energy_drift: 0.0,
-        constraint_drift: 0.0,
-        t_end: 0.0,
-        steps: 0,
-        evaluations: 1,
-    };
+    let mut summary = Summary::new(sigma);
+    summary.evaluations = 1;
     let bending_rate = |q: &DVector<f64>, qd: &DVector<f64>| q.dot(&model.k.component_mul(qd));
     let mid_rate = |q: &DVector<f64>, qd: &DVector<f64>| model.midpoint(q, qd).1;
     loop {
@@ -888,14 +855,7 @@ pub fn simulate_with_progress(
             if let Until::Time(_) = options.until {
                 break;
             }
-            return Err(numerical(format!(
-                "no {} within the bounded time {t_end:.4} (4 (ln(Delta^(1/2)/v_du(0)) + 10)/sigma)",
-                if options.until == Until::Peak {
-                    "peak"
-                } else {
-                    "first maximum"
-                }
-            )));
+            return Err(unreached(options.until, t_end));
         }
         let h = dt.min(t_end - cur.t);
         let (mut q, mut qd) = rk4(&model, &cur, h)?;
@@ -932,12 +892,7 @@ pub fn simulate_with_progress(
             let ev = model.evaluate(&q, &qd)?;
             summary.evaluations += 1;
             if ev.energies.sheet_potential < threshold {
-                summary.t_peak = Some(tp);
-                summary.sigma_t_peak = Some(sigma * tp);
-                summary.e_sheet_kinetic_peak = Some(ev.energies.sheet_kinetic);
-                summary.e_fluid_peak = Some(ev.energies.fluid);
-                summary.e_sheet_potential_peak = Some(ev.energies.sheet_potential);
-                summary.p_bar_peak = Some(ev.p_bar);
+                summary.record_peak(tp, ev.energies, ev.p_bar);
                 let p = Point { t: tp, q, qd, ev };
                 if options.record {
                     samples.push(sample(&p));
@@ -1064,6 +1019,20 @@ mod tests {
             .summary
     }
 
+    /// The finite Rayleigh–Ritz rate in the default resolution's basis.
+    fn rayleigh_ritz_rate(d: Excess, ch: Chamber, about: crate::stability::About) -> f64 {
+        let res = Resolution::default().stability();
+        super::super::stability::rayleigh_ritz(
+            d,
+            ch,
+            about,
+            res,
+            super::super::stability::Kinematics::Consistent,
+        )
+        .unwrap()
+        .rate
+    }
+
     #[test]
     fn the_linearized_stepper_gives_the_finite_stability_growth_rate() {
         // Measured: 1.4e-12 (lambda = 100) and 1.6e-11 (lambda = 0.1) at 12 modes, 64 panels.
@@ -1077,19 +1046,7 @@ mod tests {
                 .unwrap();
             assert!(p2.abs() < 1e-12, "the second mode holds no pressure: {p2}");
             let jac = m.linearized_rate(&q2).unwrap();
-            let rr = super::super::stability::rayleigh_ritz(
-                d,
-                ch,
-                crate::stability::About::Second,
-                super::super::stability::Resolution {
-                    basis: 12,
-                    fluid: 64,
-                    base: 64,
-                },
-                super::super::stability::Kinematics::Consistent,
-            )
-            .unwrap()
-            .rate;
+            let rr = rayleigh_ritz_rate(d, ch, crate::stability::About::Second);
             assert!(
                 ((jac - rr) / rr).abs() < 1e-10,
                 "lambda = {lambda}: {jac} vs {rr}"
@@ -1103,19 +1060,7 @@ mod tests {
             assert!(p1.abs() < 1e-8, "the first mode holds no pressure: {p1}");
             let spec = m1.linearized_spectrum(&q1).unwrap();
             let omega = (-spec.last().copied().unwrap()).sqrt();
-            let rr1 = super::super::stability::rayleigh_ritz(
-                d1,
-                ch,
-                crate::stability::About::First,
-                super::super::stability::Resolution {
-                    basis: 12,
-                    fluid: 64,
-                    base: 64,
-                },
-                super::super::stability::Kinematics::Consistent,
-            )
-            .unwrap()
-            .rate;
+            let rr1 = rayleigh_ritz_rate(d1, ch, crate::stability::About::First);
             assert!(
                 ((omega - rr1) / rr1).abs() < 1e-8,
                 "lambda = {lambda}: omega {omega} vs {rr1}"

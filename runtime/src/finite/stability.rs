@@ -61,13 +61,6 @@ impl Resolution {
     /// O(n^2) in memory) and `base` in 8..=256, and the fluid resolves the basis (`fluid` >=
     /// 4 `basis`: below that the discrete added mass loses definiteness, FINITE-METHOD §8.6).
     pub fn check(self) -> Result<Resolution, Error> {
-        let within = |name, v: usize, lo: usize, hi: usize| {
-            if (lo..=hi).contains(&v) {
-                Ok(())
-            } else {
-                Err(Error::parameter(name, v as f64, format!("in {lo}..={hi}")))
-            }
-        };
         within("basis", self.basis, 4, 128)?;
         within("fluid panels", self.fluid, 16.max(4 * self.basis), 2048)?;
         within("base degree", self.base, 8, 256)?;
@@ -82,6 +75,15 @@ impl Default for Resolution {
             fluid: 160,
             base: 64,
         }
+    }
+}
+
+/// A typed error naming `name` unless the resolution `v` is in `lo..=hi`.
+pub(crate) fn within(name: &'static str, v: usize, lo: usize, hi: usize) -> Result<(), Error> {
+    if (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(Error::parameter(name, v as f64, format!("in {lo}..={hi}")))
     }
 }
 
