@@ -228,7 +228,10 @@ impl Dop853 {
             if deno <= 0.0 {
                 deno = 1.0;
             }
-            let err = h.abs() * err * (1.0 / (n as f64 * deno)).sqrt();
+            // err/sqrt(n deno) <= sqrt(err/n) (deno >= err): no overflow, unlike dop853.f's
+            // err*sqrt(1/(n deno)), which is inf*0 when deno is subnormal (the state's
+            // derivatives far below atol, as at lambda ~ 1e-200) and rejects every step.
+            let err = h.abs() * err / (n as f64 * deno).sqrt();
             if !err.is_finite() {
                 self.h = h * FAC_MIN;
                 self.reject = true;

@@ -62,7 +62,7 @@
 
 use super::chebyshev::Grid;
 use super::fluid::{KernelGradients, Panels};
-use super::stability::{orthogonal_complement, within, MAX_SWEEPS};
+use super::stability::{orthogonal_complement, within, Pencil};
 use super::statics::Elastica;
 use crate::dynamics::{stop_time, unreached, Energies, RootTolerance, Sample, Summary, Until};
 use crate::{Chamber, Error, Excess, InitialVolume};
@@ -467,16 +467,19 @@ impl Model {
             + geo.jy.transpose() * self.w.component_mul(&acy);
         let (g, gm) = self.constraints(q);
         let mf_sym = (&fl.mass + fl.mass.transpose()) * 0.5;
-        let mass = &ms + &mf_sym / self.lambda;
-        // KKT: [M G^T; G 0][qdd; Lambda] = [-Kq - c_s - c_f/lambda; -a_c(1)].
+        // KKT: [M G^T; G 0][qdd; Lambda] = [-Kq - c_s - c_f/lambda; -a_c(1)], its first block
+        // row times s = min(1, lambda) (as in Pencil) so that M_f/lambda cannot overflow.
+        let scale = self.lambda.min(1.0);
+        let fluid_scale = scale / self.lambda;
         let cf = &fl.mass_rate - &fl.energy_gradient * 0.5;
         let mut kkt = DMatrix::zeros(nb + 2, nb + 2);
-        kkt.view_mut((0, 0), (nb, nb)).copy_from(&mass);
+        kkt.view_mut((0, 0), (nb, nb))
+            .copy_from(&(&ms * scale + &mf_sym * fluid_scale));
         kkt.view_mut((0, nb), (nb, 2)).copy_from(&gm.transpose());
         kkt.view_mut((nb, 0), (2, nb)).copy_from(&gm);
         let mut rhs = DVector::zeros(nb + 2);
         rhs.rows_mut(0, nb)
-            .copy_from(&(-(self.k.component_mul(q)) - cs - cf / self.lambda));
+            .copy_from(&(-(self.k.component_mul(q) + cs) * scale - cf * fluid_scale));
         let last = acx.len() - 1;
         rhs[nb] = -acx[last];
         rhs[nb + 1] = -acy[last];
@@ -487,12 +490,13 @@ impl Model {
         let sheet_kinetic = 0.5 * qd.dot(&(&ms * qd));
         let fluid = 0.5 * qd.dot(&(&mf_sym * qd)) / self.lambda;
         let sheet_potential = self.bending(q);
-        let p_bar = self.ly / self.lambda * (fl.flux.dot(&qdd) + fl.flux_rate);
+        // Divided last: L_y/lambda alone overflows for subnormal lambda.
+        let p_bar = self.ly * ((fl.flux.dot(&qdd) + fl.flux_rate) / self.lambda);
         let pressure_jump = -(&fl.mu * &qdd + &fl.mu_rate + &fl.slip) / self.lambda;
         let v_du = 2.0 * self.w.dot(&geo.y.component_mul(&geo.cos));
         Ok(Evaluation {
             qdd,
-            multipliers: [sol[nb], sol[nb + 1]],
+            multipliers: [sol[nb] / scale, sol[nb + 1] / scale],
             energies: Energies {
                 sheet_kinetic,
                 sheet_potential,
@@ -616,23 +620,17 @@ impl Model {
     pub fn top_frequency(&self, q: &DVector<f64>) -> Result<f64, Error> {
         let geo = self.geometry(q);
         let fl = self.fluid_terms_on(&geo, &DVector::zeros(self.nb))?;
-        let mass = self.sheet_mass(&geo) + (&fl.mass + fl.mass.transpose()) * (0.5 / self.lambda);
         let (_, gm) = self.constraints(q);
         let z = orthogonal_complement(&gm.transpose());
-        let mr = z.transpose() * mass * &z;
-        let kr = z.transpose() * DMatrix::from_diagonal(&self.k) * &z;
-        let chol = mr
-            .cholesky()
-            .ok_or_else(|| numerical("the mass matrix is not positive definite (increase the fluid panels: n >= 4 modes)"))?;
-        let li = chol
-            .l()
-            .try_inverse()
-            .ok_or_else(|| numerical("singular Cholesky factor"))?;
-        let a = &li * kr * li.transpose();
-        let eig =
-            nalgebra::SymmetricEigen::try_new((&a + a.transpose()) * 0.5, f64::EPSILON, MAX_SWEEPS)
-                .ok_or_else(|| numerical("the eigen-solve did not converge"))?;
-        Ok(eig.eigenvalues.max().max(0.0).sqrt())
+        let reduce = |m: &DMatrix<f64>| z.transpose() * m * &z;
+        let pencil = Pencil::new(
+            &reduce(&DMatrix::from_diagonal(&self.k)),
+            &reduce(&self.sheet_mass(&geo)),
+            &reduce(&((&fl.mass + fl.mass.transpose()) * 0.5)),
+            self.lambda,
+            "nonlinear dynamics",
+        )?;
+        Ok(pencil.rate(pencil.nu.max().max(0.0)))
     }
 
     /// The spectrum of the stepper's own linearization about the equilibrium `q0` (at rest):
@@ -1017,6 +1015,30 @@ mod tests {
         simulate(Chamber::new(lambda, 2.0).unwrap(), v0, res, options)
             .unwrap()
             .summary
+    }
+
+    #[test]
+    fn tiny_mass_ratios_reach_the_massless_sheet_limit() {
+        // As lambda -> 0 time scales as lambda^(-1/2): sigma t_p and pbar(t_p) tend to limits
+        // with O(lambda) corrections. The first block row of the KKT system is scaled by
+        // min(1, lambda) (unscaled, M_f/lambda overflowed: dt and sigma came out inf and NaN at
+        // subnormal lambda). Measured: sigma t_p 5.383267560556938 at 1e-12, 5.383267560557885 at
+        // 1e-300; pbar -169.0715615458 and -169.0715615461 (2e-12).
+        let res = Resolution {
+            modes: 6,
+            fluid: 32,
+            grid: 32,
+        };
+        let peak = |lambda: f64| {
+            let s = run(0.01, lambda, res, Options::default());
+            (s.sigma_t_peak.unwrap(), s.p_bar_peak.unwrap())
+        };
+        let (t0, p0) = peak(1e-12);
+        for lambda in [1e-300, f64::MIN_POSITIVE / 4.0] {
+            let (t, p) = peak(lambda);
+            assert!((t / t0 - 1.0).abs() < 1e-9, "{lambda:e}: {t} vs {t0}");
+            assert!((p / p0 - 1.0).abs() < 1e-9, "{lambda:e}: {p} vs {p0}");
+        }
     }
 
     /// The finite Rayleigh–Ritz rate in the default resolution's basis.

@@ -246,28 +246,10 @@ impl FiniteProblem {
     /// The spectrum at mass ratio `lambda`.
     pub fn at(&self, lambda: f64) -> Result<FiniteSpectrum, Error> {
         let lambda = crate::params::positive("lambda", lambda)?;
-        let mr = &self.msr + &self.mfr / lambda;
-        let chol = mr.cholesky().ok_or_else(|| Error::Numerical { what: "finite stability", why: "the mass matrix is not positive definite (increase the fluid resolution: n >= 4 basis)".into() })?;
-        let li = chol.l().try_inverse().ok_or_else(|| Error::Numerical {
-            what: "finite stability",
-            why: "singular Cholesky factor".into(),
-        })?;
-        let a = &li * &self.kr * li.transpose();
-        let eig =
-            nalgebra::SymmetricEigen::try_new((&a + a.transpose()) * 0.5, f64::EPSILON, MAX_SWEEPS)
-                .ok_or_else(|| Error::Numerical {
-                    what: "finite stability",
-                    why: "the symmetric eigen-solve did not converge".into(),
-                })?;
-        let mut pairs: Vec<(f64, DVector<f64>)> = (0..eig.eigenvalues.len())
-            .map(|i| {
-                (
-                    eig.eigenvalues[i],
-                    &self.z * (li.transpose() * eig.eigenvectors.column(i)),
-                )
-            })
+        let pencil = Pencil::new(&self.kr, &self.msr, &self.mfr, lambda, "finite stability")?;
+        let pairs: Vec<(f64, DVector<f64>)> = (0..pencil.nu.len())
+            .map(|i| (pencil.nu[i], &self.z * pencil.vectors.column(i)))
             .collect();
-        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
         let principal = match self.about {
             About::Second => pairs.first(),
             About::First => pairs.iter().find(|p| p.0 > 0.0),
@@ -276,17 +258,19 @@ impl FiniteProblem {
             what: "finite stability",
             why: "no eigenvalue of the requested kind".into(),
         })?;
-        let rate = principal.0.abs().sqrt();
+        let rate = pencil.rate(principal.0);
         // beta = v_hat/pbar_hat: v_hat = 2 int eta ds, pbar = int (p_u - p_d) dx along the sheet
-        // with p_u - p_d = -(sigma^2/lambda) mu[eta] = (mu_eig/lambda) mu[eta].
+        // with p_u - p_d = -(sigma^2/lambda) mu[eta] = (mu_eig/lambda) mu[eta], mu_eig/lambda =
+        // nu s/lambda.
+        let nu_l = principal.0 * (pencil.scale / lambda);
         let eta = &self.eta_nodes * &principal.1;
         let mu = &self.mu_nodes * &principal.1;
         let v: f64 = (0..eta.len()).map(|i| 2.0 * self.fluid_w[i] * eta[i]).sum();
         let pbar: f64 = (0..eta.len())
-            .map(|i| self.fluid_w[i] * self.normals[i].1 * principal.0 / lambda * mu[i])
+            .map(|i| self.fluid_w[i] * self.normals[i].1 * nu_l * mu[i])
             .sum();
         let scale: f64 = (0..eta.len())
-            .map(|i| self.fluid_w[i] * (principal.0 / lambda * mu[i]).abs())
+            .map(|i| self.fluid_w[i] * (nu_l * mu[i]).abs())
             .sum();
         let beta = (pbar.abs() > 1e-10 * scale).then(|| v / pbar);
         let yhat = &self.yh * &principal.1;
@@ -299,8 +283,8 @@ impl FiniteProblem {
             .map(|s| (s, self.grid.interpolate(&yhat, s) / norm))
             .collect();
         Ok(FiniteSpectrum {
-            mu: pairs.iter().map(|p| p.0).collect(),
-            principal: principal.0,
+            mu: pairs.iter().map(|p| p.0 * pencil.scale).collect(),
+            principal: principal.0 * pencil.scale,
             rate,
             shape,
             mass_asymmetry: self.mass_asymmetry,
@@ -346,6 +330,61 @@ impl FiniteProblem {
                 }
             })
             .collect()
+    }
+}
+
+/// The symmetric pencil $K c = \mu\,(M_s + M_f/\lambda)\,c$ (mass positive definite), solved with
+/// the mass in units of $1/s$, $s = \min(1, \lambda)$: $K c = \nu\,(sM_s + (s/\lambda)M_f)\,c$,
+/// $\mu = s\nu$. The scaled mass is $O(1)$ for every $\lambda > 0$, so $M_f/\lambda$ cannot
+/// overflow and the eigen-solve does not underflow where $\mu = O(\lambda)$ (measured: unscaled,
+/// the rate came out 0 at $\lambda = 10^{-200}$ and NaN at $10^{-300}$).
+pub(crate) struct Pencil {
+    /// $\nu$, ascending.
+    pub nu: DVector<f64>,
+    /// $s = \min(1, \lambda)$.
+    pub scale: f64,
+    /// The eigenvectors $c$, orthonormal in the scaled mass, one column per $\nu$.
+    pub vectors: DMatrix<f64>,
+}
+
+impl Pencil {
+    pub fn new(
+        k: &DMatrix<f64>,
+        ms: &DMatrix<f64>,
+        mf: &DMatrix<f64>,
+        lambda: f64,
+        what: &'static str,
+    ) -> Result<Pencil, Error> {
+        let fail = |why: &str| Error::Numerical {
+            what,
+            why: why.into(),
+        };
+        let scale = lambda.min(1.0);
+        let mass = ms * scale + mf * (scale / lambda);
+        let chol = mass.cholesky().ok_or_else(|| {
+            fail("the mass matrix is not positive definite (increase the fluid resolution; at least 4 modes)")
+        })?;
+        let li = chol
+            .l()
+            .try_inverse()
+            .ok_or_else(|| fail("singular Cholesky factor"))?;
+        let a = &li * k * li.transpose();
+        let eig =
+            nalgebra::SymmetricEigen::try_new((&a + a.transpose()) * 0.5, f64::EPSILON, MAX_SWEEPS)
+                .ok_or_else(|| fail("the symmetric eigen-solve did not converge"))?;
+        let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
+        order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+        let vectors = li.transpose() * eig.eigenvectors.select_columns(&order);
+        Ok(Pencil {
+            nu: DVector::from_iterator(order.len(), order.iter().map(|&i| eig.eigenvalues[i])),
+            scale,
+            vectors,
+        })
+    }
+
+    /// $\sqrt{|\mu|} = \sqrt{|\nu|}\sqrt s$ for one $\nu$ (no underflow of $\nu s$).
+    pub fn rate(&self, nu: f64) -> f64 {
+        nu.abs().sqrt() * self.scale.sqrt()
     }
 }
 
@@ -473,6 +512,53 @@ mod tests {
                     (eb / ea - 10.0).abs() < 2.0,
                     "{about:?} lambda={lambda}: {ea:e} -> {eb:e}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn extreme_mass_ratios_reach_their_limits() {
+        // As lambda -> 0 the rate goes as sqrt(lambda) (the fluid's inertia alone), as
+        // lambda -> inf it tends to the sheet's own; both corrections are O(lambda^-+1), so at
+        // lambda = 1e-12 and 1e12 the limits hold to ~1e-12. Unscaled, M_f/lambda overflowed:
+        // the rate came out 0 at lambda = 1e-200, NaN at 1e-300 and subnormal lambda.
+        let res = Resolution {
+            basis: 6,
+            fluid: 32,
+            base: 32,
+        };
+        let d = Excess::new(0.3).unwrap();
+        let tiny = [1e-100, 1e-200, 1e-300, f64::MIN_POSITIVE / 4.0];
+        for about in [About::Second, About::First] {
+            let p = FiniteProblem::new(d, 2.0, about, res, Kinematics::Consistent).unwrap();
+            let strong = |lambda: f64| {
+                let ch = Chamber::new(lambda, 2.0).unwrap();
+                crate::finite::strong_form::strong_form(d, ch, about, 24, res)
+                    .unwrap()
+                    .rate
+            };
+            let (rr0, sf0) = (p.at(1e-12).unwrap().rate / 1e-6, strong(1e-12) / 1e-6);
+            for lambda in tiny {
+                let (rr, sf) = (p.at(lambda).unwrap().rate, strong(lambda));
+                let (rr, sf) = (rr / lambda.sqrt(), sf / lambda.sqrt());
+                assert!(
+                    (rr / rr0 - 1.0).abs() < 1e-9,
+                    "{about:?} {lambda:e}: {rr} vs {rr0}"
+                );
+                assert!(
+                    (sf / sf0 - 1.0).abs() < 1e-9,
+                    "{about:?} {lambda:e}: {sf} vs {sf0}"
+                );
+                assert!(p.at(lambda).unwrap().beta.is_some_and(f64::is_finite));
+            }
+            let big = p.at(1e12).unwrap().rate;
+            for lambda in [1e100, 1e300, f64::MAX] {
+                let rr = p.at(lambda).unwrap().rate;
+                assert!(
+                    (rr / big - 1.0).abs() < 1e-9,
+                    "{about:?} {lambda:e}: {rr} vs {big}"
+                );
+                assert!((strong(lambda) / strong(1e12) - 1.0).abs() < 1e-9);
             }
         }
     }

@@ -87,8 +87,11 @@ pub fn strong_form(
     let anti = op.antiderivative(&grid.s);
     let (snf, csf): (Vec<f64>, Vec<f64>) = op.s.iter().map(|&s| base.angle(s).sin_cos()).unzip();
     let weighted = |w: &[f64]| DMatrix::from_fn(nf, n1, |i, j| w[i] * mu[(i, j)]);
-    let x_big = -(&grid.int * &xh) - &anti * weighted(&snf) / lambda;
-    let y_big = -(&grid.int * &yh) + &anti * weighted(&csf) / lambda;
+    // X and Y times s = min(1, lambda), as in the Rayleigh-Ritz pencil (no overflow of 1/lambda):
+    // the eigenvalues below are then mu/s.
+    let scale = lambda.min(1.0);
+    let x_big = -(&grid.int * &xh) * scale - &anti * weighted(&snf) * (scale / lambda);
+    let y_big = -(&grid.int * &yh) * scale + &anti * weighted(&csf) * (scale / lambda);
     // theta_hat = N w on the null space of the four conditions theta_hat'(0) = theta_hat'(1) =
     // x_hat(1) = y_hat(1) = 0; the interior equations projected (P^T) off the span of the two
     // reaction columns sin(theta_0), -cos(theta_0): the forces drop out, and with them the
@@ -136,7 +139,7 @@ pub fn strong_form(
         About::First => mus.iter().copied().find(|&m| m > 0.0),
     }
     .ok_or_else(|| numerical("no eigenvalue of the requested kind"))?;
-    // The eigenvector: the null vector of A - sigma^2 B.
+    // The eigenvector: the null vector of A - sigma^2 B (B and mu both in units of s).
     let svd = (&a + &b * principal)
         .try_svd(false, true, f64::EPSILON, MAX_SWEEPS)
         .ok_or_else(|| numerical("the SVD of the eigenvector did not converge"))?;
@@ -150,8 +153,8 @@ pub fn strong_form(
         .map(|s| (s, grid.interpolate(&yhat, s) / norm))
         .collect();
     Ok(StrongSpectrum {
-        mu: mus,
-        rate: principal.abs().sqrt(),
+        mu: mus.iter().map(|m| m * scale).collect(),
+        rate: principal.abs().sqrt() * scale.sqrt(),
         shape,
     })
 }
