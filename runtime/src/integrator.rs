@@ -229,8 +229,8 @@ impl Dop853 {
                 deno = 1.0;
             }
             // err/sqrt(n deno) <= sqrt(err/n) (deno >= err): no overflow, unlike dop853.f's
-            // err*sqrt(1/(n deno)), which is inf*0 when deno is subnormal (the state's
-            // derivatives far below atol, as at lambda ~ 1e-200) and rejects every step.
+            // err*sqrt(1/(n deno)), where 1/(n deno) overflows when deno is subnormal (the
+            // state's derivatives far below atol, as at lambda ~ 1e-200): every step was rejected.
             let err = h.abs() * err / (n as f64 * deno).sqrt();
             if !err.is_finite() {
                 self.h = h * FAC_MIN;

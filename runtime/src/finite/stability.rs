@@ -519,8 +519,8 @@ mod tests {
     #[test]
     fn extreme_mass_ratios_reach_their_limits() {
         // As lambda -> 0 the rate goes as sqrt(lambda) (the fluid's inertia alone), as
-        // lambda -> inf it tends to the sheet's own; both corrections are O(lambda^-+1), so at
-        // lambda = 1e-12 and 1e12 the limits hold to ~1e-12. Unscaled, M_f/lambda overflowed:
+        // lambda -> inf it tends to the sheet's own; the corrections are O(lambda) and
+        // O(1/lambda), so at lambda = 1e-12 and 1e12 the limits hold to ~1e-12. Unscaled, M_f/lambda overflowed:
         // the rate came out 0 at lambda = 1e-200, NaN at 1e-300 and subnormal lambda.
         let res = Resolution {
             basis: 6,
