@@ -62,7 +62,7 @@
 
 use super::chebyshev::Grid;
 use super::fluid::{KernelGradients, Panels};
-use super::stability::{orthogonal_complement, within, Pencil};
+use super::stability::{orthogonal_complement, within, InertiaScale, Pencil};
 use super::statics::Elastica;
 use crate::dynamics::{stop_time, unreached, Energies, RootTolerance, Sample, Summary, Until};
 use crate::{Chamber, Error, Excess, InitialVolume};
@@ -468,18 +468,17 @@ impl Model {
         let (g, gm) = self.constraints(q);
         let mf_sym = (&fl.mass + fl.mass.transpose()) * 0.5;
         // KKT: [M G^T; G 0][qdd; Lambda] = [-Kq - c_s - c_f/lambda; -a_c(1)], its first block
-        // row times s = min(1, lambda) (as in Pencil) so that M_f/lambda cannot overflow.
-        let scale = self.lambda.min(1.0);
-        let fluid_scale = scale / self.lambda;
+        // row in the units of InertiaScale (times s), so that M_f/lambda cannot overflow.
+        let scale = InertiaScale::new(self.lambda);
         let cf = &fl.mass_rate - &fl.energy_gradient * 0.5;
         let mut kkt = DMatrix::zeros(nb + 2, nb + 2);
         kkt.view_mut((0, 0), (nb, nb))
-            .copy_from(&(&ms * scale + &mf_sym * fluid_scale));
+            .copy_from(&(&ms * scale.sheet + &mf_sym * scale.fluid));
         kkt.view_mut((0, nb), (nb, 2)).copy_from(&gm.transpose());
         kkt.view_mut((nb, 0), (2, nb)).copy_from(&gm);
         let mut rhs = DVector::zeros(nb + 2);
         rhs.rows_mut(0, nb)
-            .copy_from(&(-(self.k.component_mul(q) + cs) * scale - cf * fluid_scale));
+            .copy_from(&(-(self.k.component_mul(q) + cs) * scale.sheet - cf * scale.fluid));
         let last = acx.len() - 1;
         rhs[nb] = -acx[last];
         rhs[nb + 1] = -acy[last];
@@ -496,7 +495,7 @@ impl Model {
         let v_du = 2.0 * self.w.dot(&geo.y.component_mul(&geo.cos));
         Ok(Evaluation {
             qdd,
-            multipliers: [sol[nb] / scale, sol[nb + 1] / scale],
+            multipliers: [sol[nb] / scale.sheet, sol[nb + 1] / scale.sheet],
             energies: Energies {
                 sheet_kinetic,
                 sheet_potential,
@@ -630,7 +629,7 @@ impl Model {
             self.lambda,
             "nonlinear dynamics",
         )?;
-        Ok(pencil.rate(pencil.nu.max().max(0.0)))
+        Ok(pencil.scale.rate(pencil.nu.max().max(0.0)))
     }
 
     /// The spectrum of the stepper's own linearization about the equilibrium `q0` (at rest):

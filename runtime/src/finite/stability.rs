@@ -258,11 +258,11 @@ impl FiniteProblem {
             what: "finite stability",
             why: "no eigenvalue of the requested kind".into(),
         })?;
-        let rate = pencil.rate(principal.0);
+        let rate = pencil.scale.rate(principal.0);
         // beta = v_hat/pbar_hat: v_hat = 2 int eta ds, pbar = int (p_u - p_d) dx along the sheet
         // with p_u - p_d = -(sigma^2/lambda) mu[eta] = (mu_eig/lambda) mu[eta], mu_eig/lambda =
         // nu s/lambda.
-        let nu_l = principal.0 * (pencil.scale / lambda);
+        let nu_l = principal.0 * pencil.scale.fluid;
         let eta = &self.eta_nodes * &principal.1;
         let mu = &self.mu_nodes * &principal.1;
         let v: f64 = (0..eta.len()).map(|i| 2.0 * self.fluid_w[i] * eta[i]).sum();
@@ -283,8 +283,8 @@ impl FiniteProblem {
             .map(|s| (s, self.grid.interpolate(&yhat, s) / norm))
             .collect();
         Ok(FiniteSpectrum {
-            mu: pairs.iter().map(|p| p.0 * pencil.scale).collect(),
-            principal: principal.0 * pencil.scale,
+            mu: pairs.iter().map(|p| p.0 * pencil.scale.sheet).collect(),
+            principal: principal.0 * pencil.scale.sheet,
             rate,
             shape,
             mass_asymmetry: self.mass_asymmetry,
@@ -333,16 +333,43 @@ impl FiniteProblem {
     }
 }
 
-/// The symmetric pencil $K c = \mu\,(M_s + M_f/\lambda)\,c$ (mass positive definite), solved with
-/// the mass in units of $1/s$, $s = \min(1, \lambda)$: $K c = \nu\,(sM_s + (s/\lambda)M_f)\,c$,
-/// $\mu = s\nu$. The scaled mass is $O(1)$ for every $\lambda > 0$, so $M_f/\lambda$ cannot
-/// overflow and the eigen-solve does not underflow where $\mu = O(\lambda)$ (measured: unscaled,
-/// the rate came out 0 at $\lambda = 10^{-200}$ and NaN at $10^{-300}$).
+/// The inertia $M_s + M_f/\lambda$ in units of $1/s$, $s = \min(1, \lambda)$: the factors `sheet`
+/// $= s$ of $M_s$ and `fluid` $= s/\lambda$ of $M_f$, both at most 1. The scaled inertia is $O(1)$
+/// for every $\lambda > 0$, so $M_f/\lambda$ cannot overflow, and eigenvalues of order $\lambda$
+/// come out as $O(1)$ multiples of $s$ (measured unscaled: the rate was 0 at $\lambda = 10^{-200}$,
+/// NaN at $10^{-300}$, and the nonlinear step inf at subnormal $\lambda$). Every finite-Delta solve
+/// with the fluid's inertia uses it: [`Pencil`], the strong form, the nonlinear KKT system.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct InertiaScale {
+    /// $s$.
+    pub sheet: f64,
+    /// $s/\lambda$.
+    pub fluid: f64,
+}
+
+impl InertiaScale {
+    pub fn new(lambda: f64) -> InertiaScale {
+        let sheet = lambda.min(1.0);
+        InertiaScale {
+            sheet,
+            fluid: sheet / lambda,
+        }
+    }
+
+    /// $\sqrt{|\mu|} = \sqrt{|\nu|}\sqrt s$ for an eigenvalue $\nu = \mu/s$ (no underflow of
+    /// $\nu s$).
+    pub fn rate(self, nu: f64) -> f64 {
+        nu.abs().sqrt() * self.sheet.sqrt()
+    }
+}
+
+/// The symmetric pencil $K c = \mu\,(M_s + M_f/\lambda)\,c$ (mass positive definite), solved as
+/// $K c = \nu\,(sM_s + (s/\lambda)M_f)\,c$, $\mu = s\nu$ ([`InertiaScale`]).
 pub(crate) struct Pencil {
     /// $\nu$, ascending.
     pub nu: DVector<f64>,
-    /// $s = \min(1, \lambda)$.
-    pub scale: f64,
+    /// The units of the mass.
+    pub scale: InertiaScale,
     /// The eigenvectors $c$, orthonormal in the scaled mass, one column per $\nu$.
     pub vectors: DMatrix<f64>,
 }
@@ -359,8 +386,8 @@ impl Pencil {
             what,
             why: why.into(),
         };
-        let scale = lambda.min(1.0);
-        let mass = ms * scale + mf * (scale / lambda);
+        let scale = InertiaScale::new(lambda);
+        let mass = ms * scale.sheet + mf * scale.fluid;
         let chol = mass.cholesky().ok_or_else(|| {
             fail("the mass matrix is not positive definite (increase the fluid resolution; at least 4 modes)")
         })?;
@@ -380,11 +407,6 @@ impl Pencil {
             scale,
             vectors,
         })
-    }
-
-    /// $\sqrt{|\mu|} = \sqrt{|\nu|}\sqrt s$ for one $\nu$ (no underflow of $\nu s$).
-    pub fn rate(&self, nu: f64) -> f64 {
-        nu.abs().sqrt() * self.scale.sqrt()
     }
 }
 
@@ -520,8 +542,9 @@ mod tests {
     fn extreme_mass_ratios_reach_their_limits() {
         // As lambda -> 0 the rate goes as sqrt(lambda) (the fluid's inertia alone), as
         // lambda -> inf it tends to the sheet's own; the corrections are O(lambda) and
-        // O(1/lambda), so at lambda = 1e-12 and 1e12 the limits hold to ~1e-12. Unscaled, M_f/lambda overflowed:
-        // the rate came out 0 at lambda = 1e-200, NaN at 1e-300 and subnormal lambda.
+        // O(1/lambda), so at lambda = 1e-12 and 1e12 the limits hold to ~1e-12. Unscaled,
+        // M_f/lambda overflowed: the rate came out 0 at lambda = 1e-200, NaN at 1e-300 and
+        // subnormal lambda.
         let res = Resolution {
             basis: 6,
             fluid: 32,

@@ -31,7 +31,9 @@
 
 use super::chebyshev::Grid;
 use super::fluid::FluidOperator;
-use super::stability::{inside_the_chamber, jumps, orthogonal_complement, Resolution, MAX_SWEEPS};
+use super::stability::{
+    inside_the_chamber, jumps, orthogonal_complement, InertiaScale, Resolution, MAX_SWEEPS,
+};
 use super::statics::Elastica;
 use crate::stability::About;
 use crate::{Chamber, Error, Excess};
@@ -87,11 +89,10 @@ pub fn strong_form(
     let anti = op.antiderivative(&grid.s);
     let (snf, csf): (Vec<f64>, Vec<f64>) = op.s.iter().map(|&s| base.angle(s).sin_cos()).unzip();
     let weighted = |w: &[f64]| DMatrix::from_fn(nf, n1, |i, j| w[i] * mu[(i, j)]);
-    // X and Y times s = min(1, lambda), as in the Rayleigh-Ritz pencil (no overflow of 1/lambda):
-    // the eigenvalues below are then mu/s.
-    let scale = lambda.min(1.0);
-    let x_big = -(&grid.int * &xh) * scale - &anti * weighted(&snf) * (scale / lambda);
-    let y_big = -(&grid.int * &yh) * scale + &anti * weighted(&csf) * (scale / lambda);
+    // X and Y in the units of InertiaScale: the eigenvalues below are then mu/s.
+    let scale = InertiaScale::new(lambda);
+    let x_big = -(&grid.int * &xh) * scale.sheet - &anti * weighted(&snf) * scale.fluid;
+    let y_big = -(&grid.int * &yh) * scale.sheet + &anti * weighted(&csf) * scale.fluid;
     // theta_hat = N w on the null space of the four conditions theta_hat'(0) = theta_hat'(1) =
     // x_hat(1) = y_hat(1) = 0; the interior equations projected (P^T) off the span of the two
     // reaction columns sin(theta_0), -cos(theta_0): the forces drop out, and with them the
@@ -153,8 +154,8 @@ pub fn strong_form(
         .map(|s| (s, grid.interpolate(&yhat, s) / norm))
         .collect();
     Ok(StrongSpectrum {
-        mu: mus.iter().map(|m| m * scale).collect(),
-        rate: principal.abs().sqrt() * scale.sqrt(),
+        mu: mus.iter().map(|m| m * scale.sheet).collect(),
+        rate: scale.rate(principal),
         shape,
     })
 }
