@@ -152,31 +152,28 @@ fn solve_block(
         why: "the mass matrix T is not positive definite on the tangent space".into(),
     })?;
     let l = chol.l();
+    let singular = || Error::Numerical {
+        what: "linear stability",
+        why: "singular Cholesky factor".into(),
+    };
     // M = L^-1 K_r L^-T
-    let linv_k = l
-        .solve_lower_triangular(&kr)
-        .ok_or_else(|| Error::Numerical {
-            what: "linear stability",
-            why: "singular Cholesky factor".into(),
-        })?;
+    let linv_k = l.solve_lower_triangular(&kr).ok_or_else(singular)?;
     let m = l
         .solve_lower_triangular(&linv_k.transpose())
-        .ok_or_else(|| Error::Numerical {
-            what: "linear stability",
-            why: "singular Cholesky factor".into(),
-        })?;
+        .ok_or_else(singular)?;
     let m = (&m + m.transpose()) * 0.5;
-    let eig = m.symmetric_eigen();
+    // Bounded, as the finite-Delta solvers' (symmetric_eigen() iterates without a bound).
+    let eig =
+        nalgebra::SymmetricEigen::try_new(m, f64::EPSILON, crate::finite::stability::MAX_SWEEPS)
+            .ok_or_else(|| Error::Numerical {
+                what: "linear stability",
+                why: "the symmetric eigen-solve did not converge".into(),
+            })?;
     let lt = l.transpose();
     let mut out = Vec::with_capacity(eig.eigenvalues.len());
     for i in 0..eig.eigenvalues.len() {
         let y = eig.eigenvectors.column(i).into_owned();
-        let x_r = lt
-            .solve_upper_triangular(&y)
-            .ok_or_else(|| Error::Numerical {
-                what: "linear stability",
-                why: "singular Cholesky factor".into(),
-            })?;
+        let x_r = lt.solve_upper_triangular(&y).ok_or_else(singular)?;
         // The Rayleigh quotient of the eigenvector: the reduction L^-1 K L^-T carries an
         // absolute error ~ eps |K| into every eigenvalue, which for the small unstable mu at
         // large N is ~1e-8 relative; the quotient's error is quadratic in the vector's.
