@@ -76,9 +76,9 @@ fn big() -> f64 {
 /// intervals, 240 fluid panels).
 const FINITE: fluttering_runtime::finite::stability::Resolution =
     fluttering_runtime::finite::stability::Resolution {
-        basis: 48,
-        fluid: 240,
-        base: 64,
+        modes: 48,
+        panels: 240,
+        grid: 64,
     };
 
 /// One finite-Delta Rayleigh-Ritz solve at [`FINITE`].
@@ -135,7 +135,7 @@ fn nonlinear_run(lambda: f64) -> (f64, usize) {
     let run = simulate(
         Chamber::new(lambda, 2.0).unwrap(),
         v0,
-        Resolution::default(),
+        Resolution::DYNAMICS,
         Options {
             until: Until::FirstMax,
             ..Options::default()
@@ -154,13 +154,13 @@ fn rhs_breakdown() -> Vec<(&'static str, f64)> {
     use fluttering_runtime::finite::statics::Elastica;
     use fluttering_runtime::nalgebra::DVector;
     let d = Excess::new(0.01).unwrap();
-    let res = Resolution::default();
+    let res = Resolution::DYNAMICS;
     let model = Model::new(d, Chamber::new(0.1, 2.0).unwrap(), res).unwrap();
     let v0 = InitialVolume::from_ratio(d, 0.01).unwrap();
     let e = Elastica::with_volume(v0, 64).unwrap();
     let (q, _) = model.equilibrium(&e, v0.get()).unwrap();
     let qd = DVector::from_fn(res.modes, |k, _| 0.1 / (1.0 + k as f64));
-    let panels = Panels::new(0.99, 2.0, res.fluid, 6.0);
+    let panels = Panels::new(0.99, 2.0, res.panels, 6.0);
     let x: Vec<(f64, f64)> = panels.s.iter().map(|&s| e.position(s)).collect();
     let mut g = KernelGradients::default();
     let a = panels.matrix(&x, Some(&mut g));

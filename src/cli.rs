@@ -89,7 +89,7 @@ impl Outcome {
 pub fn execute(cli: &Cli) -> Outcome {
     let model = |r: Result<String, fluttering_runtime::Error>| match r {
         Ok(text) => Outcome::ok(text),
-        Err(e) => Outcome::error(flagged(&e), 2),
+        Err(e) => Outcome::error(flagged(&e), if e.is_input() { 2 } else { 1 }),
     };
     let verify = |args: &commands::verify::Args| match commands::verify::run(args, cli.format) {
         Ok((text, true)) => Outcome::ok(text),
@@ -182,20 +182,47 @@ pub fn main() -> ExitCode {
     ExitCode::from(outcome.code)
 }
 
+/// The flag of each parameter name the library reports ([`fluttering_runtime::Error::OutOfRange`]
+/// names the parameter as the paper writes it): one table for every subcommand.
+const FLAGS: &[(&str, &str)] = &[
+    ("lambda", "--lambda"),
+    ("L_y", "--ly"),
+    ("Delta", "--delta"),
+    ("v_du(0)", "--v0"),
+    ("v0_ratio", "--v0-ratio"),
+    ("N", "--n"),
+    ("n", "--n"),
+    ("rtol", "--rtol"),
+    ("until", "--until"),
+    ("dt", "--dt"),
+    ("modes", "--modes"),
+    ("basis", "--basis"),
+    ("fluid panels", "--panels"),
+    ("grid degree", "--grid"),
+    ("base degree", "--grid"),
+    // The CLI sets the strong form's collocation degree to 2 --basis.
+    ("collocation degree", "--basis"),
+    ("mode", "--about"),
+    ("sheet_length", "--sheet-length"),
+    ("chamber_length", "--chamber-length"),
+    ("chamber_height", "--chamber-height"),
+    ("chamber_width", "--chamber-width"),
+    ("thickness", "--thickness"),
+    ("youngs_modulus", "--youngs-modulus"),
+    ("poisson_ratio", "--poisson-ratio"),
+    ("sheet_density", "--sheet-density"),
+    ("fluid_density", "--fluid-density"),
+    ("viscosity", "--viscosity"),
+];
+
 /// The error in one line, led by the flag it concerns.
 fn flagged(e: &fluttering_runtime::Error) -> String {
     use fluttering_derive::Error as Derive;
     use fluttering_runtime::Error;
     let flag = match e {
-        Error::Parameter { name, .. } => match *name {
-            "lambda" => "--lambda",
-            "L_y" => "--ly",
-            "Delta" => "--delta",
-            "v_du(0)" => "--v0",
-            "v0_ratio" => "--v0-ratio",
-            "basis" => "--basis",
-            _ => "",
-        },
+        Error::OutOfRange { name, .. } => {
+            FLAGS.iter().find(|(n, _)| n == name).map_or("", |(_, f)| f)
+        }
         Error::Truncation(Derive::SheetModes { .. }) => "--n",
         Error::Truncation(Derive::FluidModes { .. }) => "--fluid-modes",
         Error::Truncation(Derive::TooLarge { .. }) => "--n",
@@ -205,5 +232,41 @@ fn flagged(e: &fluttering_runtime::Error) -> String {
         e.to_string()
     } else {
         format!("{flag}: {e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// Every parameter name the library can report has a flag in [`super::FLAGS`].
+    #[test]
+    fn every_reported_parameter_has_a_flag() {
+        let root = concat!(env!("CARGO_MANIFEST_DIR"), "/runtime/src");
+        let mut names = Vec::new();
+        let mut stack = vec![std::path::PathBuf::from(root)];
+        while let Some(dir) = stack.pop() {
+            for entry in std::fs::read_dir(dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() {
+                    stack.push(path);
+                } else if path.extension().is_some_and(|e| e == "rs") {
+                    let text = std::fs::read_to_string(&path).unwrap();
+                    for key in ["out_of_range(", "positive(", "within("] {
+                        for part in text.split(key).skip(1) {
+                            let part = part.trim_start();
+                            if let Some(rest) = part.strip_prefix('"') {
+                                names.push(rest.split('"').next().unwrap().to_string());
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(names.len() > 20, "found only {names:?}");
+        for n in names {
+            assert!(
+                super::FLAGS.iter().any(|(p, _)| *p == n),
+                "parameter {n:?} has no flag"
+            );
+        }
     }
 }

@@ -128,9 +128,8 @@ proptest! {
             match rates.at(bad) {
                 Ok(v) => prop_assert!(v.is_finite() && bad.is_finite() && bad > 0.0),
                 // A valid but extreme lambda may overflow T = I/4 + G/lambda: a numerical error.
-                Err(Error::Numerical { .. }) => prop_assert!(bad.is_finite() && bad > 0.0),
-                Err(Error::Parameter { name, .. }) => prop_assert!(name == "lambda" && !(bad.is_finite() && bad > 0.0)),
-                Err(e) => prop_assert!(false, "unexpected error {e}"),
+                Err(Error::OutOfRange { name, .. }) => prop_assert!(name == "lambda" && !(bad.is_finite() && bad > 0.0)),
+                Err(e) => prop_assert!(!e.is_input() && bad.is_finite() && bad > 0.0, "unexpected error {e}"),
             }
         }
     }
@@ -214,7 +213,7 @@ proptest! {
         use fluttering_runtime::finite::statics::Elastica;
         let Ok(d) = Excess::new(delta) else { return Ok(()) };
         finite_or_err(Elastica::mode(d, 2, degree), |e| vec![e.fx0, e.energy()])?;
-        let res = Resolution { basis, fluid, base: 32 };
+        let res = Resolution { modes: basis, panels: fluid, grid: 32 };
         if let Ok(p) = FiniteProblem::new(d, ly, About::Second, res, Kinematics::Consistent) {
             finite_or_err(p.at(lambda), |s| vec![s.rate])?;
         }
@@ -245,8 +244,8 @@ proptest! {
         use fluttering_runtime::finite::dynamics::{simulate, Options, Resolution};
         let (Ok(d), Ok(ch)) = (Excess::new(delta), Chamber::new(lambda, ly)) else { return Ok(()) };
         let Ok(v0) = InitialVolume::from_ratio(d, ratio) else { return Ok(()) };
-        let res = Resolution { modes, fluid, grid: 32 };
-        let options = Options { until: Until::Time(0.02), dt, record: false, max_steps: 200 };
+        let res = Resolution { modes, panels: fluid, grid: 32 };
+        let options = Options { until: Until::Time(0.02), dt, record: false, max_steps: 200, ..Options::default() };
         finite_or_err(simulate(ch, v0, res, options), |r| {
             vec![r.summary.energy_drift, r.summary.constraint_drift, r.dt]
         })?;

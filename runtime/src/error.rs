@@ -1,27 +1,122 @@
-//! Errors of the model: every invalid input is a value naming what was wrong.
+//! Errors of both models: every failure is a value that carries its data, so a caller can match
+//! on it and a CLI can print it without parsing strings.
 //!
 //! ```
+//! use fluttering_runtime::Error;
 //! let e = fluttering_runtime::Chamber::new(-1.0, 2.0).unwrap_err();
 //! assert_eq!(e.to_string(), "lambda = -1 is out of range: lambda must be finite and > 0");
+//! assert!(matches!(e, Error::OutOfRange { name: "lambda", .. }));
+//! assert!(e.is_input());
 //! ```
+
+/// Which event of a run (see [`crate::run`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Event {
+    /// $t_p$: the first minimum of the sheet's bending energy after it has fallen below the
+    /// threshold.
+    Peak,
+    /// The first maximum of $y(1/2, t)$.
+    FirstMax,
+}
+
+impl std::fmt::Display for Event {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Event::Peak => "peak of the sheet's energy release",
+            Event::FirstMax => "maximum of y(1/2, t)",
+        })
+    }
+}
 
 /// What went wrong.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Error {
-    /// A parameter outside its allowed range.
+    /// A parameter outside its allowed range (bad input).
     #[error("{name} = {value} is out of range: {name} must be {range}")]
-    Parameter {
-        /// Parameter name as the paper writes it (`lambda`, `L_y`, `Delta`, ...).
+    OutOfRange {
+        /// Parameter name as the paper writes it (`lambda`, `L_y`, `Delta`, ...); the CLI maps
+        /// it to its flag.
         name: &'static str,
         /// The value given.
         value: f64,
         /// The allowed range in words, e.g. `finite and > 0`.
         range: String,
     },
-    /// An invalid truncation (N, M).
+    /// An invalid truncation (N, M) (bad input).
     #[error(transparent)]
     Truncation(#[from] fluttering_derive::Error),
-    /// A numerical procedure that did not converge or could not be computed.
+    /// A mass matrix (or a matrix that must be definite) is not positive definite.
+    #[error("{what} failed: the mass matrix is not positive definite")]
+    NotPositiveDefinite {
+        /// The procedure.
+        what: &'static str,
+    },
+    /// A linear system of the procedure is singular.
+    #[error("{what} failed: singular {matrix}")]
+    Singular {
+        /// The procedure.
+        what: &'static str,
+        /// Which matrix.
+        matrix: &'static str,
+    },
+    /// An iteration ran out of its bound.
+    #[error("{what} failed: not converged in {iterations} iterations")]
+    NotConverged {
+        /// The procedure.
+        what: &'static str,
+        /// The bound reached.
+        iterations: usize,
+    },
+    /// The integrator's step fell below round-off of the time.
+    #[error("{what} failed: step size underflow at t = {t}")]
+    StepSizeTooSmall {
+        /// The integrator.
+        what: &'static str,
+        /// Where.
+        t: f64,
+    },
+    /// A run reached its bound on steps.
+    #[error("{what} failed: no stop condition reached within {steps} steps (t = {t:.4})")]
+    TooManySteps {
+        /// The integrator.
+        what: &'static str,
+        /// The bound.
+        steps: usize,
+        /// The time reached.
+        t: f64,
+    },
+    /// A run reached its bounded time without the event it was asked to stop at.
+    #[error(
+        "simulation failed: no {event} by t = {t_end} (4 (ln(Delta^(1/2)/v_du(0)) + 10)/sigma)"
+    )]
+    NeverPeaks {
+        /// The event.
+        event: Event,
+        /// The bound.
+        t_end: f64,
+    },
+    /// $v_{du}(0) = 0$: the second-mode equilibrium, which never moves.
+    #[error("simulation failed: v_du(0) = 0 is the second-mode equilibrium: it never peaks")]
+    AtEquilibrium,
+    /// The sheet left the chamber: its $y$ excursion reached $L_y$ or its ends the walls.
+    #[error("{what} failed: the sheet left the chamber (y spans {span:.4} of L_y = {ly}, x in [{x_min:e}, {x_max}] of [0, {lx}]){}", at_time(*t))]
+    LeftChamber {
+        /// The procedure.
+        what: &'static str,
+        /// The time, for a run.
+        t: Option<f64>,
+        /// The sheet's excursion in $y$.
+        span: f64,
+        /// $L_y$.
+        ly: f64,
+        /// The sheet's smallest $x$.
+        x_min: f64,
+        /// The sheet's largest $x$.
+        x_max: f64,
+        /// $L_x = 1 - \Delta$.
+        lx: f64,
+    },
+    /// Any other numerical failure, with its reason.
     #[error("{what} failed: {why}")]
     Numerical {
         /// The procedure.
@@ -31,12 +126,22 @@ pub enum Error {
     },
 }
 
+fn at_time(t: Option<f64>) -> String {
+    t.map(|t| format!(" at t = {t:.6}")).unwrap_or_default()
+}
+
 impl Error {
-    pub(crate) fn parameter(name: &'static str, value: f64, range: impl Into<String>) -> Error {
-        Error::Parameter {
+    pub(crate) fn out_of_range(name: &'static str, value: f64, range: impl Into<String>) -> Error {
+        Error::OutOfRange {
             name,
             value,
             range: range.into(),
         }
+    }
+
+    /// Whether the error is bad input (a parameter or truncation out of range), as opposed to
+    /// a numerical failure on valid input. The CLI exits 2 for the first, 1 for the second.
+    pub fn is_input(&self) -> bool {
+        matches!(self, Error::OutOfRange { .. } | Error::Truncation(_))
     }
 }

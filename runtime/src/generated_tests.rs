@@ -2,7 +2,7 @@
 //! includes it), its constants equal the run-time values bit for bit, its `assemble_t` equals
 //! the run-time T, and the committed copy for the default N is fresh.
 
-use crate::matrices::ModalMatrices;
+use crate::small::matrices::ModalMatrices;
 use crate::{Chamber, Coefficients, Truncation};
 
 macro_rules! generated {

@@ -77,7 +77,11 @@ impl Dop853 {
         max_steps: usize,
     ) -> Result<Dop853, Error> {
         if !(rtol.is_finite() && rtol > 0.0 && atol.is_finite() && atol >= 0.0) {
-            return Err(Error::parameter("rtol", rtol, "finite and > 0 (atol >= 0)"));
+            return Err(Error::out_of_range(
+                "rtol",
+                rtol,
+                "finite and > 0 (atol >= 0)",
+            ));
         }
         let n = y0.len();
         let mut s = Dop853 {

@@ -1,33 +1,40 @@
 //! # fluttering-runtime
 //!
-//! The small-amplitude model of *Fluttering induced flow in a closed chamber* for any
-//! truncation: modal matrices (eq. TVC-matrices), flow fields (eq. phi-i-after-min), and the
-//! build-time constants of the default truncation ([`modal`]).
+//! The models of *Fluttering induced flow in a closed chamber* and the claims registry that
+//! checks the paper against them.
 //!
-//! Data flows one way: validated parameters ([`Chamber`], [`Truncation`]) ->
-//! [`matrices::ModalMatrices`] -> solvers -> derived quantities.
+//! * [`small`]: the small-amplitude model for any truncation (modal matrices, eq.
+//!   TVC-matrices; statics; linear stability; the dynamics of eq. eom-An; fields);
+//! * [`finite`]: the finite-amplitude model (elastica statics, boundary-integral fluid,
+//!   finite-Δ stability, fully nonlinear dynamics);
+//! * shared by both: validated parameters ([`Chamber`], [`Excess`], [`InitialVolume`],
+//!   [`About`]), typed errors ([`Error`]), dense linear algebra ([`linalg`]), what a run reports
+//!   and its events ([`run`]), the DOP853 integrator ([`integrator`]), SI units ([`units`]);
+//! * [`claims`]: every statement of the paper against an independent route, with a verdict.
+//!
+//! Data flows one way: validated parameters -> matrices or operators -> solvers -> derived
+//! quantities -> claims. The modules of [`small`] are also reachable at their former paths
+//! (`fluttering_runtime::stability`, `::dynamics`, ...), so code written against them keeps
+//! working.
 
 pub mod claims;
-pub mod convergence;
 mod dop853_tableau;
-pub mod dynamics;
 pub mod error;
-pub mod fields;
 pub mod finite;
 pub mod integrator;
-pub mod matrices;
+pub mod linalg;
 pub mod modal;
-pub mod moderate;
 mod params;
-pub mod stability;
-pub mod statics;
+pub mod run;
+pub mod small;
 pub mod units;
 
-pub use error::Error;
+pub use error::{Error, Event};
 pub use fluttering_derive::{Coefficients, Truncation};
 /// The linear-algebra crate of the public API (matrices are `nalgebra::DMatrix`).
 pub use nalgebra;
-pub use params::{Chamber, Excess, InitialVolume, SMALL_AMPLITUDE_DELTA_LIMIT};
+pub use params::{About, Chamber, Excess, InitialVolume, SMALL_AMPLITUDE_DELTA_LIMIT};
+pub use small::{convergence, dynamics, fields, matrices, moderate, stability, statics};
 
 #[cfg(test)]
 mod generated_tests;

@@ -1,13 +1,27 @@
 //! Validated parameters: checked once at the edge, then carried as typed values.
 
 use crate::Error;
+use std::f64::consts::PI;
 
 /// A strictly positive, finite number, validated under a parameter name.
 pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, Error> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(Error::parameter(name, value, "finite and > 0"))
+        Err(Error::out_of_range(name, value, "finite and > 0"))
+    }
+}
+
+/// A typed error naming `name` unless the resolution `v` is in `lo..=hi`.
+pub(crate) fn within(name: &'static str, v: usize, lo: usize, hi: usize) -> Result<(), Error> {
+    if (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(Error::out_of_range(
+            name,
+            v as f64,
+            format!("in {lo}..={hi}"),
+        ))
     }
 }
 
@@ -39,6 +53,41 @@ impl Chamber {
     }
 }
 
+/// The base state of the linearization.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum About {
+    /// The first buckling mode $A^0 = (2\sqrt\Delta/\pi)e_1$, $F^0 = \pi^2$ (stable: report $\omega$).
+    First,
+    /// The second buckling mode $A^0 = (\sqrt\Delta/\pi)e_2$, $F^0 = 4\pi^2$ (unstable: report $\sigma$).
+    Second,
+}
+
+impl About {
+    /// The mode number $j$ of the base state.
+    pub fn mode(self) -> usize {
+        match self {
+            About::First => 1,
+            About::Second => 2,
+        }
+    }
+
+    /// $F^0 = \pi^2 j^2$.
+    pub fn fx(self) -> f64 {
+        let j = self.mode() as f64;
+        PI * PI * j * j
+    }
+
+    /// The point where eigenfunctions are normalized: $\hat y(1/2) = 1$ about the second
+    /// mode, $\hat y(1/4) = 1$ about the first (figures eigenfunctions-2nd-mode, sigma-1st-mode).
+    pub fn normalization_point(self) -> f64 {
+        match self {
+            About::First => 0.25,
+            About::Second => 0.5,
+        }
+    }
+}
+
 /// Above this excess length the small-amplitude model is outside its range (results carry a
 /// warning).
 pub const SMALL_AMPLITUDE_DELTA_LIMIT: f64 = 0.1;
@@ -53,7 +102,7 @@ impl Excess {
         if delta.is_finite() && delta > 0.0 && delta < 1.0 {
             Ok(Excess(delta))
         } else {
-            Err(Error::parameter("Delta", delta, "in (0, 1)"))
+            Err(Error::out_of_range("Delta", delta, "in (0, 1)"))
         }
     }
 
@@ -88,7 +137,7 @@ impl InitialVolume {
         if v0.is_finite() && (0.0..limit).contains(&v0) {
             Ok(InitialVolume { delta, v0 })
         } else {
-            Err(Error::parameter(
+            Err(Error::out_of_range(
                 "v_du(0)",
                 v0,
                 format!("in [0, sqrt(2 Delta/3)) = [0, {limit})"),
@@ -98,12 +147,12 @@ impl InitialVolume {
 
     /// $v_{du}(0) = r\,v_{du}^{cr}$, with $0 \le r < \sqrt{2\Delta/3}/v_{du}^{cr} = 1.0174$.
     pub fn from_ratio(delta: Excess, ratio: f64) -> Result<InitialVolume, Error> {
-        let vcr = crate::statics::v_critical(delta.get());
+        let vcr = crate::small::statics::v_critical(delta.get());
         let limit = (2.0 * delta.get() / 3.0).sqrt() / vcr;
         if ratio.is_finite() && (0.0..limit).contains(&ratio) {
             InitialVolume::new(delta, ratio * vcr)
         } else {
-            Err(Error::parameter(
+            Err(Error::out_of_range(
                 "v0_ratio",
                 ratio,
                 format!("in [0, sqrt(2 Delta/3)/v_du^cr) = [0, {limit})"),
@@ -152,7 +201,7 @@ mod tests {
         assert!(InitialVolume::new(d, limit).is_err());
         assert!(InitialVolume::new(d, -1e-300).is_err());
         assert!(InitialVolume::new(d, 0.0).is_ok());
-        let r_max = limit / crate::statics::v_critical(0.01);
+        let r_max = limit / crate::small::statics::v_critical(0.01);
         assert!((r_max - 1.0174).abs() < 1e-4);
         assert!(InitialVolume::from_ratio(d, r_max).is_err());
         assert!(InitialVolume::from_ratio(d, 1.0).is_ok());

@@ -72,10 +72,10 @@ impl Physical {
         let rl = positive("fluid_density", self.fluid_density)?;
         let nu = self.poisson_ratio;
         if !(nu.is_finite() && (0.0..=0.5).contains(&nu)) {
-            return Err(Error::parameter("poisson_ratio", nu, "in [0, 0.5]"));
+            return Err(Error::out_of_range("poisson_ratio", nu, "in [0, 0.5]"));
         }
         if lx >= l {
-            return Err(Error::parameter(
+            return Err(Error::out_of_range(
                 "chamber_length",
                 lx,
                 format!("< sheet_length = {l} (the sheet must be longer than the chamber)"),
@@ -146,7 +146,7 @@ impl Physical {
     /// (sec. discussion).
     pub fn v_critical_si(&self) -> f64 {
         let dt = self.sheet_length - self.chamber_length;
-        crate::statics::v_critical(1.0)
+        crate::small::statics::v_critical(1.0)
             * dt.sqrt()
             * self.sheet_length.powf(1.5)
             * self.chamber_width
@@ -197,11 +197,11 @@ mod tests {
     fn si_closed_forms_equal_the_nondimensional_ones() {
         let p = pet_in_water();
         let s = p.scales().unwrap();
-        let sigma = crate::stability::growth_rate_n2(s.lambda, s.ly) / s.t_star;
+        let sigma = crate::small::stability::growth_rate_n2(s.lambda, s.ly) / s.t_star;
         assert!((p.growth_rate_si().unwrap() - sigma).abs() < 1e-12 * sigma);
-        let omega = crate::stability::frequency_n2(s.lambda, s.ly) / s.t_star;
+        let omega = crate::small::stability::frequency_n2(s.lambda, s.ly) / s.t_star;
         assert!((p.frequency_si().unwrap() - omega).abs() < 1e-12 * omega);
-        let vcr = crate::statics::v_critical(s.delta) * s.volume;
+        let vcr = crate::small::statics::v_critical(s.delta) * s.volume;
         assert!((p.v_critical_si() - vcr).abs() < 1e-12 * vcr);
     }
 

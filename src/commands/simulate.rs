@@ -49,7 +49,7 @@ fn until(s: &str) -> Result<Until, Error> {
         "first-max" => Ok(Until::FirstMax),
         t => match t.parse::<f64>() {
             Ok(t) if t.is_finite() && t > 0.0 => Ok(Until::Time(t)),
-            _ => Err(Error::Parameter {
+            _ => Err(Error::OutOfRange {
                 name: "until",
                 value: f64::NAN,
                 range: format!("peak, first-max or a finite time > 0 (got {t:?})"),
@@ -66,7 +66,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     let m = ModalMatrices::new(tr, args.model.chamber(args.lambda)?);
     let v0 = args.volume.initial()?;
     if !(args.rtol.is_finite() && (1e-14..=1e-3).contains(&args.rtol)) {
-        return Err(Error::Parameter {
+        return Err(Error::OutOfRange {
             name: "rtol",
             value: args.rtol,
             range: "in [1e-14, 1e-3]".into(),
@@ -108,10 +108,10 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
     let v0 = args.volume.initial()?;
     let res = finite::Resolution {
         modes: args.modes,
-        fluid: args.panels,
+        panels: args.panels,
         grid: args.grid,
     }
-    .check()?;
+    .check_dynamics()?;
     let options = finite::Options {
         until: until(&args.until)?,
         dt: args.dt,
@@ -138,7 +138,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         n: None,
         fluid_modes: None,
         modes: Some(res.modes),
-        panels: Some(res.fluid),
+        panels: Some(res.panels),
         grid: Some(res.grid),
         dt: Some(run.dt),
         lambda: args.lambda,
@@ -151,7 +151,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
     };
     let title = format!(
         "finite-Delta nonlinear simulation, {} modes, {} panels, lambda = {}, L_y = {}, Delta = {}, v_du(0) = {}",
-        res.modes, res.fluid, args.lambda, args.model.ly, setup.delta, setup.v0
+        res.modes, res.panels, args.lambda, args.model.ly, setup.delta, setup.v0
     );
     Ok(report(format, &setup, &summary, &samples, ("q", 0), title))
 }

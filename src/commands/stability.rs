@@ -42,9 +42,10 @@ pub struct Args {
     /// instead of the small-amplitude one.
     #[arg(long)]
     pub finite: bool,
-    /// Cosine basis functions of the finite model, 4 to 128 (fluid panels: 5 per basis function).
-    #[arg(long, default_value_t = 32)]
-    pub basis: usize,
+    /// Cosine modes of the finite model's basis, 4 to 128 (fluid panels: 5 per mode); the
+    /// same name as `simulate --finite --modes` (`--basis` is accepted as an alias).
+    #[arg(long, alias = "basis", default_value_t = 32)]
+    pub modes: usize,
     /// Excess length Delta (finite model only).
     #[arg(long, default_value_t = 0.01)]
     pub delta: f64,
@@ -77,9 +78,9 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
     use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
     let about = args.about.about();
     let res = Resolution {
-        basis: args.basis,
-        fluid: 5 * args.basis,
-        ..Resolution::default()
+        modes: args.modes,
+        panels: 5 * args.modes,
+        ..Resolution::STABILITY
     };
     let delta = Excess::new(args.delta)?;
     let chamber = args.model.chamber(args.lambda)?;
@@ -90,7 +91,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
             delta,
             chamber,
             about,
-            2 * args.basis,
+            2 * args.modes,
             res,
         )?;
         Some(sf.rate)
@@ -104,8 +105,8 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         delta: args.delta,
         lambda: args.lambda,
         ly: args.model.ly,
-        basis: res.basis,
-        fluid_panels: res.fluid,
+        basis: res.modes,
+        fluid_panels: res.panels,
         sigma: (about == About::Second).then_some(s.rate),
         omega: (about == About::First).then_some(s.rate),
         mu: s.mu.clone(),
@@ -115,7 +116,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         strong_form_rate: strong,
         discretization_difference: difference,
     };
-    let title = format!("finite-Delta linear stability about mode {}, Delta = {}, lambda = {}, L_y = {}, basis {}, fluid panels {}", out.about, out.delta, out.lambda, out.ly, res.basis, res.fluid);
+    let title = format!("finite-Delta linear stability about mode {}, Delta = {}, lambda = {}, L_y = {}, basis {}, fluid panels {}", out.about, out.delta, out.lambda, out.ly, res.modes, res.panels);
     let mut t = Table::new(title, &["quantity", "value"]);
     t.push(vec![
         if about == About::Second {

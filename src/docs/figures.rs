@@ -303,7 +303,7 @@ fn finite_symbols(about: About) -> Result<Vec<Series>, Error> {
             Excess::new(d)?,
             LY,
             about,
-            Resolution::default(),
+            Resolution::STABILITY,
             Kinematics::Consistent,
         )?;
         let pts = logspace(1e-3, 1e3, 13)
@@ -474,8 +474,8 @@ fn finite_fields_figure() -> Result<Vec<Figure>, Error> {
     use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
     let (delta, lambda) = (0.1, 0.1);
     let res = Resolution {
-        fluid: 512,
-        ..Resolution::default()
+        panels: 512,
+        ..Resolution::STABILITY
     };
     let problem = FiniteProblem::new(
         Excess::new(delta)?,

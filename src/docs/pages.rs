@@ -210,7 +210,7 @@ fn finite_lin_section() -> Result<String, fluttering_runtime::Error> {
                     Excess::new(d)?,
                     LY,
                     about,
-                    Resolution::default(),
+                    Resolution::STABILITY,
                     Kinematics::Consistent,
                 )
             })

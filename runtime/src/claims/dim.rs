@@ -1,9 +1,10 @@
 //! DIM: the dimensional form (sec. discussion).
 
 use super::{entry, Case, Claim, Entry, Rule, Scope};
-use crate::matrices::ModalMatrices;
+use crate::small::matrices::ModalMatrices;
+use crate::small::{moderate, stability, statics};
 use crate::units::{self, pet_in_water};
-use crate::{moderate, stability, statics, Chamber, Error, Truncation};
+use crate::{Chamber, Error, Truncation};
 use std::f64::consts::PI;
 
 const EXACT: Rule = Rule::Identity {

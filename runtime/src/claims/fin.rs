@@ -3,11 +3,11 @@
 
 use super::moderate::{first_maxima, need, sim};
 use super::{entry, Case, Claim, Entry, Rule, Scope};
-use crate::dynamics::{Summary, Until};
 use crate::finite::dynamics;
 use crate::finite::stability::{rayleigh_ritz, Kinematics, Resolution};
-use crate::matrices::ModalMatrices;
-use crate::stability::About;
+use crate::small::dynamics::{Summary, Until};
+use crate::small::matrices::ModalMatrices;
+use crate::small::stability::About;
 use crate::{moderate as closed, statics, Chamber, Error, Excess, InitialVolume, Truncation};
 use std::f64::consts::PI;
 
@@ -129,7 +129,8 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
             Chamber::new(lambda, 2.0)?,
         );
         let v0 = InitialVolume::from_ratio(Excess::new(NONLINEAR_DELTA)?, 0.01)?;
-        let conv = crate::dynamics::simulate(&m, v0, crate::dynamics::Options::default())?.0;
+        let conv =
+            crate::small::dynamics::simulate(&m, v0, crate::small::dynamics::Options::default())?.0;
         let label = format!("lambda={lambda}, L_y=2, Delta=0.01, v0=0.01 v_cr, nonlinear");
         let (ek, ef, pb) = (
             need(s.e_sheet_kinetic_peak, "t_p")? / scale,
@@ -203,7 +204,7 @@ fn rates(about: About, lambda: f64, kin: Kinematics) -> Result<Vec<f64>, Error> 
                 Excess::new(d)?,
                 Chamber::new(lambda, 2.0)?,
                 about,
-                Resolution::default(),
+                Resolution::STABILITY,
                 kin,
             )?
             .rate)
@@ -259,7 +260,7 @@ fn fin6(_: &Case) -> Result<Vec<Entry>, Error> {
             d,
             Chamber::new(lambda, 2.0)?,
             About::First,
-            Resolution::default(),
+            Resolution::STABILITY,
             k,
         )
     };

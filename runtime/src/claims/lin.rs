@@ -1,10 +1,11 @@
 //! LIN: linear stability (sec. early-time).
 
 use super::{entry, Case, Claim, Entry, Rule, Scope};
-use crate::dynamics::{simulate, Options, Until};
-use crate::matrices::{ModalMatrices, Parity};
-use crate::stability::{self, About, Spectrum};
-use crate::{fields, Chamber, Coefficients, Error, Excess, Truncation};
+use crate::small::dynamics::{simulate, Options, Until};
+use crate::small::fields;
+use crate::small::matrices::{ModalMatrices, Parity};
+use crate::small::stability::{self, About, Spectrum};
+use crate::{Chamber, Coefficients, Error, Excess, Truncation};
 use std::f64::consts::PI;
 
 const EXACT: Rule = Rule::Identity {
@@ -113,7 +114,7 @@ fn lin2(case: &Case) -> Result<Vec<Entry>, Error> {
 fn lin3(_: &Case) -> Result<Vec<Entry>, Error> {
     let ly = 2.0;
     let (mut worst, mut at) = (0.0f64, 1.0);
-    let added = crate::matrices::AddedMass::new(Coefficients::new(Truncation::new(8)?), ly)?;
+    let added = crate::small::matrices::AddedMass::new(Coefficients::new(Truncation::new(8)?), ly)?;
     let mut rates = stability::GrowthRates::new(&added)?;
     for lambda in logspace(1e-3, 1e3, 61) {
         let s2 = stability::growth_rate_n2(lambda, ly);

@@ -1,9 +1,9 @@
 //! MAT: the modal reduction (sec. small-slope-formulation, appendix lag-derivation).
 
 use super::{entry, Case, Claim, Entry, Rule, Scope};
-use crate::dynamics::{simulate, Options};
-use crate::fields::{Flow, Side};
-use crate::matrices::{modal_lagrangian, ModalMatrices};
+use crate::small::dynamics::{simulate, Options};
+use crate::small::fields::{Flow, Side};
+use crate::small::matrices::{modal_lagrangian, ModalMatrices};
 use crate::{Coefficients, Error, Truncation};
 use std::f64::consts::PI;
 

@@ -269,7 +269,7 @@ impl Case {
         self.truncation()?;
         let m = self.fluid_modes.unwrap_or(self.n.saturating_sub(1));
         if self.n > MAX_CASE_MODES || m > MAX_CASE_MODES {
-            return Err(Error::Parameter {
+            return Err(Error::OutOfRange {
                 name: "n",
                 value: self.n.max(m) as f64,
                 range: format!("N and M at most {MAX_CASE_MODES} in a claims case"),

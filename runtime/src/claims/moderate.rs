@@ -1,11 +1,12 @@
 //! DYN: moderate times (sec. moderate-time).
 
 use super::{entry, Case, Claim, Entry, Rule, Scope};
-use crate::dynamics::{simulate, Options, Sample, Summary, Until};
-use crate::matrices::ModalMatrices;
-use crate::moderate as closed;
-use crate::statics::{self, StaticState};
-use crate::{fields, stability, Chamber, Coefficients, Error, Excess, InitialVolume, Truncation};
+use crate::small::dynamics::{simulate, Options, Sample, Summary, Until};
+use crate::small::matrices::ModalMatrices;
+use crate::small::moderate as closed;
+use crate::small::statics::{self, StaticState};
+use crate::small::{fields, stability};
+use crate::{Chamber, Coefficients, Error, Excess, InitialVolume, Truncation};
 use std::f64::consts::PI;
 
 const EXACT: Rule = Rule::Identity {

@@ -2,8 +2,8 @@
 
 use super::numerics::{integrate, sine_coefficients, Chebyshev};
 use super::{entry, Case, Claim, Entry, Rule, Scope};
-use crate::moderate::{initial_first_amplitude, initial_second_amplitude};
-use crate::statics::{self, StaticState};
+use crate::small::moderate::{initial_first_amplitude, initial_second_amplitude};
+use crate::small::statics::{self, StaticState};
 use crate::{Error, Excess, InitialVolume};
 use std::f64::consts::PI;
 

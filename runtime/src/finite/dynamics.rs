@@ -51,7 +51,7 @@
 //! ```
 //! use fluttering_runtime::finite::dynamics::{Model, Resolution};
 //! use fluttering_runtime::{Chamber, Excess};
-//! let res = Resolution { modes: 8, fluid: 32, grid: 32 };
+//! let res = Resolution { modes: 8, panels: 32, grid: 32 };
 //! let model = Model::new(Excess::new(0.01)?, Chamber::new(100.0, 2.0)?, res)?;
 //! // The discrete second-mode equilibrium is at rest: zero acceleration.
 //! let (q, _) = model.equilibrium(&fluttering_runtime::finite::statics::Elastica::mode(Excess::new(0.01)?, 2, 64)?, 0.0)?;
@@ -62,9 +62,13 @@
 
 use super::chebyshev::Grid;
 use super::fluid::{KernelGradients, Panels};
-use super::stability::{orthogonal_complement, within, InertiaScale, Pencil};
+use super::inertia::{InertiaScale, Pencil};
+use super::sheet::inside_the_chamber;
 use super::statics::Elastica;
-use crate::dynamics::{stop_time, unreached, Energies, RootTolerance, Sample, Summary, Until};
+use crate::error::Event;
+use crate::linalg::tangent_basis;
+use crate::run::{self, stop_time, Energies, EventDetector, Rates, Sample, Summary};
+pub use crate::run::{Options, Until};
 use crate::{Chamber, Error, Excess, InitialVolume};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
@@ -72,58 +76,7 @@ use std::f64::consts::PI;
 /// Grading order of the fluid panels (FINITE-METHOD §3).
 const GRADING: f64 = 6.0;
 
-/// Resolution of the nonlinear model.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Resolution {
-    /// Cosine modes $N_b$ of $\theta$.
-    pub modes: usize,
-    /// Fluid panels $n$ ($n - 1$ graded nodes).
-    pub fluid: usize,
-    /// Chebyshev degree of the sheet's grid.
-    pub grid: usize,
-}
-
-impl Default for Resolution {
-    fn default() -> Self {
-        Resolution {
-            modes: 12,
-            fluid: 64,
-            grid: 64,
-        }
-    }
-}
-
-impl Resolution {
-    /// 8 modes, 48 panels, grid degree 48: the claims registry's and the figures' resolution.
-    /// Measured at Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr: sigma t_p within 8e-6 (lambda =
-    /// 100) and 2.3e-4 (lambda = 0.1) of 12 modes, 64 panels (which is within 1e-6 and 4e-5 of
-    /// 16 modes); 0.2 to 0.6 s per run to t_p for lambda in [1e-3, 1e3].
-    pub const COARSE: Resolution = Resolution {
-        modes: 8,
-        fluid: 48,
-        grid: 48,
-    };
-
-    /// The Rayleigh–Ritz resolution in the same basis: `modes` cosines, `fluid` panels, the
-    /// base state on the same grid degree.
-    pub fn stability(self) -> super::stability::Resolution {
-        super::stability::Resolution {
-            basis: self.modes,
-            fluid: self.fluid,
-            base: self.grid,
-        }
-    }
-
-    /// A typed error unless `modes` is in 4..=48, `fluid` in max(16, 4 modes)..=512 (below
-    /// 4 modes the discrete added mass loses definiteness, FINITE-METHOD §8.6) and `grid` in
-    /// max(16, 2 modes)..=256.
-    pub fn check(self) -> Result<Resolution, Error> {
-        within("modes", self.modes, 4, 48)?;
-        within("fluid panels", self.fluid, 16.max(4 * self.modes), 512)?;
-        within("grid degree", self.grid, 16.max(2 * self.modes), 256)?;
-        Ok(self)
-    }
-}
+pub use super::resolution::Resolution;
 
 /// The shape quantities of one $q$ on the grid.
 struct Geometry {
@@ -226,14 +179,14 @@ fn scale_rows(v: &DVector<f64>, m: &DMatrix<f64>) -> DMatrix<f64> {
 impl Model {
     /// Assemble for excess length `delta` in `chamber` at resolution `res`.
     pub fn new(delta: Excess, chamber: Chamber, res: Resolution) -> Result<Model, Error> {
-        let res = res.check()?;
+        let res = res.check_dynamics()?;
         let (d, ly, lambda) = (delta.get(), chamber.ly(), chamber.lambda());
         let lx = 1.0 - d;
         let grid = Grid::new(res.grid);
         let nb = res.modes;
         let phi = DMatrix::from_fn(grid.len(), nb, |i, k| (k as f64 * PI * grid.s[i]).cos());
         let k = DVector::from_fn(nb, |j, _| (j as f64 * PI).powi(2) / 2.0);
-        let panels = Panels::new(lx, ly, res.fluid, GRADING);
+        let panels = Panels::new(lx, ly, res.panels, GRADING);
         let to_nodes = grid.interpolation_matrix(&panels.s);
         let int_nodes = &to_nodes * &grid.int;
         let phi_nodes =
@@ -310,24 +263,12 @@ impl Model {
         (g, gm)
     }
 
-    /// The sheet at `q` (on the constraint manifold) must stay inside the chamber: its
-    /// excursion in $y$ below $L_y$ (the periodic images must not touch it) and $x$ between the
-    /// walls (to 1e-6: beyond, the end angle has passed 90 degrees). A typed error otherwise.
-    fn inside(&self, q: &DVector<f64>) -> Result<(), Error> {
+    /// The sheet at `q` (on the constraint manifold) must stay inside the chamber (at time `t`
+    /// of a run): [`inside_the_chamber`] on the grid.
+    fn inside(&self, q: &DVector<f64>, t: Option<f64>) -> Result<(), Error> {
         let geo = self.geometry(q);
-        let span = geo.y.max() - geo.y.min();
-        let tol = 1e-6 * self.lx;
-        let inside = span < self.ly && geo.x.min() > -tol && geo.x.max() < self.lx + tol;
-        if !inside {
-            return Err(numerical(format!(
-                "the sheet left the chamber (y spans {span:.4} of L_y = {}, x in [{:e}, {}] of [0, {}])",
-                self.ly,
-                geo.x.min(),
-                geo.x.max(),
-                self.lx
-            )));
-        }
-        Ok(())
+        let points = geo.x.iter().copied().zip(geo.y.iter().copied());
+        inside_the_chamber("nonlinear dynamics", points, self.lx, self.ly, t)
     }
 
     fn node_positions(&self, geo: &Geometry) -> Vec<(f64, f64)> {
@@ -620,7 +561,7 @@ impl Model {
         let geo = self.geometry(q);
         let fl = self.fluid_terms_on(&geo, &DVector::zeros(self.nb))?;
         let (_, gm) = self.constraints(q);
-        let z = orthogonal_complement(&gm.transpose());
+        let z = tangent_basis(&gm.transpose());
         let reduce = |m: &DMatrix<f64>| z.transpose() * m * &z;
         let pencil = Pencil::new(
             &reduce(&DMatrix::from_diagonal(&self.k)),
@@ -639,7 +580,7 @@ impl Model {
     /// ($\sigma^2 > 0$ for growth, $-\omega^2$ for oscillation).
     pub fn linearized_spectrum(&self, q0: &DVector<f64>) -> Result<Vec<f64>, Error> {
         let (_, gm) = self.constraints(q0);
-        let z = orthogonal_complement(&gm.transpose());
+        let z = tangent_basis(&gm.transpose());
         let zero = DVector::zeros(self.nb);
         let h = 1e-5 * self.delta.sqrt();
         let mut d = DMatrix::zeros(z.ncols(), z.ncols());
@@ -658,30 +599,6 @@ impl Model {
     pub fn linearized_rate(&self, q0: &DVector<f64>) -> Result<f64, Error> {
         let top = self.linearized_spectrum(q0)?.last().copied().unwrap_or(0.0);
         Ok(top.max(0.0).sqrt())
-    }
-}
-
-/// Integration options.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Options {
-    /// Stop condition (default: at $t_p$).
-    pub until: Until,
-    /// Fixed step; `None` for $1/\omega_{max}$ of the initial state.
-    pub dt: Option<f64>,
-    /// Record every step and event.
-    pub record: bool,
-    /// Bound on steps (default $10^6$).
-    pub max_steps: usize,
-}
-
-impl Default for Options {
-    fn default() -> Self {
-        Options {
-            until: Until::Peak,
-            dt: None,
-            record: false,
-            max_steps: 1_000_000,
-        }
     }
 }
 
@@ -736,8 +653,7 @@ fn locate(
         let (q, qd) = hermite(a, b, t);
         f(&q, &qd)
     };
-    roots::find_root_brent(a.t, b.t, g, &mut RootTolerance)
-        .map_err(|e| numerical(format!("event location: {e:?}")))
+    run::locate(a.t, b.t, g)
 }
 
 fn sample(p: &Point) -> Sample {
@@ -808,8 +724,8 @@ pub fn simulate_with_progress(
     let sigma = super::stability::rayleigh_ritz(
         delta,
         chamber,
-        crate::stability::About::Second,
-        res.stability(),
+        crate::small::stability::About::Second,
+        res,
         super::stability::Kinematics::Consistent,
     )?
     .rate;
@@ -819,14 +735,13 @@ pub fn simulate_with_progress(
     let qd0 = DVector::zeros(model.modes());
     let dt = match options.dt {
         Some(dt) if dt.is_finite() && dt > 0.0 => dt,
-        Some(dt) => return Err(Error::parameter("dt", dt, "a finite step > 0")),
+        Some(dt) => return Err(Error::out_of_range("dt", dt, "a finite step > 0")),
         None => 1.0 / model.top_frequency(&q0)?,
     };
-    model.inside(&q0)?;
+    model.inside(&q0, None)?;
     let ev0 = model.evaluate(&q0, &qd0)?;
     let e0 = ev0.energies.total;
-    let threshold = (ev0.energies.sheet_potential + PI * PI * delta.get()) / 2.0;
-    let mid0 = ev0.y_mid;
+    let detector = EventDetector::new(ev0.energies.sheet_potential, ev0.y_mid, delta.get());
     let mut cur = Point {
         t: 0.0,
         q: q0,
@@ -841,31 +756,30 @@ pub fn simulate_with_progress(
     summary.evaluations = 1;
     let bending_rate = |q: &DVector<f64>, qd: &DVector<f64>| q.dot(&model.k.component_mul(qd));
     let mid_rate = |q: &DVector<f64>, qd: &DVector<f64>| model.midpoint(q, qd).1;
+    let rates = |p: &Point| Rates {
+        potential: bending_rate(&p.q, &p.qd),
+        midpoint: mid_rate(&p.q, &p.qd),
+    };
     loop {
         if summary.steps >= options.max_steps {
-            return Err(numerical(format!(
-                "no stop condition reached within {} steps (t = {:.4})",
-                options.max_steps, cur.t
-            )));
+            return Err(Error::TooManySteps {
+                what: "nonlinear dynamics",
+                steps: options.max_steps,
+                t: cur.t,
+            });
         }
         if cur.t >= t_end * (1.0 - 1e-12) {
-            if let Until::Time(_) = options.until {
-                break;
+            match options.until.event() {
+                None => break,
+                Some(event) => return Err(Error::NeverPeaks { event, t_end }),
             }
-            return Err(unreached(options.until, t_end));
         }
         let h = dt.min(t_end - cur.t);
         let (mut q, mut qd) = rk4(&model, &cur, h)?;
         let drift = model.constraints(&q).0.amax() / delta.get();
         summary.constraint_drift = summary.constraint_drift.max(drift);
         model.project(&mut q, &mut qd)?;
-        model.inside(&q).map_err(|e| match e {
-            Error::Numerical { what, why } => Error::Numerical {
-                what,
-                why: format!("{why} at t = {:.6}", cur.t + h),
-            },
-            other => other,
-        })?;
+        model.inside(&q, Some(cur.t + h))?;
         let ev = model.evaluate(&q, &qd)?;
         summary.evaluations += 4;
         summary.steps += 1;
@@ -878,49 +792,46 @@ pub fn simulate_with_progress(
         summary.energy_drift = summary
             .energy_drift
             .max((next.ev.energies.total - e0).abs() / e0);
-        // Events in (cur, next].
-        let mut stop = None;
-        if summary.t_peak.is_none()
-            && bending_rate(&cur.q, &cur.qd) < 0.0
-            && bending_rate(&next.q, &next.qd) >= 0.0
-        {
-            let tp = locate(&cur, &next, bending_rate)?;
-            let (q, qd) = hermite(&cur, &next, tp);
-            let ev = model.evaluate(&q, &qd)?;
-            summary.evaluations += 1;
-            if ev.energies.sheet_potential < threshold {
-                summary.record_peak(tp, ev.energies, ev.p_bar);
-                let p = Point { t: tp, q, qd, ev };
-                if options.record {
-                    samples.push(sample(&p));
-                }
-                if options.until == Until::Peak {
-                    stop = Some(p);
-                }
+        // Events in (cur, next], in time order.
+        let mut events: Vec<(f64, Event, DVector<f64>, DVector<f64>)> = Vec::new();
+        for event in detector.bracketed(&summary, rates(&cur), rates(&next)) {
+            let t = match event {
+                Event::Peak => locate(&cur, &next, bending_rate)?,
+                Event::FirstMax => locate(&cur, &next, mid_rate)?,
+            };
+            let (q, qd) = hermite(&cur, &next, t);
+            if detector.counts(event, model.bending(&q), model.midpoint(&q, &qd).0) {
+                events.push((t, event, q, qd));
             }
         }
-        if stop.is_none()
-            && summary.midpoint_max_t.is_none()
-            && mid_rate(&cur.q, &cur.qd) > 0.0
-            && mid_rate(&next.q, &next.qd) <= 0.0
-        {
-            let tm = locate(&cur, &next, mid_rate)?;
-            let (q, qd) = hermite(&cur, &next, tm);
-            let ym = model.midpoint(&q, &qd).0;
-            if ym > mid0 {
-                summary.midpoint_max_t = Some(tm);
-                summary.midpoint_max = Some(ym);
-                if options.until == Until::FirstMax {
-                    let ev = model.evaluate(&q, &qd)?;
-                    summary.evaluations += 1;
-                    stop = Some(Point { t: tm, q, qd, ev });
-                }
+        events.sort_by(|a, b| {
+            a.0.total_cmp(&b.0)
+                .then_with(|| (a.1 == Event::FirstMax).cmp(&(b.1 == Event::FirstMax)))
+        });
+        let mut stop = None;
+        for (t, event, q, qd) in events {
+            let stops = options.until.stops_at(event);
+            if event == Event::FirstMax && !stops && !options.record {
+                // Only the midpoint is needed: no fluid solve.
+                summary.record_max(t, model.midpoint(&q, &qd).0);
+                continue;
+            }
+            let ev = model.evaluate(&q, &qd)?;
+            summary.evaluations += 1;
+            match event {
+                Event::Peak => summary.record_peak(t, ev.energies, ev.p_bar),
+                Event::FirstMax => summary.record_max(t, ev.y_mid),
+            }
+            let p = Point { t, q, qd, ev };
+            if options.record {
+                samples.push(sample(&p));
+            }
+            if stops {
+                stop = Some(p);
+                break;
             }
         }
         if let Some(p) = stop {
-            if options.record && options.until == Until::FirstMax {
-                samples.push(sample(&p));
-            }
             summary.t_end = p.t;
             return Ok(Run {
                 summary,
@@ -970,13 +881,13 @@ mod tests {
         // q(h) = P(q + h z) have error O(h^2).
         let res = Resolution {
             modes: 8,
-            fluid: 48,
+            panels: 48,
             grid: 48,
         };
         let m = model(0.1, 1.0, res);
         let q = asymmetric_state(&m, 0.1, 0.5);
         let (_, gm) = m.constraints(&q);
-        let z = orthogonal_complement(&gm.transpose());
+        let z = tangent_basis(&gm.transpose());
         let qd = &z * DVector::from_fn(z.ncols(), |k, _| 0.3 / (1.0 + k as f64));
         let terms = m.fluid_terms(&q, &qd).unwrap();
         let grad = z.transpose() * &terms.energy_gradient;
@@ -1025,7 +936,7 @@ mod tests {
         // 1e-300; pbar -169.0715615458 and -169.0715615461 (2e-12).
         let res = Resolution {
             modes: 6,
-            fluid: 32,
+            panels: 32,
             grid: 32,
         };
         let peak = |lambda: f64| {
@@ -1041,8 +952,8 @@ mod tests {
     }
 
     /// The finite Rayleigh–Ritz rate in the default resolution's basis.
-    fn rayleigh_ritz_rate(d: Excess, ch: Chamber, about: crate::stability::About) -> f64 {
-        let res = Resolution::default().stability();
+    fn rayleigh_ritz_rate(d: Excess, ch: Chamber, about: crate::small::stability::About) -> f64 {
+        let res = Resolution::DYNAMICS;
         super::super::stability::rayleigh_ritz(
             d,
             ch,
@@ -1061,13 +972,13 @@ mod tests {
         let d = Excess::new(0.01).unwrap();
         for lambda in [100.0, 0.1] {
             let ch = Chamber::new(lambda, 2.0).unwrap();
-            let m = Model::new(d, ch, Resolution::default()).unwrap();
+            let m = Model::new(d, ch, Resolution::DYNAMICS).unwrap();
             let (q2, p2) = m
                 .equilibrium(&Elastica::mode(d, 2, 64).unwrap(), 0.0)
                 .unwrap();
             assert!(p2.abs() < 1e-12, "the second mode holds no pressure: {p2}");
             let jac = m.linearized_rate(&q2).unwrap();
-            let rr = rayleigh_ritz_rate(d, ch, crate::stability::About::Second);
+            let rr = rayleigh_ritz_rate(d, ch, crate::small::stability::About::Second);
             assert!(
                 ((jac - rr) / rr).abs() < 1e-10,
                 "lambda = {lambda}: {jac} vs {rr}"
@@ -1075,13 +986,13 @@ mod tests {
             // About the first mode at a larger Delta: the lowest frequency (measured 2.9e-11 at
             // lambda = 100, 1.5e-10 at 0.1; omega = 30.3959, 12.5754 at Delta = 0.1).
             let d1 = Excess::new(0.1).unwrap();
-            let m1 = Model::new(d1, ch, Resolution::default()).unwrap();
+            let m1 = Model::new(d1, ch, Resolution::DYNAMICS).unwrap();
             let e1 = Elastica::mode(d1, 1, 64).unwrap();
             let (q1, p1) = m1.equilibrium(&e1, e1.volume()).unwrap();
             assert!(p1.abs() < 1e-8, "the first mode holds no pressure: {p1}");
             let spec = m1.linearized_spectrum(&q1).unwrap();
             let omega = (-spec.last().copied().unwrap()).sqrt();
-            let rr1 = rayleigh_ritz_rate(d1, ch, crate::stability::About::First);
+            let rr1 = rayleigh_ritz_rate(d1, ch, crate::small::stability::About::First);
             assert!(
                 ((omega - rr1) / rr1).abs() < 1e-8,
                 "lambda = {lambda}: omega {omega} vs {rr1}"
@@ -1136,7 +1047,7 @@ mod tests {
         // Measured at lambda = 100: sigma t_p 5.52758531 (8/48/48), 5.52757694 (12/64/64),
         // 5.52757601 (16/64/64); the fluid panels and the grid change it below 1e-9.
         let a = run(0.01, 100.0, quick(), Options::default());
-        let b = run(0.01, 100.0, Resolution::default(), Options::default());
+        let b = run(0.01, 100.0, Resolution::DYNAMICS, Options::default());
         let (ta, tb) = (a.sigma_t_peak.unwrap(), b.sigma_t_peak.unwrap());
         assert!((ta - tb).abs() < 1e-4, "{ta} vs {tb}");
         assert!(
@@ -1163,7 +1074,7 @@ mod tests {
                 ..quick()
             },
             Resolution {
-                fluid: 20,
+                panels: 20,
                 ..quick()
             },
             Resolution {
@@ -1214,17 +1125,17 @@ mod tests {
         // 2.06e-2 in time.
         for lambda in [100.0, 0.1] {
             let ch = Chamber::new(lambda, 2.0).unwrap();
-            let m = crate::matrices::ModalMatrices::new(
+            let m = crate::small::matrices::ModalMatrices::new(
                 crate::Truncation::with_fluid_modes(12, 256).unwrap(),
                 ch,
             );
             let diff = |delta: f64| {
                 let v0 = InitialVolume::from_ratio(Excess::new(delta).unwrap(), 0.01).unwrap();
                 let until = Until::FirstMax;
-                let small = crate::dynamics::simulate(
+                let small = crate::small::dynamics::simulate(
                     &m,
                     v0,
-                    crate::dynamics::Options {
+                    crate::small::dynamics::Options {
                         until,
                         ..Default::default()
                     },
@@ -1234,7 +1145,7 @@ mod tests {
                 let fin = run(
                     delta,
                     lambda,
-                    Resolution::default(),
+                    Resolution::DYNAMICS,
                     Options {
                         until,
                         ..Options::default()
@@ -1267,7 +1178,7 @@ mod tests {
         let d = Excess::new(0.05).unwrap();
         let ch = Chamber::new(1.0, 2.0).unwrap();
         let v0 = InitialVolume::from_ratio(d, 0.01).unwrap();
-        let res = Resolution::default();
+        let res = Resolution::DYNAMICS;
         let run = simulate(
             ch,
             v0,
@@ -1290,7 +1201,7 @@ mod tests {
             let lagrange = (&fl.mass * &ev.qdd + &fl.mass_rate - &fl.energy_gradient * 0.5) / 1.0;
             let bernoulli = m.pressure_force(&q, &ev.pressure_jump);
             let (_, gm) = m.constraints(&q);
-            let z = orthogonal_complement(&gm.transpose());
+            let z = tangent_basis(&gm.transpose());
             let (a, b) = (z.transpose() * &lagrange, z.transpose() * &bernoulli);
             worst.0 = worst.0.max((&a - &b).amax() / a.amax());
             let pbar = m.mean_pressure(&q, &ev.pressure_jump);
@@ -1350,7 +1261,7 @@ mod tests {
                     1.0,
                     Resolution {
                         modes,
-                        fluid: 64,
+                        panels: 64,
                         grid: 64,
                     },
                 );

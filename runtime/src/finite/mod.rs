@@ -12,7 +12,7 @@
 //! let (e, exact) = (Elastica::mode(d, 2, 64)?, ExactElastica::new(d, 2)?);
 //! assert!((e.fx0 - exact.fx).abs() < 1e-10);
 //! // Finite-Delta growth rate about the second mode: larger than at Delta -> 0 (claim FIN-1).
-//! let s = rayleigh_ritz(d, Chamber::new(0.1, 2.0)?, About::Second, Resolution::default(), Kinematics::Consistent)?;
+//! let s = rayleigh_ritz(d, Chamber::new(0.1, 2.0)?, About::Second, Resolution::STABILITY, Kinematics::Consistent)?;
 //! assert!((s.rate - 4.7293571).abs() < 1e-6);
 //! # Ok::<(), fluttering_runtime::Error>(())
 //! ```
@@ -21,6 +21,9 @@ pub mod chebyshev;
 pub mod dynamics;
 pub mod elliptic;
 pub mod fluid;
+mod inertia;
+pub mod resolution;
+mod sheet;
 pub mod stability;
 pub mod statics;
 pub mod strong_form;

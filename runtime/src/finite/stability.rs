@@ -18,7 +18,7 @@
 //! use fluttering_runtime::stability::About;
 //! use fluttering_runtime::Excess;
 //! // Assembled once per (Delta, L_y); each lambda is then one small eigen-solve.
-//! let p = FiniteProblem::new(Excess::new(0.1)?, 2.0, About::First, Resolution::default(), Kinematics::Consistent)?;
+//! let p = FiniteProblem::new(Excess::new(0.1)?, 2.0, About::First, Resolution::STABILITY, Kinematics::Consistent)?;
 //! let (a, b) = (p.at(0.1)?.rate, p.at(10.0)?.rate);
 //! assert!(a < b); // omega grows with the mass ratio
 //! # Ok::<(), fluttering_runtime::Error>(())
@@ -26,15 +26,13 @@
 
 use super::chebyshev::Grid;
 use super::fluid::FluidOperator;
+use super::inertia::Pencil;
+use super::sheet::elastica_inside;
 use super::statics::Elastica;
-use crate::stability::About;
-use crate::{Chamber, Error, Excess};
+use crate::linalg::{tangent_basis, MAX_SWEEPS};
+use crate::{About, Chamber, Error, Excess};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
-
-/// Iteration bound of the dense eigen and singular-value solvers (nalgebra's default is
-/// unbounded, which loops forever on a non-finite matrix).
-pub(crate) const MAX_SWEEPS: usize = 10_000;
 
 /// Which linearized kinematic condition.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -45,47 +43,7 @@ pub enum Kinematics {
     Printed,
 }
 
-/// Resolution of a finite-Δ stability solve.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Resolution {
-    /// Cosine basis functions $k = 0..n_b - 1$.
-    pub basis: usize,
-    /// Fluid panels.
-    pub fluid: usize,
-    /// Chebyshev degree of the base state.
-    pub base: usize,
-}
-
-impl Resolution {
-    /// A typed error unless `basis` is in 4..=128, `fluid` in 16..=2048 (the dense BIE is
-    /// O(n^2) in memory) and `base` in 8..=256, and the fluid resolves the basis (`fluid` >=
-    /// 4 `basis`: below that the discrete added mass loses definiteness, FINITE-METHOD §8.6).
-    pub fn check(self) -> Result<Resolution, Error> {
-        within("basis", self.basis, 4, 128)?;
-        within("fluid panels", self.fluid, 16.max(4 * self.basis), 2048)?;
-        within("base degree", self.base, 8, 256)?;
-        Ok(self)
-    }
-}
-
-impl Default for Resolution {
-    fn default() -> Self {
-        Resolution {
-            basis: 32,
-            fluid: 160,
-            base: 64,
-        }
-    }
-}
-
-/// A typed error naming `name` unless the resolution `v` is in `lo..=hi`.
-pub(crate) fn within(name: &'static str, v: usize, lo: usize, hi: usize) -> Result<(), Error> {
-    if (lo..=hi).contains(&v) {
-        Ok(())
-    } else {
-        Err(Error::parameter(name, v as f64, format!("in {lo}..={hi}")))
-    }
-}
+pub use super::resolution::Resolution;
 
 /// The result: eigenvalues ascending in $\mu$, and the principal mode.
 #[derive(Clone, Debug)]
@@ -144,13 +102,13 @@ impl FiniteProblem {
         kin: Kinematics,
     ) -> Result<FiniteProblem, Error> {
         let ly = crate::params::positive("L_y", ly)?;
-        let res = res.check()?;
-        let base = Elastica::mode(delta, about.mode(), res.base)?;
+        let res = res.check_stability()?;
+        let base = Elastica::mode(delta, about.mode(), res.grid)?;
         let lx = 1.0 - delta.get();
-        inside_the_chamber(&base, ly)?;
-        let grid = Grid::new((4 * res.basis).clamp(96, 256));
+        elastica_inside("finite stability", &base, ly)?;
+        let grid = Grid::new((4 * res.modes).clamp(96, 256));
         let n1 = grid.len();
-        let nb = res.basis;
+        let nb = res.modes;
         let th = DVector::from_iterator(n1, grid.s.iter().map(|&s| base.angle(s)));
         let (sn, cs) = (th.map(f64::sin), th.map(f64::cos));
         let phi = DMatrix::from_fn(n1, nb, |i, k| (k as f64 * PI * grid.s[i]).cos());
@@ -178,7 +136,7 @@ impl FiniteProblem {
             );
         let ms = gram(&xh, &xh) + gram(&yh, &yh);
         // Fluid: mu[u_n] on the graded nodes, u_n interpolated from the Chebyshev grid.
-        let op = FluidOperator::new(|s| base.position(s), lx, ly, res.fluid, 6.0);
+        let op = FluidOperator::new(|s| base.position(s), lx, ly, res.panels, 6.0);
         let wf = op.weights();
         let to_nodes = grid.interpolation_matrix(&op.s);
         let mu_nodes = jumps(&op, &grid, &to_nodes, &fluid_input)?;
@@ -216,7 +174,7 @@ impl FiniteProblem {
             .filter(|&&s| s > 1e-12 * smax)
             .count();
         let range = DMatrix::from_fn(nb, rank, |r, c| u[(r, order[c])]);
-        let z = orthogonal_complement(&range);
+        let z = tangent_basis(&range);
         let sym = |m: DMatrix<f64>| (&m + m.transpose()) * 0.5;
         let normals =
             op.s.iter()
@@ -300,7 +258,7 @@ impl FiniteProblem {
 
     /// The flow and pressure of the principal eigenmode of `spectrum` (computed by [`Self::at`]
     /// at this `lambda`) at `points` in the chamber, off the sheet, with the convention of
-    /// [`crate::fields::grid`]: $\phi$, $u$, $v$ per unit $\sigma$ ($u_n = \hat\eta$), and
+    /// [`crate::small::fields::grid`]: $\phi$, $u$, $v$ per unit $\sigma$ ($u_n = \hat\eta$), and
     /// $p = -(\sigma^2/\lambda)[\phi - \phi(\mathbf x_{ref})]$ with the reference point
     /// $((1 - \Delta)/2, -L_y/2)$ of FINITE-METHOD §1 (the potential's constant is arbitrary
     /// here, unlike the small-amplitude Fourier solution). Accurate a few panel lengths away from
@@ -310,7 +268,7 @@ impl FiniteProblem {
         spectrum: &FiniteSpectrum,
         lambda: f64,
         points: &[(f64, f64)],
-    ) -> Vec<crate::fields::FieldPoint> {
+    ) -> Vec<crate::small::fields::FieldPoint> {
         let mu_jump = &self.mu_nodes * &spectrum.coefficients;
         let sigma2 = -spectrum.principal;
         let (phi_ref, _) = self
@@ -320,7 +278,7 @@ impl FiniteProblem {
             .iter()
             .map(|&(x, y)| {
                 let (phi, [u, v]) = self.op.field(mu_jump.as_slice(), &self.normals, (x, y));
-                crate::fields::FieldPoint {
+                crate::small::fields::FieldPoint {
                     x,
                     y,
                     phi,
@@ -330,83 +288,6 @@ impl FiniteProblem {
                 }
             })
             .collect()
-    }
-}
-
-/// The inertia $M_s + M_f/\lambda$ in units of $1/s$, $s = \min(1, \lambda)$: the factors `sheet`
-/// $= s$ of $M_s$ and `fluid` $= s/\lambda$ of $M_f$, both at most 1. The scaled inertia is $O(1)$
-/// for every $\lambda > 0$, so $M_f/\lambda$ cannot overflow, and eigenvalues of order $\lambda$
-/// come out as $O(1)$ multiples of $s$ (measured unscaled: the rate was 0 at $\lambda = 10^{-200}$,
-/// NaN at $10^{-300}$, and the nonlinear step inf at subnormal $\lambda$). Every finite-Delta solve
-/// with the fluid's inertia uses it: [`Pencil`], the strong form, the nonlinear KKT system.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct InertiaScale {
-    /// $s$.
-    pub sheet: f64,
-    /// $s/\lambda$.
-    pub fluid: f64,
-}
-
-impl InertiaScale {
-    pub fn new(lambda: f64) -> InertiaScale {
-        let sheet = lambda.min(1.0);
-        InertiaScale {
-            sheet,
-            fluid: sheet / lambda,
-        }
-    }
-
-    /// $\sqrt{|\mu|} = \sqrt{|\nu|}\sqrt s$ for an eigenvalue $\nu = \mu/s$ (no underflow of
-    /// $\nu s$).
-    pub fn rate(self, nu: f64) -> f64 {
-        nu.abs().sqrt() * self.sheet.sqrt()
-    }
-}
-
-/// The symmetric pencil $K c = \mu\,(M_s + M_f/\lambda)\,c$ (mass positive definite), solved as
-/// $K c = \nu\,(sM_s + (s/\lambda)M_f)\,c$, $\mu = s\nu$ ([`InertiaScale`]).
-pub(crate) struct Pencil {
-    /// $\nu$, ascending.
-    pub nu: DVector<f64>,
-    /// The units of the mass.
-    pub scale: InertiaScale,
-    /// The eigenvectors $c$, orthonormal in the scaled mass, one column per $\nu$.
-    pub vectors: DMatrix<f64>,
-}
-
-impl Pencil {
-    pub fn new(
-        k: &DMatrix<f64>,
-        ms: &DMatrix<f64>,
-        mf: &DMatrix<f64>,
-        lambda: f64,
-        what: &'static str,
-    ) -> Result<Pencil, Error> {
-        let fail = |why: &str| Error::Numerical {
-            what,
-            why: why.into(),
-        };
-        let scale = InertiaScale::new(lambda);
-        let mass = ms * scale.sheet + mf * scale.fluid;
-        let chol = mass.cholesky().ok_or_else(|| {
-            fail("the mass matrix is not positive definite (increase the fluid resolution; at least 4 modes)")
-        })?;
-        let li = chol
-            .l()
-            .try_inverse()
-            .ok_or_else(|| fail("singular Cholesky factor"))?;
-        let a = &li * k * li.transpose();
-        let eig =
-            nalgebra::SymmetricEigen::try_new((&a + a.transpose()) * 0.5, f64::EPSILON, MAX_SWEEPS)
-                .ok_or_else(|| fail("the symmetric eigen-solve did not converge"))?;
-        let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
-        order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
-        let vectors = li.transpose() * eig.eigenvectors.select_columns(&order);
-        Ok(Pencil {
-            nu: DVector::from_iterator(order.len(), order.iter().map(|&i| eig.eigenvalues[i])),
-            scale,
-            vectors,
-        })
     }
 }
 
@@ -428,54 +309,6 @@ pub(crate) fn jumps(
         })
 }
 
-/// An orthonormal basis of the orthogonal complement of the span of the `r` independent
-/// columns of `m` ($n \times r$): the last $n - r$ columns of the Householder QR of $[m \mid I]$,
-/// whose first $r$ columns span $m$.
-pub(crate) fn orthogonal_complement(m: &DMatrix<f64>) -> DMatrix<f64> {
-    let (n, r) = m.shape();
-    let mut aug = DMatrix::zeros(n, r + n);
-    aug.view_mut((0, 0), (n, r)).copy_from(m);
-    aug.view_mut((0, r), (n, n)).fill_with_identity();
-    aug.qr().q().columns(r, n - r).into_owned()
-}
-
-/// A typed error unless the sheet lies inside the chamber: its excursion in $y$ less than the
-/// chamber height (the periodic images must not touch it) and $0 \le x \le L_x$ between the
-/// walls (past an end angle of 90 degrees the elastica would cross them).
-pub(crate) fn inside_the_chamber(base: &Elastica, ly: f64) -> Result<(), Error> {
-    let lx = 1.0 - base.delta;
-    let pts: Vec<(f64, f64)> = (0..=400).map(|i| base.position(i as f64 / 400.0)).collect();
-    let (min_y, max_y) = pts
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-            (a.min(p.1), b.max(p.1))
-        });
-    let (min_x, max_x) = pts
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-            (a.min(p.0), b.max(p.0))
-        });
-    let fail = |why: String| {
-        Err(Error::Numerical {
-            what: "finite stability",
-            why,
-        })
-    };
-    if (max_y - min_y).is_nan() || max_y - min_y >= ly {
-        return fail(format!(
-            "the sheet spans {:.4} in y, not inside the chamber height L_y = {ly}",
-            max_y - min_y
-        ));
-    }
-    let tol = 1e-9 * lx.max(1e-300);
-    if min_x.is_nan() || max_x.is_nan() || min_x < -tol || max_x > lx + tol {
-        return fail(format!(
-            "the sheet leaves the walls: x spans [{min_x:.4}, {max_x:.4}], the chamber [0, {lx:.4}]"
-        ));
-    }
-    Ok(())
-}
-
 /// Rayleigh–Ritz linear stability at finite Δ about `about` (one $\lambda$).
 pub fn rayleigh_ritz(
     delta: Excess,
@@ -490,7 +323,7 @@ pub fn rayleigh_ritz(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::matrices::ModalMatrices;
+    use crate::small::matrices::ModalMatrices;
     use crate::Truncation;
 
     fn small(about: About, lambda: f64) -> f64 {
@@ -498,7 +331,8 @@ mod tests {
             Truncation::with_fluid_modes(32, 512).unwrap(),
             Chamber::new(lambda, 2.0).unwrap(),
         );
-        let s = crate::stability::Spectrum::new(&m, about, Excess::new(0.01).unwrap()).unwrap();
+        let s =
+            crate::small::stability::Spectrum::new(&m, about, Excess::new(0.01).unwrap()).unwrap();
         let p = s.principal().unwrap();
         if about == About::Second {
             p.sigma.re
@@ -517,7 +351,7 @@ mod tests {
                         Excess::new(d).unwrap(),
                         Chamber::new(lambda, 2.0).unwrap(),
                         about,
-                        Resolution::default(),
+                        Resolution::STABILITY,
                         Kinematics::Consistent,
                     )
                     .unwrap()
@@ -546,9 +380,9 @@ mod tests {
         // M_f/lambda overflowed: the rate came out 0 at lambda = 1e-200, NaN at 1e-300 and
         // subnormal lambda.
         let res = Resolution {
-            basis: 6,
-            fluid: 32,
-            base: 32,
+            modes: 6,
+            panels: 32,
+            grid: 32,
         };
         let d = Excess::new(0.3).unwrap();
         let tiny = [1e-100, 1e-200, 1e-300, f64::MIN_POSITIVE / 4.0];
@@ -593,14 +427,19 @@ mod tests {
                 Truncation::with_fluid_modes(32, 512).unwrap(),
                 Chamber::new(lambda, 2.0).unwrap(),
             );
-            let s = crate::stability::Spectrum::new(&m, About::Second, Excess::new(0.01).unwrap())
-                .unwrap();
-            let small = crate::stability::compressibility(&m, s.principal().unwrap()).unwrap();
+            let s = crate::small::stability::Spectrum::new(
+                &m,
+                About::Second,
+                Excess::new(0.01).unwrap(),
+            )
+            .unwrap();
+            let small =
+                crate::small::stability::compressibility(&m, s.principal().unwrap()).unwrap();
             let fin = rayleigh_ritz(
                 Excess::new(1e-3).unwrap(),
                 Chamber::new(lambda, 2.0).unwrap(),
                 About::Second,
-                Resolution::default(),
+                Resolution::STABILITY,
                 Kinematics::Consistent,
             )
             .unwrap();
@@ -613,7 +452,7 @@ mod tests {
                 Excess::new(0.01).unwrap(),
                 Chamber::new(lambda, 2.0).unwrap(),
                 About::First,
-                Resolution::default(),
+                Resolution::STABILITY,
                 Kinematics::Consistent,
             )
             .unwrap();
@@ -632,13 +471,13 @@ mod tests {
             Excess::new(1e-3).unwrap(),
             2.0,
             about,
-            Resolution::default(),
+            Resolution::STABILITY,
             Kinematics::Consistent,
         )
         .unwrap();
         let spec = p.at(lambda).unwrap();
         // (1) The net flux through the sheet, int eta ds, returns through y = +-Ly/2.
-        let rule = crate::fields::unit_rule(40);
+        let rule = crate::small::fields::unit_rule(40);
         let lx = 1.0 - 1e-3;
         let top: Vec<(f64, f64)> = rule.iter().map(|&(x, _)| (lx * x, 1.0)).collect();
         let across: f64 = p
@@ -659,20 +498,20 @@ mod tests {
             Truncation::with_fluid_modes(32, 512).unwrap(),
             Chamber::new(lambda, 2.0).unwrap(),
         );
-        let mode = crate::stability::Spectrum::new(&m, about, Excess::new(1e-3).unwrap())
+        let mode = crate::small::stability::Spectrum::new(&m, about, Excess::new(1e-3).unwrap())
             .unwrap()
             .principal()
             .unwrap()
             .clone();
         let c = crate::Coefficients::new(Truncation::with_fluid_modes(32, 512).unwrap());
-        let flow = crate::fields::Flow::new(&c, 2.0, &mode.amplitudes);
+        let flow = crate::small::fields::Flow::new(&c, 2.0, &mode.amplitudes);
         let pts = [(0.3, 0.5), (0.6, -0.4), (0.1, 0.9), (0.8, -0.8)];
         let fin = p.fields(&spec, lambda, &pts);
         for (f, &(x, y)) in fin.iter().zip(&pts) {
             let side = if y > 0.0 {
-                crate::fields::Side::Upper
+                crate::small::fields::Side::Upper
             } else {
-                crate::fields::Side::Lower
+                crate::small::fields::Side::Lower
             };
             let [u, v] = flow.velocity(x, y, side);
             let scale = u.hypot(v);
@@ -692,7 +531,7 @@ mod tests {
             d,
             0.05,
             About::First,
-            Resolution::default(),
+            Resolution::STABILITY,
             Kinematics::Consistent
         )
         .is_err());
@@ -700,7 +539,7 @@ mod tests {
             d,
             f64::NAN,
             About::First,
-            Resolution::default(),
+            Resolution::STABILITY,
             Kinematics::Consistent
         )
         .is_err());
@@ -708,7 +547,7 @@ mod tests {
             d,
             2.0,
             About::Second,
-            Resolution::default(),
+            Resolution::STABILITY,
             Kinematics::Consistent,
         )
         .unwrap();
@@ -722,7 +561,7 @@ mod tests {
                 Excess::new(0.1).unwrap(),
                 Chamber::new(0.01, 2.0).unwrap(),
                 About::First,
-                Resolution::default(),
+                Resolution::STABILITY,
                 k,
             )
             .unwrap()

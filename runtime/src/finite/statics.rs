@@ -211,7 +211,7 @@ impl Elastica {
     /// The p = 0 buckling mode `mode` (1 or 2) for $\Delta$, on a grid of degree `degree`.
     pub fn mode(delta: Excess, mode: usize, degree: usize) -> Result<Elastica, Error> {
         if !(1..=2).contains(&mode) {
-            return Err(Error::parameter("mode", mode as f64, "1 or 2"));
+            return Err(Error::out_of_range("mode", mode as f64, "1 or 2"));
         }
         let grid = Grid::new(degree.clamp(8, 256));
         let d = delta.get();
@@ -241,7 +241,7 @@ impl Elastica {
     pub fn with_volume(v0: InitialVolume, degree: usize) -> Result<Elastica, Error> {
         if let Some(limit) = volume_limit(v0.delta()) {
             if v0.get() >= limit {
-                return Err(Error::parameter(
+                return Err(Error::out_of_range(
                     "v_du(0)",
                     v0.get(),
                     format!(
@@ -252,18 +252,20 @@ impl Elastica {
         }
         let grid = Grid::new(degree.clamp(8, 256));
         let d = v0.delta().get();
-        let small = crate::statics::StaticState::solve(v0)?;
+        let small = crate::small::statics::StaticState::solve(v0)?;
         let p = small.p_ud();
         let (fx, fy) = match small.branch() {
-            crate::statics::Branch::Asymmetric => (4.0 * PI * PI, p / 2.0),
-            crate::statics::Branch::Symmetric => (small.fx(), p * (1.0 - d) / 2.0),
+            crate::small::statics::Branch::Asymmetric => (4.0 * PI * PI, p / 2.0),
+            crate::small::statics::Branch::Symmetric => (small.fx(), p * (1.0 - d) / 2.0),
         };
         let ys = DVector::from_iterator(
             grid.len(),
             grid.s.iter().map(|&s| match small.branch() {
-                crate::statics::Branch::Asymmetric => crate::statics::asymmetric_shape(d, p, s),
-                crate::statics::Branch::Symmetric => {
-                    crate::statics::symmetric_shape(d, small.z(), s)
+                crate::small::statics::Branch::Asymmetric => {
+                    crate::small::statics::asymmetric_shape(d, p, s)
+                }
+                crate::small::statics::Branch::Symmetric => {
+                    crate::small::statics::symmetric_shape(d, small.z(), s)
                 }
             }),
         );
@@ -273,16 +275,16 @@ impl Elastica {
 
     /// Which branch this equilibrium is on: symmetric when $y(1 - s) = y(s)$ (to 1e-8 of the
     /// crest), asymmetric otherwise.
-    pub fn branch(&self) -> crate::statics::Branch {
+    pub fn branch(&self) -> crate::small::statics::Branch {
         let crest = self.y.amax().max(f64::MIN_POSITIVE);
         let odd = (0..=20)
             .map(|i| i as f64 / 40.0)
             .map(|s| (self.position(s).1 - self.position(1.0 - s).1).abs())
             .fold(0.0, f64::max);
         if odd <= 1e-8 * crest {
-            crate::statics::Branch::Symmetric
+            crate::small::statics::Branch::Symmetric
         } else {
-            crate::statics::Branch::Asymmetric
+            crate::small::statics::Branch::Asymmetric
         }
     }
 
@@ -448,20 +450,20 @@ mod tests {
         let rel = |delta: f64| {
             let d = Excess::new(delta).unwrap();
             let (cr, lim) = (
-                crate::statics::v_critical(delta),
-                crate::statics::v_limit(delta),
+                crate::small::statics::v_critical(delta),
+                crate::small::statics::v_limit(delta),
             );
             let v = 0.5 * (cr + lim);
             let v0 = InitialVolume::new(d, v).unwrap();
-            let small = crate::statics::StaticState::solve(v0).unwrap();
-            assert_eq!(small.branch(), crate::statics::Branch::Symmetric);
+            let small = crate::small::statics::StaticState::solve(v0).unwrap();
+            assert_eq!(small.branch(), crate::small::statics::Branch::Symmetric);
             let e = Elastica::with_volume(v0, 64).unwrap();
-            assert_eq!(e.branch(), crate::statics::Branch::Symmetric);
+            assert_eq!(e.branch(), crate::small::statics::Branch::Symmetric);
             assert!((e.volume() - v).abs() < 1e-13);
             let z = e.fx0 / 4.0;
             let (vs, ps) = (
-                crate::statics::symmetric_volume(z) * delta.sqrt(),
-                crate::statics::symmetric_pressure(z) * delta.sqrt(),
+                crate::small::statics::symmetric_volume(z) * delta.sqrt(),
+                crate::small::statics::symmetric_pressure(z) * delta.sqrt(),
             );
             ((v - vs) / vs, (e.p_ud - ps) / ps)
         };
@@ -512,8 +514,8 @@ mod tests {
         let e = Elastica::with_volume(v0, 64).unwrap();
         assert!((e.volume() - v0.get()).abs() < 1e-14);
         // Close to the small-amplitude p_ud (O(Delta) correction).
-        let ps = crate::statics::asymmetric_pressure(v0.get());
+        let ps = crate::small::statics::asymmetric_pressure(v0.get());
         assert!((e.p_ud - ps).abs() < 0.05 * ps, "{} vs {ps}", e.p_ud);
-        assert_eq!(e.branch(), crate::statics::Branch::Asymmetric);
+        assert_eq!(e.branch(), crate::small::statics::Branch::Asymmetric);
     }
 }

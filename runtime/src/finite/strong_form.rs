@@ -24,19 +24,19 @@
 //! use fluttering_runtime::finite::strong_form::strong_form;
 //! use fluttering_runtime::stability::About;
 //! use fluttering_runtime::{Chamber, Excess};
-//! let s = strong_form(Excess::new(0.1)?, Chamber::new(0.1, 2.0)?, About::Second, 48, Resolution::default())?;
+//! let s = strong_form(Excess::new(0.1)?, Chamber::new(0.1, 2.0)?, About::Second, 48, Resolution::STABILITY)?;
 //! assert!((s.rate - 4.72935714872).abs() < 1e-9);
 //! # Ok::<(), fluttering_runtime::Error>(())
 //! ```
 
 use super::chebyshev::Grid;
 use super::fluid::FluidOperator;
-use super::stability::{
-    inside_the_chamber, jumps, orthogonal_complement, InertiaScale, Resolution, MAX_SWEEPS,
-};
+use super::inertia::InertiaScale;
+use super::sheet::elastica_inside;
+use super::stability::{jumps, Resolution};
 use super::statics::Elastica;
-use crate::stability::About;
-use crate::{Chamber, Error, Excess};
+use crate::linalg::{tangent_basis, MAX_SWEEPS};
+use crate::{About, Chamber, Error, Excess};
 use nalgebra::{DMatrix, DVector};
 
 /// The strong-form spectrum.
@@ -59,7 +59,7 @@ fn numerical(why: &str) -> Error {
 
 /// The strong-form solve with `degree` Chebyshev intervals for $\hat\theta$ (measured at
 /// Delta = 0.1: 3e-10 at 32, 1e-11 at 48 to 64) and the base state and fluid resolution of `res` (its `basis` is
-/// not used here). `degree` must be in 8..=256; `res.fluid` in 16..=2048.
+/// not used here). `degree` must be in 8..=256; `res.panels` in 16..=2048.
 pub fn strong_form(
     delta: Excess,
     chamber: Chamber,
@@ -69,12 +69,16 @@ pub fn strong_form(
 ) -> Result<StrongSpectrum, Error> {
     let (lambda, ly) = (chamber.lambda(), chamber.ly());
     if !(8..=256).contains(&degree) {
-        return Err(Error::parameter("degree", degree as f64, "in 8..=256"));
+        return Err(Error::out_of_range(
+            "collocation degree",
+            degree as f64,
+            "in 8..=256",
+        ));
     }
     // The strong form has no cosine basis: check the fluid and base against the smallest one.
-    let res = Resolution { basis: 4, ..res }.check()?;
-    let base = Elastica::mode(delta, about.mode(), res.base)?;
-    inside_the_chamber(&base, ly)?;
+    let res = Resolution { modes: 4, ..res }.check_stability()?;
+    let base = Elastica::mode(delta, about.mode(), res.grid)?;
+    elastica_inside("finite stability (strong form)", &base, ly)?;
     let lx = 1.0 - delta.get();
     let grid = Grid::new(degree);
     let n1 = grid.len();
@@ -83,7 +87,7 @@ pub fn strong_form(
     let yh = &grid.int * DMatrix::from_diagonal(&DVector::from_column_slice(&cs));
     let eta = DMatrix::from_fn(n1, n1, |i, j| -sn[i] * xh[(i, j)] + cs[i] * yh[(i, j)]);
     // mu[eta] on the fluid nodes for each nodal unit theta_hat.
-    let op = FluidOperator::new(|s| base.position(s), lx, ly, res.fluid, 6.0);
+    let op = FluidOperator::new(|s| base.position(s), lx, ly, res.panels, 6.0);
     let nf = op.s.len();
     let mu = jumps(&op, &grid, &grid.interpolation_matrix(&op.s), &eta)?;
     let anti = op.antiderivative(&grid.s);
@@ -104,10 +108,10 @@ pub fn strong_form(
         2 => xh[(n1 - 1, j)],
         _ => yh[(n1 - 1, j)],
     });
-    let null = orthogonal_complement(&conditions);
+    let null = tangent_basis(&conditions);
     let ni = n1 - 2;
     let reactions = DMatrix::from_fn(ni, 2, |i, r| if r == 0 { sn[i + 1] } else { -cs[i + 1] });
-    let proj = orthogonal_complement(&reactions);
+    let proj = tangent_basis(&reactions);
     let fx = base.fx0;
     let a_full = DMatrix::from_fn(ni, n1, |i, j| {
         grid.d2[(i + 1, j)] + if j == i + 1 { fx * cs[i + 1] } else { 0.0 }
@@ -178,9 +182,9 @@ mod tests {
                     Chamber::new(lambda, 2.0).unwrap(),
                 );
                 let res = Resolution {
-                    basis: 64,
-                    fluid: 256,
-                    base: 64,
+                    modes: 64,
+                    panels: 256,
+                    grid: 64,
                 };
                 let rr = rayleigh_ritz(d, ch, about, res, Kinematics::Consistent).unwrap();
                 let sf = strong_form(d, ch, about, 64, res).unwrap();

@@ -6,7 +6,7 @@
 //! so the state $(A, \dot A)$ evolves by an ODE. $T$ is constant and block-diagonal by parity,
 //! so $T^{-1}V$ and $T^{-1}C$ are formed once per block and each right-hand side costs two
 //! block matrix-vector products, without allocation. The same [`ModalMatrices`] feed this and
-//! the eigen-solve of [`crate::stability`].
+//! the eigen-solve of [`crate::small::stability`].
 //!
 //! After every accepted step the state is projected back onto the constraint manifold
 //! ($A \to A\sqrt{\Delta/CA\cdot A}$, then $\dot A$ projected in the $T$-metric onto
@@ -28,13 +28,16 @@
 //! # Ok::<(), fluttering_runtime::Error>(())
 //! ```
 
+use crate::error::Event;
 use crate::integrator::{Dop853, System};
-use crate::matrices::{ModalMatrices, Parity};
-use crate::statics::StaticState;
-use crate::{fields, stability, Error, Excess, InitialVolume};
+use crate::run::{self, stop_time, EventDetector, Rates};
+pub use crate::run::{Energies, Options, Sample, Summary, Until};
+use crate::small::matrices::{ModalMatrices, Parity};
+use crate::small::statics::StaticState;
+use crate::small::{fields, stability};
+use crate::{Error, Excess, InitialVolume};
 use fluttering_derive::Coefficients;
 use nalgebra::DMatrix;
-use std::f64::consts::PI;
 
 /// One parity block of $T^{-1}V$ and $T^{-1}C$ (row-major).
 #[derive(Clone, Debug)]
@@ -232,210 +235,12 @@ impl System for Model {
     }
 }
 
-/// Energies of a state: $E^k_{sh} = \frac14|\dot A|^2$, $E^p_{sh} = VA\cdot A$,
-/// $E_f = T\dot A\cdot\dot A - E^k_{sh}$, and the total $E = T\dot A\cdot\dot A + VA\cdot A$.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-pub struct Energies {
-    /// $E^k_{sh}$.
-    pub sheet_kinetic: f64,
-    /// $E^p_{sh}$.
-    pub sheet_potential: f64,
-    /// $E_f$.
-    pub fluid: f64,
-    /// $E$.
-    pub total: f64,
-}
-
-/// When a simulation stops.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Until {
-    /// At $t_p$ (the default).
-    Peak,
-    /// At the first maximum of $y(1/2, t)$.
-    FirstMax,
-    /// At a fixed time.
-    Time(f64),
-}
-
-/// Integration options.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Options {
-    /// Stop condition.
-    pub until: Until,
-    /// Relative tolerance (default $10^{-12}$).
-    pub rtol: f64,
-    /// Absolute tolerance relative to $\sqrt\Delta$ (default $10^{-14}$).
-    pub atol_scale: f64,
-    /// Record the state at every accepted step and event.
-    pub record: bool,
-    /// Bound on accepted steps (default $10^6$: a paper-size run takes 50 to 5000; the bound turns
-    /// a run that cannot finish, e.g. very large N at a tiny tolerance, into an error, not a hang).
-    pub max_steps: usize,
-}
-
-impl Default for Options {
-    fn default() -> Self {
-        Options {
-            until: Until::Peak,
-            rtol: 1e-12,
-            atol_scale: 1e-14,
-            record: false,
-            max_steps: 1_000_000,
-        }
-    }
-}
-
-/// A recorded state with its derived quantities.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct Sample {
-    /// Time.
-    pub t: f64,
-    /// $A_n$.
-    pub a: Vec<f64>,
-    /// $\dot A_n$.
-    pub da: Vec<f64>,
-    /// $F_x$.
-    pub fx: f64,
-    /// Energies.
-    pub energies: Energies,
-    /// $\bar p_{ud}$ from the fields.
-    pub p_bar: f64,
-    /// $v_{du}$ from the fields.
-    pub v_du: f64,
-    /// $y(1/2, t)$.
-    pub y_mid: f64,
-}
-
-/// The summary of one run (JSON keys of `fluttering simulate`).
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct Summary {
-    /// Highest growth rate about the second mode for the same N, M.
-    pub sigma: f64,
-    /// $t_p$, if reached.
-    pub t_peak: Option<f64>,
-    /// $\sigma t_p$.
-    pub sigma_t_peak: Option<f64>,
-    /// $E^k_{sh}(t_p)$.
-    pub e_sheet_kinetic_peak: Option<f64>,
-    /// $E_f(t_p)$.
-    pub e_fluid_peak: Option<f64>,
-    /// $E^p_{sh}(t_p)$.
-    pub e_sheet_potential_peak: Option<f64>,
-    /// $\bar p_{ud}(t_p)$.
-    pub p_bar_peak: Option<f64>,
-    /// Time of the first maximum of $y(1/2, t)$.
-    pub midpoint_max_t: Option<f64>,
-    /// The first maximum of $y(1/2, t)$.
-    pub midpoint_max: Option<f64>,
-    /// $\max |E - E_0|/E_0$ over the steps.
-    pub energy_drift: f64,
-    /// $\max |CA\cdot A - \Delta|/\Delta$ over the steps.
-    pub constraint_drift: f64,
-    /// Final time.
-    pub t_end: f64,
-    /// Accepted steps.
-    pub steps: usize,
-    /// Right-hand-side evaluations.
-    pub evaluations: usize,
-}
-
-impl Summary {
-    /// A run at growth rate `sigma` that has reached nothing yet.
-    pub(crate) fn new(sigma: f64) -> Summary {
-        Summary {
-            sigma,
-            t_peak: None,
-            sigma_t_peak: None,
-            e_sheet_kinetic_peak: None,
-            e_fluid_peak: None,
-            e_sheet_potential_peak: None,
-            p_bar_peak: None,
-            midpoint_max_t: None,
-            midpoint_max: None,
-            energy_drift: 0.0,
-            constraint_drift: 0.0,
-            t_end: 0.0,
-            steps: 0,
-            evaluations: 0,
-        }
-    }
-
-    /// Record the peak time `t` with the energies and $\bar p_{ud}$ there.
-    pub(crate) fn record_peak(&mut self, t: f64, energies: Energies, p_bar: f64) {
-        self.t_peak = Some(t);
-        self.sigma_t_peak = Some(self.sigma * t);
-        self.e_sheet_kinetic_peak = Some(energies.sheet_kinetic);
-        self.e_fluid_peak = Some(energies.fluid);
-        self.e_sheet_potential_peak = Some(energies.sheet_potential);
-        self.p_bar_peak = Some(p_bar);
-    }
-}
-
-/// When a run stops at the latest: the time of [`Until::Time`], or for the events the bound
-/// $4(\ln(\Delta^{1/2}/v_{du}(0)) + 10)/\sigma$ ($\sigma t_p \sim \ln(c\Delta^{1/2}/v_{du}(0))$ with
-/// $c \sim 3$: four times that, plus margin). $v_{du}(0) = 0$ is the second-mode equilibrium and
-/// never peaks: an error. Shared with the nonlinear stepper.
-pub(crate) fn stop_time(until: Until, v0: InitialVolume, sigma: f64) -> Result<f64, Error> {
-    match until {
-        Until::Time(t) if t.is_finite() && t > 0.0 => Ok(t),
-        Until::Time(t) => Err(Error::parameter(
-            "until",
-            t,
-            "a finite time > 0, or peak, or first-max",
-        )),
-        _ if v0.get() == 0.0 => Err(Error::Numerical {
-            what: "simulation",
-            why: "v_du(0) = 0 is the second-mode equilibrium: it never peaks".into(),
-        }),
-        _ => {
-            let log = (v0.delta().get().sqrt() / v0.get()).ln().max(1.0);
-            Ok(4.0 * (log + 10.0) / sigma)
-        }
-    }
-}
-
-/// The error of a run that reached its bound `t_end` without the event `until` asks for.
-pub(crate) fn unreached(until: Until, t_end: f64) -> Error {
-    Error::Numerical {
-        what: "simulation",
-        why: format!(
-            "no {} by t = {t_end} (4 (ln(Delta^(1/2)/v_du(0)) + 10)/sigma)",
-            if until == Until::Peak {
-                "peak of the sheet's energy release"
-            } else {
-                "maximum of y(1/2, t)"
-            }
-        ),
-    }
-}
-
-/// Brent's stopping rule for event times: converged to 4 ulp (shared with the nonlinear stepper).
-pub(crate) struct RootTolerance;
-impl roots::Convergency<f64> for RootTolerance {
-    fn is_root_found(&mut self, y: f64) -> bool {
-        y == 0.0
-    }
-    fn is_converged(&mut self, a: f64, b: f64) -> bool {
-        (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs())
-    }
-    fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
-        iter >= 200
-    }
-}
-
-/// Locate a sign change of `g(state)` in the last step by Brent's method on the dense output.
-fn locate(solver: &Dop853, n2: usize, g: impl Fn(&[f64]) -> f64) -> Result<f64, Error> {
-    let buf = std::cell::RefCell::new(vec![0.0; n2]);
-    let f = |t: f64| {
-        let mut b = buf.borrow_mut();
-        solver.dense(t, &mut b);
-        g(&b)
-    };
-    roots::find_root_brent(solver.x_old(), solver.x(), f, &mut RootTolerance).map_err(|e| {
-        Error::Numerical {
-            what: "event location",
-            why: format!("{e:?}"),
-        }
+/// Locate the root of `g(state)` in the last step by Brent's method on the dense output.
+fn locate_in_step(solver: &Dop853, n2: usize, g: impl Fn(&[f64]) -> f64) -> Result<f64, Error> {
+    let mut buf = vec![0.0; n2];
+    run::locate(solver.x_old(), solver.x(), |t| {
+        solver.dense(t, &mut buf);
+        g(&buf)
     })
 }
 
@@ -454,8 +259,7 @@ pub fn simulate(
     let mut y = vec![0.0; 2 * n];
     y[..n].copy_from_slice(&a0);
     let e0 = model.energies(&y[..n], &y[n..]).total;
-    let threshold = (e0 + PI * PI * delta.get()) / 2.0;
-    let mid0 = model.midpoint(&y[..n]);
+    let detector = EventDetector::new(e0, model.midpoint(&y[..n]), delta.get());
     let atol = options.atol_scale * delta.get().sqrt();
     let mut solver = Dop853::new(&mut model, 0.0, &y, options.rtol, atol, options.max_steps)?;
 
@@ -478,16 +282,20 @@ pub fn simulate(
     if options.record {
         record(&mut model, 0.0, &y, &mut samples);
     }
+    let rates = |model: &Model, s: &[f64]| Rates {
+        potential: model.potential_rate(&s[..n], &s[n..]),
+        midpoint: model.midpoint_rate(&s[n..]),
+    };
     let mut summary = Summary::new(sigma);
     let mut start = y.clone();
     let mut buf = vec![0.0; 2 * n];
     let mut done = false;
     while !done {
         if solver.x() >= t_end {
-            if matches!(options.until, Until::Time(_)) {
-                break;
+            match options.until.event() {
+                None => break,
+                Some(event) => return Err(Error::NeverPeaks { event, t_end }),
             }
-            return Err(unreached(options.until, t_end));
         }
         solver.step(&mut model, t_end)?;
         let end = solver.y().to_vec();
@@ -497,52 +305,35 @@ pub fn simulate(
         let cd = ((model.constraint(&end[..n]) - delta.get()) / delta.get()).abs();
         summary.constraint_drift = summary.constraint_drift.max(cd);
 
-        let mut events: Vec<(f64, bool)> = Vec::new(); // (time, is_peak)
-                                                       // t_p: dE_p/dt from - to +, with E_p below the threshold.
-        if summary.t_peak.is_none() {
-            let g0 = model.potential_rate(&start[..n], &start[n..]);
-            let g1 = model.potential_rate(&end[..n], &end[n..]);
-            if g0 < 0.0 && g1 >= 0.0 {
-                let t = locate(&solver, 2 * n, |s| model.potential_rate(&s[..n], &s[n..]))?;
-                solver.dense(t, &mut buf);
-                if model.energies(&buf[..n], &buf[n..]).sheet_potential < threshold {
-                    events.push((t, true));
-                }
+        let mut events: Vec<(f64, Event)> = Vec::new();
+        for event in detector.bracketed(&summary, rates(&model, &start), rates(&model, &end)) {
+            let t = locate_in_step(&solver, 2 * n, |s| match event {
+                Event::Peak => model.potential_rate(&s[..n], &s[n..]),
+                Event::FirstMax => model.midpoint_rate(&s[n..]),
+            })?;
+            solver.dense(t, &mut buf);
+            let potential = model.energies(&buf[..n], &buf[n..]).sheet_potential;
+            if detector.counts(event, potential, model.midpoint(&buf[..n])) {
+                events.push((t, event));
             }
         }
-        if summary.midpoint_max_t.is_none() {
-            let g0 = model.midpoint_rate(&start[n..]);
-            let g1 = model.midpoint_rate(&end[n..]);
-            if g0 > 0.0 && g1 <= 0.0 {
-                let t = locate(&solver, 2 * n, |s| model.midpoint_rate(&s[n..]))?;
-                solver.dense(t, &mut buf);
-                if model.midpoint(&buf[..n]) > mid0 {
-                    events.push((t, false));
-                }
-            }
-        }
-        events.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for (t, is_peak) in events {
+        run::in_time_order(&mut events);
+        for (t, event) in events {
             solver.dense(t, &mut buf);
             let (a, da) = buf.split_at(n);
-            if is_peak {
-                let en = model.energies(a, da);
-                let (p, _) = model.pressure_and_volume(a, da);
-                summary.record_peak(t, en, p);
-            } else {
-                summary.midpoint_max_t = Some(t);
-                summary.midpoint_max = Some(model.midpoint(a));
+            match event {
+                Event::Peak => {
+                    let en = model.energies(a, da);
+                    let (p, _) = model.pressure_and_volume(a, da);
+                    summary.record_peak(t, en, p);
+                }
+                Event::FirstMax => summary.record_max(t, model.midpoint(a)),
             }
             if options.record {
                 let state = buf.clone();
                 record(&mut model, t, &state, &mut samples);
             }
-            let stop = match options.until {
-                Until::Peak => is_peak,
-                Until::FirstMax => !is_peak,
-                Until::Time(_) => false,
-            };
-            if stop {
+            if options.until.stops_at(event) {
                 summary.t_end = t;
                 done = true;
                 break;
@@ -569,6 +360,7 @@ pub fn simulate(
 mod tests {
     use super::*;
     use crate::{Chamber, Truncation};
+    use std::f64::consts::PI;
 
     fn run(n: usize, lambda: f64, ratio: f64, options: Options) -> (Summary, Vec<Sample>) {
         let m = ModalMatrices::new(

@@ -25,38 +25,18 @@
 //! # Ok::<(), fluttering_runtime::Error>(())
 //! ```
 
-use crate::fields;
-use crate::matrices::{AddedMass, ModalMatrices, Parity};
+use crate::linalg::{symmetric_pencil, tangent_basis};
+use crate::small::fields;
+use crate::small::matrices::{AddedMass, ModalMatrices, Parity};
 use crate::{Error, Excess};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
-/// The base state of the linearization.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum About {
-    /// The first buckling mode $A^0 = (2\sqrt\Delta/\pi)e_1$, $F^0 = \pi^2$ (stable: report $\omega$).
-    First,
-    /// The second buckling mode $A^0 = (\sqrt\Delta/\pi)e_2$, $F^0 = 4\pi^2$ (unstable: report $\sigma$).
-    Second,
-}
+pub use crate::params::About;
 
+/// The base states in the sheet modes of the small-amplitude model.
 impl About {
-    /// The mode number $j$ of the base state.
-    pub fn mode(self) -> usize {
-        match self {
-            About::First => 1,
-            About::Second => 2,
-        }
-    }
-
-    /// $F^0 = \pi^2 j^2$.
-    pub fn fx(self) -> f64 {
-        let j = self.mode() as f64;
-        PI * PI * j * j
-    }
-
     /// $A^0_n = \frac{2\sqrt\Delta}{\pi j}\delta_{nj}$: the buckled mode with $C A^0\cdot A^0 = \Delta$.
     pub fn base_amplitudes(self, n: usize, delta: f64) -> Vec<f64> {
         let j = self.mode();
@@ -69,15 +49,6 @@ impl About {
                 }
             })
             .collect()
-    }
-
-    /// The point where eigenfunctions are normalized: $\hat y(1/2) = 1$ about the second
-    /// mode, $\hat y(1/4) = 1$ about the first (figures eigenfunctions-2nd-mode, sigma-1st-mode).
-    pub fn normalization_point(self) -> f64 {
-        match self {
-            About::First => 0.25,
-            About::Second => 0.5,
-        }
     }
 }
 
@@ -119,68 +90,35 @@ fn blocks(c: &[f64]) -> Vec<(Option<Parity>, Vec<usize>)> {
     }
 }
 
-/// Orthonormal basis of the complement of `v` (a Householder reflector's other columns);
-/// the identity when `v` is zero.
-fn tangent_basis(v: &DVector<f64>) -> DMatrix<f64> {
-    let n = v.len();
-    let norm = v.norm();
-    if norm == 0.0 {
-        return DMatrix::identity(n, n);
-    }
-    let k = v.iamax();
-    let mut w = v / norm;
-    w[k] += w[k].signum();
-    let h = DMatrix::identity(n, n) - &w * w.transpose() * (2.0 / w.norm_squared());
-    let cols: Vec<usize> = (0..n).filter(|&j| j != k).collect();
-    h.select_columns(&cols)
+/// The tangent space of $c^T x = 0$ for one block's `c` ([`tangent_basis`]).
+fn tangent_of(c: &DVector<f64>) -> DMatrix<f64> {
+    tangent_basis(&DMatrix::from_column_slice(c.len(), 1, c.as_slice()))
 }
 
-/// Solve one block: eigenpairs $(\mu, x)$ with $x$ in the block's full coordinates.
+/// Solve one block: eigenpairs $(\mu, x)$ with $x$ in the block's full coordinates, $\mu$ the
+/// Rayleigh quotient of $x$: the reduction $L^{-1}K L^{-T}$ carries an absolute error
+/// $\sim\epsilon|K|$ into every eigenvalue, which for the small unstable $\mu$ at large N is
+/// $\sim 10^{-8}$ relative; the quotient's error is quadratic in the vector's.
 fn solve_block(
     t: &DMatrix<f64>,
     k: &DVector<f64>,
     c: &DVector<f64>,
 ) -> Result<Vec<(f64, DVector<f64>)>, Error> {
-    let z = tangent_basis(c);
+    let z = tangent_of(c);
     if z.ncols() == 0 {
         return Ok(Vec::new());
     }
     let kr = z.transpose() * DMatrix::from_diagonal(k) * &z;
     let tr = z.transpose() * t * &z;
-    let chol = tr.clone().cholesky().ok_or_else(|| Error::Numerical {
-        what: "linear stability",
-        why: "the mass matrix T is not positive definite on the tangent space".into(),
-    })?;
-    let l = chol.l();
-    let singular = || Error::Numerical {
-        what: "linear stability",
-        why: "singular Cholesky factor".into(),
-    };
-    // M = L^-1 K_r L^-T
-    let linv_k = l.solve_lower_triangular(&kr).ok_or_else(singular)?;
-    let m = l
-        .solve_lower_triangular(&linv_k.transpose())
-        .ok_or_else(singular)?;
-    let m = (&m + m.transpose()) * 0.5;
-    // Bounded, as the finite-Delta solvers' (symmetric_eigen() iterates without a bound).
-    let eig =
-        nalgebra::SymmetricEigen::try_new(m, f64::EPSILON, crate::finite::stability::MAX_SWEEPS)
-            .ok_or_else(|| Error::Numerical {
-                what: "linear stability",
-                why: "the symmetric eigen-solve did not converge".into(),
-            })?;
-    let lt = l.transpose();
-    let mut out = Vec::with_capacity(eig.eigenvalues.len());
-    for i in 0..eig.eigenvalues.len() {
-        let y = eig.eigenvectors.column(i).into_owned();
-        let x_r = lt.solve_upper_triangular(&y).ok_or_else(singular)?;
-        // The Rayleigh quotient of the eigenvector: the reduction L^-1 K L^-T carries an
-        // absolute error ~ eps |K| into every eigenvalue, which for the small unstable mu at
-        // large N is ~1e-8 relative; the quotient's error is quadratic in the vector's.
-        let mu = x_r.dot(&(&kr * &x_r)) / x_r.dot(&(&tr * &x_r));
-        out.push((mu, &z * x_r));
-    }
-    Ok(out)
+    let eig = symmetric_pencil(&kr, &tr, "linear stability")?;
+    Ok(eig
+        .vectors
+        .column_iter()
+        .map(|x_r| {
+            let mu = x_r.dot(&(&kr * x_r)) / x_r.dot(&(&tr * x_r));
+            (mu, &z * x_r)
+        })
+        .collect())
 }
 
 impl Spectrum {
@@ -189,7 +127,7 @@ impl Spectrum {
     pub fn new(m: &ModalMatrices, about: About, delta: Excess) -> Result<Spectrum, Error> {
         let n = m.truncation().sheet_modes();
         if n < 2 {
-            return Err(Error::parameter("N", n as f64, ">= 2"));
+            return Err(Error::out_of_range("N", n as f64, ">= 2"));
         }
         let a0 = about.base_amplitudes(n, delta.get());
         let c_full: Vec<f64> = (0..n).map(|i| m.c()[i] * a0[i]).collect();
@@ -273,7 +211,7 @@ impl Spectrum {
 /// The compressibility $\beta = \hat v_{du}/\hat{\bar p}_{ud}$ of an eigenmode, from the fields:
 /// $\hat v_{du} = 2\int_0^1\hat y$ and $\hat{\bar p}_{ud}$ the mean pressure jump of the flow
 /// driven by the acceleration $\sigma^2\bar A = -\mu\bar A$ (both by quadrature, see
-/// [`crate::fields`]). `None` where $\hat{\bar p}_{ud}$ vanishes (even modes).
+/// [`crate::small::fields`]). `None` where $\hat{\bar p}_{ud}$ vanishes (even modes).
 pub fn compressibility(m: &ModalMatrices, mode: &Eigenmode) -> Option<f64> {
     let coefficients = fluttering_derive::Coefficients::new(m.truncation());
     let (ly, lambda) = (m.chamber().ly(), m.chamber().lambda());
@@ -435,28 +373,9 @@ impl UnstableBlock {
         // Certificate failed: solve the block fully and restart the continuation from there.
         let k = DMatrix::from_row_slice(n, n, &self.k);
         let t = DMatrix::from_row_slice(n, n, &self.t);
-        let chol = t.cholesky().ok_or_else(|| Error::Numerical {
-            what: "linear stability",
-            why: "T not positive definite".into(),
-        })?;
-        let l = chol.l();
-        let li = l.clone().try_inverse().ok_or_else(|| Error::Numerical {
-            what: "linear stability",
-            why: "singular Cholesky factor".into(),
-        })?;
-        let m = &li * k * li.transpose();
-        let eig = ((&m + m.transpose()) * 0.5).symmetric_eigen();
-        let (i, &mu) = eig
-            .eigenvalues
-            .iter()
-            .enumerate()
-            .fold(
-                (0, &f64::INFINITY),
-                |b, (i, v)| if v < b.1 { (i, v) } else { b },
-            );
-        let x = li.transpose() * eig.eigenvectors.column(i);
-        self.x.copy_from_slice(x.as_slice());
-        Ok(mu)
+        let eig = symmetric_pencil(&k, &t, "linear stability")?;
+        self.x.copy_from_slice(eig.vectors.column(0).as_slice());
+        Ok(eig.values[0])
     }
 }
 
@@ -491,7 +410,7 @@ impl GrowthRates {
     ) -> Result<GrowthRates, Error> {
         let n = v.len();
         if n < 2 {
-            return Err(Error::parameter("N", n as f64, ">= 2"));
+            return Err(Error::out_of_range("N", n as f64, ">= 2"));
         }
         let about = About::Second;
         let a0 = about.base_amplitudes(n, 1.0);
@@ -501,7 +420,7 @@ impl GrowthRates {
         for (_, idx) in blocks(&c_full) {
             let c = DVector::from_iterator(idx.len(), idx.iter().map(|&i| c_full[i]));
             let kd = DVector::from_iterator(idx.len(), idx.iter().map(|&i| k_full[i]));
-            let z = tangent_basis(&c);
+            let z = tangent_of(&c);
             if z.ncols() == 0 {
                 continue;
             }

@@ -11,8 +11,8 @@
 //! # Ok::<(), fluttering_runtime::Error>(())
 //! ```
 
-use crate::matrices::{AddedMass, ModalMatrices};
-use crate::stability::{compressibility, About, GrowthRates, Spectrum};
+use crate::small::matrices::{AddedMass, ModalMatrices};
+use crate::small::stability::{compressibility, About, GrowthRates, Spectrum};
 use crate::{Chamber, Coefficients, Error, Excess, Truncation};
 
 /// The smallest M (doubling from 2N) past which sigma changes by less than 1e-13.

@@ -381,7 +381,7 @@ impl StaticState {
     pub fn amplitudes(&self, truncation: Truncation) -> Result<Vec<f64>, Error> {
         let n = truncation.sheet_modes();
         if n < 2 {
-            return Err(Error::parameter(
+            return Err(Error::out_of_range(
                 "N",
                 n as f64,
                 ">= 2 (the second mode is needed)",

@@ -101,7 +101,7 @@ pub fn peak_time_integral(delta: f64, ly: f64, sigma: f64, v0: f64) -> Result<f6
     let mid = hi / 2.0;
     let a_star2 = 8.0 * v0 * v0 / (3.0 + PI * PI);
     if !(lo > 0.0 && lo < mid) {
-        return Err(Error::parameter(
+        return Err(Error::out_of_range(
             "v_du(0)",
             v0,
             "in (0, v_du^cr) for the peak-time integral",
@@ -176,7 +176,8 @@ pub const PAPER_PEAK_CONSTANT: f64 = 2.9;
 /// The constant implied by eq. exp-sigma-tp-2:
 /// $\frac{\pi\sqrt{3(15+2\pi^2)}}{3+\pi^2}v_{du}^{cr} = 2\Delta^{1/2}$, i.e. $c = 2$ exactly.
 pub fn discussion_peak_constant() -> f64 {
-    PI * (3.0 * (15.0 + 2.0 * PI * PI)).sqrt() / (3.0 + PI * PI) * crate::statics::v_critical(1.0)
+    PI * (3.0 * (15.0 + 2.0 * PI * PI)).sqrt() / (3.0 + PI * PI)
+        * crate::small::statics::v_critical(1.0)
 }
 
 /// The constant $c$ of eq. scaling-sigma-tp derived here from eq. sigma-tp-analytic in the
@@ -220,7 +221,7 @@ mod tests {
     fn derived_constant_matches_the_integral_as_v0_vanishes() {
         // sigma t_p - ln(Delta^(1/2)/v0) -> ln c; the O(v0^2) remainder is negligible at 1e-9.
         let delta = 0.01;
-        let v0 = 1e-9 * crate::statics::v_critical(delta);
+        let v0 = 1e-9 * crate::small::statics::v_critical(delta);
         let st = peak_time_integral(delta, 2.0, 3f64.sqrt() * PI * PI, v0).unwrap();
         let c = (st - (delta.sqrt() / v0).ln()).exp();
         assert!(

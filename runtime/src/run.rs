@@ -1,0 +1,361 @@
+//! What every simulation reports, for both models: the samples and energies of a state, the
+//! summary of a run, when a run stops, and the one detector of its two events ($t_p$ and the
+//! first maximum of $y(1/2, t)$), so the events are defined, ordered and bounded alike in the
+//! small-amplitude ([`crate::small::dynamics`]) and the nonlinear ([`crate::finite::dynamics`])
+//! stepper.
+//!
+//! The events (DESIGN.md):
+//! * $t_p$: the first local minimum of the sheet's bending energy $E^p_{sh}$ after it has fallen
+//!   below $(E^p_{sh}(0) + \pi^2\Delta)/2$ (so round-off wiggles at the start never count);
+//! * the first maximum of $y(1/2, t)$ with $y(1/2, t) > y(1/2, 0)$.
+//!
+//! Each stepper brackets a sign change of the event's rate within one step, locates it by
+//! Brent's method on its own interpolant ([`locate`]) and asks [`EventDetector`] whether it
+//! counts; the events of one step are then taken in time order.
+//!
+//! ```
+//! use fluttering_runtime::run::{stop_time, Until};
+//! use fluttering_runtime::{Excess, InitialVolume};
+//! let v0 = InitialVolume::from_ratio(Excess::new(0.01)?, 0.01)?;
+//! // Events must occur within 4 (ln(Delta^(1/2)/v_du(0)) + 10)/sigma.
+//! let bound = stop_time(Until::Peak, v0, 10.0)?;
+//! assert!((bound - 4.0 * ((0.1 / v0.get()).ln() + 10.0) / 10.0).abs() < 1e-12);
+//! # Ok::<(), fluttering_runtime::Error>(())
+//! ```
+
+use crate::error::Event;
+use crate::{Error, InitialVolume};
+use std::f64::consts::PI;
+
+/// Energies of a state: the sheet's kinetic $E^k_{sh}$ and potential (bending) $E^p_{sh}$
+/// energy, the fluid's kinetic energy $E_f$, and the total $E$.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Energies {
+    /// $E^k_{sh}$.
+    pub sheet_kinetic: f64,
+    /// $E^p_{sh}$.
+    pub sheet_potential: f64,
+    /// $E_f$.
+    pub fluid: f64,
+    /// $E$.
+    pub total: f64,
+}
+
+/// When a simulation stops.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Until {
+    /// At $t_p$ (the default).
+    Peak,
+    /// At the first maximum of $y(1/2, t)$.
+    FirstMax,
+    /// At a fixed time.
+    Time(f64),
+}
+
+impl Until {
+    /// Whether a run with this stop rule stops at `event`.
+    pub fn stops_at(self, event: Event) -> bool {
+        matches!(
+            (self, event),
+            (Until::Peak, Event::Peak) | (Until::FirstMax, Event::FirstMax)
+        )
+    }
+
+    /// The event this rule waits for (`None` for a fixed time).
+    pub fn event(self) -> Option<Event> {
+        match self {
+            Until::Peak => Some(Event::Peak),
+            Until::FirstMax => Some(Event::FirstMax),
+            Until::Time(_) => None,
+        }
+    }
+}
+
+/// How a run is integrated and when it stops, for both steppers: the small-amplitude model's
+/// adaptive DOP853 reads `rtol` and `atol_scale`, the nonlinear model's fixed-step RK4 reads
+/// `dt`; both read `until`, `record` and `max_steps`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// Stop condition (default: at $t_p$).
+    pub until: Until,
+    /// Record the state at every accepted step and event.
+    pub record: bool,
+    /// Bound on accepted steps (default $10^6$: a paper-size run takes 50 to 5000; the bound turns
+    /// a run that cannot finish, e.g. very large N at a tiny tolerance, into an error, not a hang).
+    pub max_steps: usize,
+    /// Relative tolerance of the adaptive integrator (default $10^{-12}$).
+    pub rtol: f64,
+    /// Absolute tolerance of the adaptive integrator relative to $\sqrt\Delta$ (default
+    /// $10^{-14}$).
+    pub atol_scale: f64,
+    /// Fixed step of the nonlinear stepper; `None` for $1/\omega_{max}$ of the initial state.
+    pub dt: Option<f64>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            until: Until::Peak,
+            record: false,
+            max_steps: 1_000_000,
+            rtol: 1e-12,
+            atol_scale: 1e-14,
+            dt: None,
+        }
+    }
+}
+
+/// A recorded state with its derived quantities.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Sample {
+    /// Time.
+    pub t: f64,
+    /// The state's coordinates ($A_n$ of the small-amplitude model, the cosine coefficients of
+    /// $\theta$ of the nonlinear one).
+    pub a: Vec<f64>,
+    /// Their rates.
+    pub da: Vec<f64>,
+    /// $F_x$.
+    pub fx: f64,
+    /// Energies.
+    pub energies: Energies,
+    /// $\bar p_{ud}$.
+    pub p_bar: f64,
+    /// $v_{du}$.
+    pub v_du: f64,
+    /// $y(1/2, t)$.
+    pub y_mid: f64,
+}
+
+/// The summary of one run (JSON keys of `fluttering simulate`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Summary {
+    /// Highest growth rate about the second mode at the same resolution.
+    pub sigma: f64,
+    /// $t_p$, if reached.
+    pub t_peak: Option<f64>,
+    /// $\sigma t_p$.
+    pub sigma_t_peak: Option<f64>,
+    /// $E^k_{sh}(t_p)$.
+    pub e_sheet_kinetic_peak: Option<f64>,
+    /// $E_f(t_p)$.
+    pub e_fluid_peak: Option<f64>,
+    /// $E^p_{sh}(t_p)$.
+    pub e_sheet_potential_peak: Option<f64>,
+    /// $\bar p_{ud}(t_p)$.
+    pub p_bar_peak: Option<f64>,
+    /// Time of the first maximum of $y(1/2, t)$.
+    pub midpoint_max_t: Option<f64>,
+    /// The first maximum of $y(1/2, t)$.
+    pub midpoint_max: Option<f64>,
+    /// $\max |E - E_0|/E_0$ over the steps.
+    pub energy_drift: f64,
+    /// The largest relative violation of the end constraints over the steps, before projection.
+    pub constraint_drift: f64,
+    /// Final time.
+    pub t_end: f64,
+    /// Accepted steps.
+    pub steps: usize,
+    /// Right-hand-side evaluations.
+    pub evaluations: usize,
+}
+
+impl Summary {
+    /// A run at growth rate `sigma` that has reached nothing yet.
+    pub(crate) fn new(sigma: f64) -> Summary {
+        Summary {
+            sigma,
+            t_peak: None,
+            sigma_t_peak: None,
+            e_sheet_kinetic_peak: None,
+            e_fluid_peak: None,
+            e_sheet_potential_peak: None,
+            p_bar_peak: None,
+            midpoint_max_t: None,
+            midpoint_max: None,
+            energy_drift: 0.0,
+            constraint_drift: 0.0,
+            t_end: 0.0,
+            steps: 0,
+            evaluations: 0,
+        }
+    }
+
+    /// Record the peak time `t` with the energies and $\bar p_{ud}$ there.
+    pub(crate) fn record_peak(&mut self, t: f64, energies: Energies, p_bar: f64) {
+        self.t_peak = Some(t);
+        self.sigma_t_peak = Some(self.sigma * t);
+        self.e_sheet_kinetic_peak = Some(energies.sheet_kinetic);
+        self.e_fluid_peak = Some(energies.fluid);
+        self.e_sheet_potential_peak = Some(energies.sheet_potential);
+        self.p_bar_peak = Some(p_bar);
+    }
+
+    /// Record the first maximum `y_mid` of $y(1/2, t)$ at `t`.
+    pub(crate) fn record_max(&mut self, t: f64, y_mid: f64) {
+        self.midpoint_max_t = Some(t);
+        self.midpoint_max = Some(y_mid);
+    }
+
+    /// Whether `event` has been recorded.
+    pub fn reached(&self, event: Event) -> bool {
+        match event {
+            Event::Peak => self.t_peak.is_some(),
+            Event::FirstMax => self.midpoint_max_t.is_some(),
+        }
+    }
+}
+
+/// When a run stops at the latest: the time of [`Until::Time`], or for the events the bound
+/// $4(\ln(\Delta^{1/2}/v_{du}(0)) + 10)/\sigma$ ($\sigma t_p \sim \ln(c\Delta^{1/2}/v_{du}(0))$ with
+/// $c \sim 3$: four times that, plus margin). $v_{du}(0) = 0$ is the second-mode equilibrium and
+/// never peaks: [`Error::AtEquilibrium`].
+pub fn stop_time(until: Until, v0: InitialVolume, sigma: f64) -> Result<f64, Error> {
+    match until {
+        Until::Time(t) if t.is_finite() && t > 0.0 => Ok(t),
+        Until::Time(t) => Err(Error::out_of_range(
+            "until",
+            t,
+            "a finite time > 0, or peak, or first-max",
+        )),
+        _ if v0.get() == 0.0 => Err(Error::AtEquilibrium),
+        _ => {
+            let log = (v0.delta().get().sqrt() / v0.get()).ln().max(1.0);
+            Ok(4.0 * (log + 10.0) / sigma)
+        }
+    }
+}
+
+/// Brent's stopping rule for event times: converged to 4 ulp.
+struct RootTolerance;
+impl roots::Convergency<f64> for RootTolerance {
+    fn is_root_found(&mut self, y: f64) -> bool {
+        y == 0.0
+    }
+    fn is_converged(&mut self, a: f64, b: f64) -> bool {
+        (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs())
+    }
+    fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
+        iter >= 200
+    }
+}
+
+/// The root of `g` in `[a, b]` (a sign change) by Brent's method, to 4 ulp: the one event
+/// locator of both steppers, each passing its own interpolant of the step as `g`.
+pub fn locate(a: f64, b: f64, g: impl FnMut(f64) -> f64) -> Result<f64, Error> {
+    roots::find_root_brent(a, b, g, &mut RootTolerance).map_err(|e| Error::Numerical {
+        what: "event location",
+        why: format!("{e:?}"),
+    })
+}
+
+/// The rates whose sign changes bracket the events: $dE^p_{sh}/dt$ (from $-$ to $+$ at $t_p$)
+/// and $dy(1/2)/dt$ (from $+$ to $-$ at the first maximum).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rates {
+    /// $dE^p_{sh}/dt$ (or any positive multiple of it).
+    pub potential: f64,
+    /// $dy(1/2, t)/dt$ (or any positive multiple of it).
+    pub midpoint: f64,
+}
+
+/// The one detector of both events, fixed at the run's start.
+#[derive(Clone, Copy, Debug)]
+pub struct EventDetector {
+    /// $E^p_{sh}$ must be below $(E^p_{sh}(0) + \pi^2\Delta)/2$ at $t_p$.
+    threshold: f64,
+    /// $y(1/2)$ must exceed $y(1/2, 0)$ at the first maximum.
+    mid0: f64,
+}
+
+impl EventDetector {
+    /// For a run that starts from bending energy `potential0` and midpoint height `mid0` at
+    /// excess length `delta`.
+    pub fn new(potential0: f64, mid0: f64, delta: f64) -> EventDetector {
+        EventDetector {
+            threshold: (potential0 + PI * PI * delta) / 2.0,
+            mid0,
+        }
+    }
+
+    /// The events still to be found whose rate changes sign in a step from `r0` to `r1`.
+    pub fn bracketed(&self, summary: &Summary, r0: Rates, r1: Rates) -> Vec<Event> {
+        let mut out = Vec::new();
+        if !summary.reached(Event::Peak) && r0.potential < 0.0 && r1.potential >= 0.0 {
+            out.push(Event::Peak);
+        }
+        if !summary.reached(Event::FirstMax) && r0.midpoint > 0.0 && r1.midpoint <= 0.0 {
+            out.push(Event::FirstMax);
+        }
+        out
+    }
+
+    /// Whether a located extremum counts as the event: $t_p$ needs the bending energy below
+    /// the threshold, the first maximum a midpoint above its start.
+    pub fn counts(&self, event: Event, potential: f64, y_mid: f64) -> bool {
+        match event {
+            Event::Peak => potential < self.threshold,
+            Event::FirstMax => y_mid > self.mid0,
+        }
+    }
+}
+
+/// Sort the located events of one step by time (ties: $t_p$ first).
+pub fn in_time_order(events: &mut [(f64, Event)]) {
+    events.sort_by(|a, b| {
+        a.0.total_cmp(&b.0)
+            .then_with(|| (a.1 == Event::FirstMax).cmp(&(b.1 == Event::FirstMax)))
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn brackets_and_counts() {
+        let d = EventDetector::new(4.0 * PI * PI * 0.01, 0.0, 0.01);
+        let s = Summary::new(1.0);
+        let down = Rates {
+            potential: -1.0,
+            midpoint: 1.0,
+        };
+        let up = Rates {
+            potential: 1.0,
+            midpoint: -1.0,
+        };
+        assert_eq!(
+            d.bracketed(&s, down, up),
+            vec![Event::Peak, Event::FirstMax]
+        );
+        assert!(d.bracketed(&s, up, down).is_empty());
+        // The threshold is halfway between the start's energy and the first mode's.
+        assert!(d.counts(Event::Peak, 2.4 * PI * PI * 0.01, 0.0));
+        assert!(!d.counts(Event::Peak, 2.6 * PI * PI * 0.01, 0.0));
+        assert!(!d.counts(Event::FirstMax, 0.0, -1e-3));
+    }
+
+    #[test]
+    fn locates_to_four_ulp() {
+        let t = locate(0.0, 2.0, |t| t * t - 2.0).unwrap();
+        assert!((t - 2f64.sqrt()).abs() <= 4.0 * f64::EPSILON * 2.0);
+    }
+
+    #[test]
+    fn equal_times_put_the_peak_first() {
+        let mut e = vec![
+            (1.0, Event::FirstMax),
+            (1.0, Event::Peak),
+            (0.5, Event::FirstMax),
+        ];
+        in_time_order(&mut e);
+        assert_eq!(
+            e,
+            vec![
+                (0.5, Event::FirstMax),
+                (1.0, Event::Peak),
+                (1.0, Event::FirstMax)
+            ]
+        );
+    }
+}
