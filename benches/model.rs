@@ -32,9 +32,7 @@ fn median(mut f: impl FnMut(), repeat: usize) -> f64 {
 }
 
 fn lambdas(k: usize) -> Vec<f64> {
-    (0..k)
-        .map(|i| 1e-3 * 1e6f64.powf(i as f64 / (k - 1) as f64))
-        .collect()
+    fluttering_runtime::sampling::logspace(1e-3, 1e3, k)
 }
 
 fn sweep(n: usize) -> f64 {

@@ -116,6 +116,26 @@ pub enum Error {
         /// $L_x = 1 - \Delta$.
         lx: f64,
     },
+    /// A sheet given to the fluid operator is not parametrized by arclength on $[0, 1]$ (bad
+    /// input).
+    #[error(
+        "the sheet is not parametrized by arclength: |x'(s)| differs from 1 by {speed_error:e}"
+    )]
+    NotArclength {
+        /// The largest $||x'(s)| - 1|$ measured.
+        speed_error: f64,
+    },
+    /// A sheet given to the fluid operator does not end on the walls $x = 0$, $x = L_x$ (bad
+    /// input).
+    #[error("the sheet's ends x = {x0}, {x1} are not on the walls x = 0, {lx}")]
+    EndsOffTheWalls {
+        /// $x(0)$.
+        x0: f64,
+        /// $x(1)$.
+        x1: f64,
+        /// $L_x$.
+        lx: f64,
+    },
     /// Any other numerical failure, with its reason.
     #[error("{what} failed: {why}")]
     Numerical {
@@ -142,6 +162,12 @@ impl Error {
     /// Whether the error is bad input (a parameter or truncation out of range), as opposed to
     /// a numerical failure on valid input. The CLI exits 2 for the first, 1 for the second.
     pub fn is_input(&self) -> bool {
-        matches!(self, Error::OutOfRange { .. } | Error::Truncation(_))
+        matches!(
+            self,
+            Error::OutOfRange { .. }
+                | Error::Truncation(_)
+                | Error::NotArclength { .. }
+                | Error::EndsOffTheWalls { .. }
+        )
     }
 }

@@ -202,9 +202,9 @@ impl Dop853 {
                 h = x_limit - self.x;
             }
             if h <= 0.0 || 0.1 * h.abs() <= f64::EPSILON * self.x.abs() {
-                return Err(Error::Numerical {
+                return Err(Error::StepSizeTooSmall {
                     what: "DOP853",
-                    why: format!("step size underflow at t = {}", self.x),
+                    t: self.x,
                 });
             }
             // Stages 2..=12.

@@ -26,6 +26,7 @@ pub mod linalg;
 pub mod modal;
 mod params;
 pub mod run;
+pub mod sampling;
 pub mod small;
 pub mod units;
 

@@ -328,11 +328,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), (String, u8)> {
                 130,
             ));
         }
-        let lambda = if args.points == 1 {
-            lo
-        } else {
-            lo * (hi / lo).powf(i as f64 / (args.points - 1) as f64)
-        };
+        let lambda = fluttering_runtime::sampling::logspace_point(lo, hi, args.points, i);
         let chamber = args.model.chamber(lambda).map_err(bad)?;
         let value = match about {
             About::Second => rates.at(lambda),

@@ -9,6 +9,7 @@ use fluttering_runtime::convergence::converged_fluid_modes;
 use fluttering_runtime::dynamics::{simulate, Options, Sample, Until};
 use fluttering_runtime::finite;
 use fluttering_runtime::matrices::{AddedMass, ModalMatrices};
+use fluttering_runtime::sampling::logspace;
 use fluttering_runtime::stability::{self, compressibility, About, GrowthRates, Spectrum};
 use fluttering_runtime::{
     fields, moderate, statics, Chamber, Coefficients, Error, Excess, InitialVolume, Truncation,
@@ -25,12 +26,6 @@ pub struct Figure {
 
 const DELTA: f64 = 0.01;
 const LY: f64 = 2.0;
-
-fn logspace(a: f64, b: f64, k: usize) -> Vec<f64> {
-    (0..k)
-        .map(|i| a * (b / a).powf(i as f64 / (k - 1) as f64))
-        .collect()
-}
 
 fn mm(n: usize, m: usize, lambda: f64, ly: f64) -> Result<ModalMatrices, Error> {
     Ok(ModalMatrices::new(

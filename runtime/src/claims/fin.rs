@@ -58,7 +58,7 @@ fn nonlinear_run(
 /// sigma t_p at lambda = 100 over v_du(0)/v_cr in [1e-4, 1e-1], every half decade.
 fn fin3(_: &Case) -> Result<Vec<Entry>, Error> {
     let vcr = statics::v_critical(NONLINEAR_DELTA);
-    let ratios: Vec<f64> = (0..7).map(|k| 1e-4 * 10f64.powf(0.5 * k as f64)).collect();
+    let ratios = crate::sampling::logspace(1e-4, 1e-1, 7);
     let mut logs = Vec::new();
     for &r in &ratios {
         let s = nonlinear(100.0, r, Until::Peak)?;

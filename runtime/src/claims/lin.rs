@@ -1,6 +1,7 @@
 //! LIN: linear stability (sec. early-time).
 
 use super::{entry, Case, Claim, Entry, Rule, Scope};
+use crate::sampling::logspace;
 use crate::small::dynamics::{simulate, Options, Until};
 use crate::small::fields;
 use crate::small::matrices::{ModalMatrices, Parity};
@@ -43,13 +44,6 @@ fn principal(m: &ModalMatrices, about: About) -> Result<stability::Eigenmode, Er
             what: "linear stability",
             why: "no principal mode".into(),
         })
-}
-
-/// Log-spaced points, both ends included.
-fn logspace(a: f64, b: f64, k: usize) -> Vec<f64> {
-    (0..k)
-        .map(|i| a * (b / a).powf(i as f64 / (k - 1) as f64))
-        .collect()
 }
 
 fn lin1(_: &Case) -> Result<Vec<Entry>, Error> {

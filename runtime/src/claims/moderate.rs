@@ -163,8 +163,7 @@ fn dyn5(_: &Case) -> Result<Vec<Entry>, Error> {
     let mut out = Vec::new();
     for ratio in [1e-2, 1e-4] {
         let mut values = Vec::new();
-        for k in 0..13 {
-            let lambda = 1e-3 * 10f64.powf(k as f64 * 0.5);
+        for lambda in crate::sampling::logspace(1e-3, 1e3, 13) {
             let (s, _) = sim(2, lambda, 2.0, 0.01, ratio, Until::Peak, false)?;
             values.push(need(s.sigma_t_peak, "t_p")?);
         }

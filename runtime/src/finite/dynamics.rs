@@ -300,8 +300,10 @@ impl Model {
         let mut grads = KernelGradients::default();
         let lu = self.panels.matrix(&xs, Some(&mut grads)).lu();
         let solve = |f: &DMatrix<f64>| {
-            lu.solve(f)
-                .ok_or_else(|| numerical("singular fluid operator"))
+            lu.solve(f).ok_or(Error::Singular {
+                what: "nonlinear dynamics",
+                matrix: "fluid operator",
+            })
         };
         let e = &self.to_nodes * &geo.eta;
         let flux_v = geo.eta.transpose() * &self.end;
@@ -423,8 +425,9 @@ impl Model {
         let last = acx.len() - 1;
         rhs[nb] = -acx[last];
         rhs[nb + 1] = -acy[last];
-        let sol = kkt.lu().solve(&rhs).ok_or_else(|| {
-            numerical("singular KKT system (mass matrix or constraints degenerate)")
+        let sol = kkt.lu().solve(&rhs).ok_or(Error::Singular {
+            what: "nonlinear dynamics",
+            matrix: "KKT system (mass matrix or constraints degenerate)",
         })?;
         let qdd = sol.rows(0, nb).into_owned();
         let sheet_kinetic = 0.5 * qd.dot(&(&ms * qd));
@@ -544,14 +547,15 @@ impl Model {
                 zm[j] -= h;
                 jac.set_column(j, &((residual(&zp) - residual(&zm)) / (2.0 * h)));
             }
-            z -= jac
-                .lu()
-                .solve(&r)
-                .ok_or_else(|| numerical("singular Jacobian of the discrete equilibrium"))?;
+            z -= jac.lu().solve(&r).ok_or(Error::Singular {
+                what: "discrete equilibrium",
+                matrix: "Newton Jacobian",
+            })?;
         }
-        Err(numerical(
-            "the discrete equilibrium did not converge in 40 Newton steps",
-        ))
+        Err(Error::NotConverged {
+            what: "discrete equilibrium",
+            iterations: 40,
+        })
     }
 
     /// The largest frequency of the linearized motion on the constraint manifold at `q`

@@ -12,11 +12,16 @@
 //! ```
 //! use fluttering_runtime::finite::fluid::FluidOperator;
 //! // A flat sheet moving up uniformly: mu = -L_y v.
-//! let op = FluidOperator::new(|s| (s, 0.0), 1.0, 2.0, 64, 6.0);
+//! let op = FluidOperator::new(|s| (s, 0.0), 1.0, 2.0, 64, 6.0)?;
 //! let mu = op.mu_of(|_| 1.0).unwrap();
 //! assert!(mu.iter().all(|m| (m + 2.0).abs() < 1e-12));
+//! // Not an arclength parametrization (speed 0.99): a typed error, not a wrong added mass.
+//! let bad = FluidOperator::new(|s| (0.99 * s, 0.0), 0.99, 2.0, 64, 6.0);
+//! assert!(matches!(bad, Err(fluttering_runtime::Error::NotArclength { .. })));
+//! # Ok::<(), fluttering_runtime::Error>(())
 //! ```
 
+use crate::Error;
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
 
@@ -459,19 +464,40 @@ pub struct FluidOperator {
 }
 
 impl FluidOperator {
-    /// Assemble on the sheet `position(s)` ($s \in [0, 1]$, ending on $x = 0$ and $x = L_x$) with
-    /// `n` panels (n - 1 nodes) and grading order `p` (5 to 6 recommended). O(n^2) kernel
-    /// evaluations and one LU.
+    /// Assemble on the sheet `position(s)` with `n` panels (n - 1 nodes) and grading order `p`
+    /// (5 to 6 recommended). O(n^2) kernel evaluations and one LU.
+    ///
+    /// `position` must be the arclength parametrization of a sheet of length 1, $s \in [0, 1]$,
+    /// ending on $x = 0$ and $x = L_x$: the weights and the flux $Q(s) = \int_0^s u_n$ assume
+    /// it. Checked, so a wrong parametrization is a typed error instead of a silently wrong
+    /// added mass: the speed $|x'(s)|$ by central differences ($h = 10^{-5}$, truncation error
+    /// $\kappa^2h^2/6$) at 256 points must be 1 within $10^{-5}$
+    /// ([`Error::NotArclength`]), and the ends must be on the walls within $10^{-6}L_x$.
     pub fn new(
         position: impl Fn(f64) -> (f64, f64),
         lx: f64,
         ly: f64,
         n: usize,
         p: f64,
-    ) -> FluidOperator {
+    ) -> Result<FluidOperator, Error> {
+        let h = 1e-5;
+        let mut worst: f64 = 0.0;
+        for i in 0..256 {
+            let s = (i as f64 + 0.5) / 256.0;
+            let (a, b) = (position(s - h), position(s + h));
+            let speed = (b.0 - a.0).hypot(b.1 - a.1) / (2.0 * h);
+            worst = worst.max((speed - 1.0).abs());
+        }
+        if worst.is_nan() || worst > 1e-5 {
+            return Err(Error::NotArclength { speed_error: worst });
+        }
+        let (x0, x1) = (position(0.0).0, position(1.0).0);
+        if !(x0.abs() <= 1e-6 * lx && (x1 - lx).abs() <= 1e-6 * lx) {
+            return Err(Error::EndsOffTheWalls { x0, x1, lx });
+        }
         let panels = Panels::new(lx, ly, n, p);
         let x = panels.s.iter().map(|&sj| position(sj)).collect();
-        panels.operator(x)
+        Ok(panels.operator(x))
     }
 
     /// Quadrature weights of the nodes: $\int_0^1 g\,ds \approx \sum_j g(s_j)\,u'(t_j)/n$.
@@ -584,13 +610,32 @@ impl FluidOperator {
 mod tests {
     use super::*;
 
+    /// The projected shape s -> (s L_x, y(s L_x)) of an elastica is not its arclength
+    /// parametrization: rejected (it gave an energy 2% wrong when accepted), while the elastica's
+    /// own parametrization passes.
+    #[test]
+    fn only_arclength_parametrizations_are_accepted() {
+        let d = crate::Excess::new(0.1).unwrap();
+        let e = crate::finite::statics::Elastica::mode(d, 1, 64).unwrap();
+        let lx = 0.9;
+        assert!(FluidOperator::new(|s| e.position(s), lx, 2.0, 64, 6.0).is_ok());
+        let projected = |s: f64| (s * lx, e.position(s * lx).1);
+        match FluidOperator::new(projected, lx, 2.0, 64, 6.0) {
+            Err(Error::NotArclength { speed_error }) => assert!(speed_error > 1e-2),
+            other => panic!("accepted: {:?}", other.map(|_| ())),
+        }
+        let shifted = |s: f64| (e.position(s).0 + 0.01, e.position(s).1);
+        let off = FluidOperator::new(shifted, lx, 2.0, 64, 6.0);
+        assert!(matches!(off, Err(Error::EndsOffTheWalls { .. })));
+    }
+
     #[test]
     fn flat_sheet_matches_the_fourier_solution() {
         // Flat sheet y = 0, Lx = 1: u_n = v0 + v1 cos(pi x) + v2 cos(2 pi x) gives
         // mu = -Ly v0 - sum_m (2/(pi m)) tanh(pi m Ly/2) v_m cos(pi m x).
         let (lx, ly) = (1.0, 2.0);
         // Spectral convergence (measured): 1.3e-4 at n = 16, 6e-9 at 32, 1.5e-14 at 64.
-        let op = FluidOperator::new(|s| (s, 0.0), lx, ly, 64, 6.0);
+        let op = FluidOperator::new(|s| (s, 0.0), lx, ly, 64, 6.0).unwrap();
         let (v0, v1, v2) = (0.3, 1.0, -0.4);
         let un = |x: f64| v0 + v1 * (PI * x).cos() + v2 * (2.0 * PI * x).cos();
         let mu = op.mu_of(un).unwrap();
@@ -606,7 +651,7 @@ mod tests {
 
     #[test]
     fn antiderivative_on_the_graded_nodes() {
-        let op = FluidOperator::new(|s| (s, 0.0), 1.0, 2.0, 128, 6.0);
+        let op = FluidOperator::new(|s| (s, 0.0), 1.0, 2.0, 128, 6.0).unwrap();
         for s in [0.0, 0.013, 0.5, 0.77, 1.0] {
             assert!((op.parameter(s) / PI - s).abs() < 0.5, "t(s) in [0, pi]");
         }
@@ -667,7 +712,7 @@ mod tests {
         // Above the flat sheet (0 < y < Ly, periodic): u_n = v0 + v1 cos(pi x) gives
         // phi = v0 y + v1 cos(pi x) sinh(pi (y - Ly/2))/(pi cosh(pi Ly/2)) + const.
         let (lx, ly) = (1.0, 2.0);
-        let op = FluidOperator::new(|s| (s, 0.0), lx, ly, 128, 6.0);
+        let op = FluidOperator::new(|s| (s, 0.0), lx, ly, 128, 6.0).unwrap();
         let (v0, v1) = (0.3, 1.0);
         let mu = op.mu_of(|x| v0 + v1 * (PI * x).cos()).unwrap();
         let normals = vec![(0.0, 1.0); mu.len()];
@@ -700,7 +745,7 @@ mod tests {
         // u_n = cos(theta) (a vertical translation) gives mu = -Ly on any sheet.
         let d = crate::Excess::new(0.1).unwrap();
         let e = crate::finite::statics::Elastica::mode(d, 1, 64).unwrap();
-        let op = FluidOperator::new(|s| e.position(s), 1.0 - 0.1, 2.0, 128, 6.0);
+        let op = FluidOperator::new(|s| e.position(s), 1.0 - 0.1, 2.0, 128, 6.0).unwrap();
         let mu = op.mu_of(|s| e.angle(s).cos()).unwrap();
         let worst = mu.iter().map(|m| (m + 2.0).abs()).fold(0.0, f64::max);
         assert!(
@@ -713,7 +758,7 @@ mod tests {
     fn the_operator_is_symmetric() {
         let d = crate::Excess::new(0.1).unwrap();
         let e = crate::finite::statics::Elastica::mode(d, 2, 64).unwrap();
-        let op = FluidOperator::new(|s| e.position(s), 0.9, 2.0, 128, 6.0);
+        let op = FluidOperator::new(|s| e.position(s), 0.9, 2.0, 128, 6.0).unwrap();
         let w = op.weights();
         let u1 = |s: f64| (PI * s).sin() + 0.3;
         let u2 = |s: f64| (2.0 * PI * s).sin() * s;
@@ -732,7 +777,7 @@ mod tests {
         let d = crate::Excess::new(0.1).unwrap();
         let e = crate::finite::statics::Elastica::mode(d, 1, 64).unwrap();
         let form = |n: usize| {
-            let op = FluidOperator::new(|s| e.position(s), 0.9, 2.0, n, 6.0);
+            let op = FluidOperator::new(|s| e.position(s), 0.9, 2.0, n, 6.0).unwrap();
             let w = op.weights();
             let u = |s: f64| (PI * s).sin();
             let m = op.mu_of(u).unwrap();

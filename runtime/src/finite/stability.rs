@@ -136,7 +136,7 @@ impl FiniteProblem {
             );
         let ms = gram(&xh, &xh) + gram(&yh, &yh);
         // Fluid: mu[u_n] on the graded nodes, u_n interpolated from the Chebyshev grid.
-        let op = FluidOperator::new(|s| base.position(s), lx, ly, res.panels, 6.0);
+        let op = FluidOperator::new(|s| base.position(s), lx, ly, res.panels, 6.0)?;
         let wf = op.weights();
         let to_nodes = grid.interpolation_matrix(&op.s);
         let mu_nodes = jumps(&op, &grid, &to_nodes, &fluid_input)?;
@@ -162,9 +162,9 @@ impl FiniteProblem {
             .transpose()
             .try_svd(true, false, f64::EPSILON, MAX_SWEEPS)
             .and_then(|svd| Some((svd.u?, svd.singular_values)))
-            .ok_or_else(|| Error::Numerical {
-                what: "finite stability",
-                why: "the SVD of the end conditions did not converge".into(),
+            .ok_or(Error::NotConverged {
+                what: "finite stability: SVD of the end conditions",
+                iterations: MAX_SWEEPS,
             })?;
         let smax = singular_values.max();
         let mut order: Vec<usize> = (0..singular_values.len()).collect();
@@ -302,11 +302,10 @@ pub(crate) fn jumps(
 ) -> Result<DMatrix<f64>, Error> {
     let q = &grid.int * un;
     let q1: Vec<f64> = q.row(q.nrows() - 1).iter().copied().collect();
-    op.mu_columns(&(to_nodes * &q), &q1)
-        .ok_or_else(|| Error::Numerical {
-            what: "finite stability",
-            why: "singular fluid operator".into(),
-        })
+    op.mu_columns(&(to_nodes * &q), &q1).ok_or(Error::Singular {
+        what: "finite stability",
+        matrix: "fluid operator",
+    })
 }
 
 /// Rayleigh–Ritz linear stability at finite Δ about `about` (one $\lambda$).

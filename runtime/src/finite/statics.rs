@@ -169,9 +169,9 @@ fn solve(
                 why: "Newton diverged (non-finite residual)".into(),
             });
         }
-        let step = jac.lu().solve(&r).ok_or_else(|| Error::Numerical {
+        let step = jac.lu().solve(&r).ok_or(Error::Singular {
             what: "finite statics",
-            why: "singular Newton Jacobian".into(),
+            matrix: "Newton Jacobian",
         })?;
         // Converged once the step is small and has stopped shrinking quadratically: the
         // collocation residual has a round-off floor of ~n^4 eps |theta| (the second-derivative
@@ -201,9 +201,9 @@ fn solve(
             p -= step[n1 + 2];
         }
     }
-    Err(Error::Numerical {
+    Err(Error::NotConverged {
         what: "finite statics",
-        why: format!("Newton did not converge in {MAX_NEWTON} iterations"),
+        iterations: MAX_NEWTON,
     })
 }
 

@@ -87,7 +87,7 @@ pub fn strong_form(
     let yh = &grid.int * DMatrix::from_diagonal(&DVector::from_column_slice(&cs));
     let eta = DMatrix::from_fn(n1, n1, |i, j| -sn[i] * xh[(i, j)] + cs[i] * yh[(i, j)]);
     // mu[eta] on the fluid nodes for each nodal unit theta_hat.
-    let op = FluidOperator::new(|s| base.position(s), lx, ly, res.panels, 6.0);
+    let op = FluidOperator::new(|s| base.position(s), lx, ly, res.panels, 6.0)?;
     let nf = op.s.len();
     let mu = jumps(&op, &grid, &grid.interpolation_matrix(&op.s), &eta)?;
     let anti = op.antiderivative(&grid.s);
@@ -121,18 +121,20 @@ pub fn strong_form(
     });
     let a = proj.transpose() * a_full * &null;
     let b = proj.transpose() * b_full * &null;
-    let c = a
-        .clone()
-        .lu()
-        .solve(&b)
-        .ok_or_else(|| numerical("the static operator is singular (a neutral base state)"))?;
+    let c = a.clone().lu().solve(&b).ok_or(Error::Singular {
+        what: "finite stability (strong form)",
+        matrix: "static operator (a neutral base state)",
+    })?;
     if !c.iter().all(|v| v.is_finite()) {
         return Err(numerical(
             "non-finite operator (is the sheet inside the chamber?)",
         ));
     }
     let mut mus: Vec<f64> = nalgebra::Schur::try_new(c, f64::EPSILON, MAX_SWEEPS)
-        .ok_or_else(|| numerical("the Schur decomposition did not converge"))?
+        .ok_or(Error::NotConverged {
+            what: "finite stability (strong form): Schur decomposition",
+            iterations: MAX_SWEEPS,
+        })?
         .complex_eigenvalues()
         .iter()
         .filter(|nu| nu.re != 0.0 && nu.im.abs() <= 1e-8 * nu.norm())
@@ -147,7 +149,10 @@ pub fn strong_form(
     // The eigenvector: the null vector of A - sigma^2 B (B and mu both in units of s).
     let svd = (&a + &b * principal)
         .try_svd(false, true, f64::EPSILON, MAX_SWEEPS)
-        .ok_or_else(|| numerical("the SVD of the eigenvector did not converge"))?;
+        .ok_or(Error::NotConverged {
+            what: "finite stability (strong form): SVD of the eigenvector",
+            iterations: MAX_SWEEPS,
+        })?;
     let v_t = svd.v_t.ok_or_else(|| numerical("SVD failed"))?;
     let k = svd.singular_values.imin();
     let theta = &null * v_t.row(k).transpose();

@@ -74,10 +74,9 @@ impl Model {
                 continue;
             }
             let tb = m.t().select_rows(&idx).select_columns(&idx);
-            let chol = tb.cholesky().ok_or_else(|| Error::Numerical {
-                what: "dynamics",
-                why: "the mass matrix T is not positive definite".into(),
-            })?;
+            let chol = tb
+                .cholesky()
+                .ok_or(Error::NotPositiveDefinite { what: "dynamics" })?;
             let k = idx.len();
             let vb = DMatrix::from_fn(k, k, |i, j| if i == j { m.v()[idx[i]] } else { 0.0 });
             let cb = DMatrix::from_fn(k, k, |i, j| if i == j { m.c()[idx[i]] } else { 0.0 });

@@ -521,8 +521,7 @@ mod tests {
             let tr = Truncation::new(n).unwrap();
             let added = AddedMass::new(fluttering_derive::Coefficients::new(tr), 2.0).unwrap();
             let mut sweep = GrowthRates::new(&added).unwrap();
-            for k in 0..40 {
-                let lambda = 1e-3 * 1e6f64.powf(k as f64 / 39.0);
+            for lambda in crate::sampling::logspace(1e-3, 1e3, 40) {
                 let m = ModalMatrices::from_added_mass(&added, Chamber::new(lambda, 2.0).unwrap());
                 let full = Spectrum::new(&m, About::Second, Excess::new(0.01).unwrap()).unwrap();
                 let sigma = full.principal().unwrap().sigma.re;
