@@ -1,6 +1,7 @@
 //! The command line: parsing, dispatch to the subcommands, exit statuses.
 
 use crate::commands;
+#[cfg(feature = "docs")]
 use crate::docs;
 use crate::output::Format;
 use clap::{Parser, Subcommand};
@@ -43,6 +44,7 @@ pub enum Command {
     #[command(allow_negative_numbers = true)]
     Simulate(commands::simulate::Args),
     /// Write the documentation pages and figures (or check that they are fresh).
+    #[cfg(feature = "docs")]
     Docs(docs::Args),
     /// Beyond the paper: convergence in N and the effect of the fluid-sum cut.
     Convergence(commands::convergence::Args),
@@ -111,13 +113,27 @@ pub fn execute(cli: &Cli) -> Outcome {
             Ok(()) => Outcome::ok(String::new()),
             Err((e, code)) => Outcome::error(e, code),
         },
-        Some(Command::Docs(args)) => match docs::run(args) {
+        #[cfg(feature = "docs")]
+        Some(Command::Docs(args)) => match docs::run(args, &in_process) {
             Ok(text) => Outcome::ok(text),
             Err((e, code)) => Outcome::error(e, code),
         },
         Some(Command::Verify(args)) => verify(args),
         None => verify(&commands::verify::Args::default()),
     }
+}
+
+/// Run the command line `args` (as typed after `fluttering`) in-process: its stdout, or its
+/// error message. The docs generator gets this to render the commands it documents.
+#[cfg(feature = "docs")]
+fn in_process(args: &[&str]) -> Result<String, String> {
+    let argv = std::iter::once("fluttering").chain(args.iter().copied());
+    let parsed = Cli::try_parse_from(argv).map_err(|e| format!("{args:?}: {e}"))?;
+    let out = execute(&parsed);
+    if out.code != 0 {
+        return Err(format!("{args:?}: {}", out.stderr.unwrap_or_default()));
+    }
+    Ok(out.stdout)
 }
 
 /// Parse `args` (with the program name first) and run; clap's own errors (unknown flags,

@@ -9,6 +9,7 @@
 
 pub mod cli;
 mod commands;
+#[cfg(feature = "docs")]
 mod docs;
 #[doc(hidden)]
 pub mod fuzzing;

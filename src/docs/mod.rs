@@ -18,9 +18,9 @@ pub struct Args {
 }
 
 /// Every generated file: (path relative to the docs directory, contents).
-pub fn generate() -> Result<Vec<(String, String)>, String> {
+pub fn generate(cli: pages::Cli) -> Result<Vec<(String, String)>, String> {
     let figures = figures::all().map_err(|e| format!("figures: {e}"))?;
-    let mut files = pages::pages(&figures)?;
+    let mut files = pages::pages(&figures, cli)?;
     for f in figures {
         files.push((format!("figures/{}", f.file), f.svg));
     }
@@ -37,8 +37,10 @@ fn stale(dir: &Path, files: &[(String, String)]) -> Vec<String> {
         .collect()
 }
 
-pub fn run(args: &Args) -> Result<String, (String, u8)> {
-    let files = generate().map_err(|e| (e, 1))?;
+/// Write (or `--check`) the pages; `cli` runs a command line in-process for the guide's and
+/// the convergence page's outputs.
+pub fn run(args: &Args, cli: pages::Cli) -> Result<String, (String, u8)> {
+    let files = generate(cli).map_err(|e| (e, 1))?;
     if args.check {
         let stale = stale(&args.out, &files);
         if stale.is_empty() {
