@@ -2,7 +2,7 @@
 //! parameters (proptest), eigenvalues against a perturbation grown by the ODE, the integrator
 //! against `ode_solvers`' Dop853, fields against the kinematic condition and Bernoulli.
 
-use fluttering_runtime::dynamics::{simulate, Model, Options, Until};
+use fluttering_runtime::dynamics::{simulate, ModalSystem, Options, Until};
 use fluttering_runtime::fields::{mean_pressure_difference, Flow, Side};
 use fluttering_runtime::integrator::System;
 use fluttering_runtime::matrices::ModalMatrices;
@@ -117,7 +117,7 @@ fn growth_rate_equals_the_growth_of_a_small_perturbation_in_time() {
 #[test]
 fn integrator_agrees_with_ode_solvers_on_the_model() {
     use ode_solvers::{DVector as RefVector, Dop853 as Reference, OutputType, System as RefSystem};
-    struct Wrapped(std::cell::RefCell<Model>);
+    struct Wrapped(std::cell::RefCell<ModalSystem>);
     impl RefSystem<f64, RefVector<f64>> for Wrapped {
         fn system(&self, _x: f64, y: &RefVector<f64>, dy: &mut RefVector<f64>) {
             let mut out = vec![0.0; y.len()];
@@ -136,7 +136,7 @@ fn integrator_agrees_with_ode_solvers_on_the_model() {
     y0.extend([0.0; 4]);
     let t_end = 1.0;
     let mut reference = Reference::new(
-        Wrapped(std::cell::RefCell::new(Model::new(&m, d).unwrap())),
+        Wrapped(std::cell::RefCell::new(ModalSystem::new(&m, d).unwrap())),
         0.0,
         t_end,
         t_end,

@@ -36,6 +36,3 @@ pub use fluttering_derive::{Coefficients, Truncation};
 pub use nalgebra;
 pub use params::{About, Chamber, Excess, InitialVolume, SMALL_AMPLITUDE_DELTA_LIMIT};
 pub use small::{convergence, dynamics, fields, matrices, moderate, stability, statics};
-
-#[cfg(test)]
-mod generated_tests;

@@ -3,6 +3,14 @@
 use crate::Error;
 use std::f64::consts::PI;
 
+/// $v_{du}^{cr} = \frac{2(3+\pi^2)}{\pi\sqrt{3(15+2\pi^2)}}\Delta^{1/2}$, where the asymmetric
+/// static branch ends (sec. recap-static; claim STA-3). It lives with the parameters because it
+/// is the unit of the initial volume ratio `v0_ratio` of both models; the small-amplitude
+/// statics re-export it.
+pub fn v_critical(delta: f64) -> f64 {
+    2.0 * (3.0 + PI * PI) / (PI * (3.0 * (15.0 + 2.0 * PI * PI)).sqrt()) * delta.sqrt()
+}
+
 /// A strictly positive, finite number, validated under a parameter name.
 pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, Error> {
     if value.is_finite() && value > 0.0 {
@@ -147,7 +155,7 @@ impl InitialVolume {
 
     /// $v_{du}(0) = r\,v_{du}^{cr}$, with $0 \le r < \sqrt{2\Delta/3}/v_{du}^{cr} = 1.0174$.
     pub fn from_ratio(delta: Excess, ratio: f64) -> Result<InitialVolume, Error> {
-        let vcr = crate::small::statics::v_critical(delta.get());
+        let vcr = v_critical(delta.get());
         let limit = (2.0 * delta.get() / 3.0).sqrt() / vcr;
         if ratio.is_finite() && (0.0..limit).contains(&ratio) {
             InitialVolume::new(delta, ratio * vcr)
@@ -201,7 +209,7 @@ mod tests {
         assert!(InitialVolume::new(d, limit).is_err());
         assert!(InitialVolume::new(d, -1e-300).is_err());
         assert!(InitialVolume::new(d, 0.0).is_ok());
-        let r_max = limit / crate::small::statics::v_critical(0.01);
+        let r_max = limit / v_critical(0.01);
         assert!((r_max - 1.0174).abs() < 1e-4);
         assert!(InitialVolume::from_ratio(d, r_max).is_err());
         assert!(InitialVolume::from_ratio(d, 1.0).is_ok());

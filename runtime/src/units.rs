@@ -146,7 +146,7 @@ impl Physical {
     /// (sec. discussion).
     pub fn v_critical_si(&self) -> f64 {
         let dt = self.sheet_length - self.chamber_length;
-        crate::small::statics::v_critical(1.0)
+        crate::params::v_critical(1.0)
             * dt.sqrt()
             * self.sheet_length.powf(1.5)
             * self.chamber_width

@@ -13,7 +13,7 @@ use fluttering_runtime::{Chamber, Error, Excess, InitialVolume, Truncation};
 
 /// The truncation and chamber flags shared by the model's subcommands.
 #[derive(clap::Args, Debug, Clone)]
-pub struct Model {
+pub struct ModelFlags {
     /// Number of sheet modes N.
     #[arg(long, default_value_t = 8)]
     pub n: usize,
@@ -25,7 +25,7 @@ pub struct Model {
     pub ly: f64,
 }
 
-impl Model {
+impl ModelFlags {
     pub fn truncation(&self) -> Result<Truncation, Error> {
         Ok(match self.fluid_modes {
             None => Truncation::new(self.n)?,

@@ -1,7 +1,7 @@
 //! `fluttering simulate`: the constrained dynamics of eq. eom-An from the static shape, at rest;
 //! with `--finite`, the fully nonlinear finite-Delta model from its discrete equilibrium.
 
-use super::{Model, Volume};
+use super::{ModelFlags, Volume};
 use crate::output::{num, render, Format, Table};
 use fluttering_runtime::dynamics::{simulate, Options, Sample, Summary, Until};
 use fluttering_runtime::finite::dynamics as finite;
@@ -15,7 +15,7 @@ pub struct Args {
     #[arg(long)]
     pub lambda: f64,
     #[command(flatten)]
-    pub model: Model,
+    pub model: ModelFlags,
     #[command(flatten)]
     pub volume: Volume,
     /// Stop at the peak time t_p (`peak`), at the first maximum of y(1/2, t) (`first-max`), or

@@ -1,6 +1,6 @@
 //! `fluttering stability` and `fluttering sweep stability` (sec. early-time).
 
-use super::Model;
+use super::ModelFlags;
 use crate::output::{num, render, Format, Table};
 use fluttering_runtime::matrices::{AddedMass, ModalMatrices, Parity};
 use fluttering_runtime::stability::{compressibility, About, GrowthRates, Spectrum};
@@ -37,7 +37,7 @@ pub struct Args {
     #[arg(long)]
     pub lambda: f64,
     #[command(flatten)]
-    pub model: Model,
+    pub model: ModelFlags,
     /// The finite-Delta model (elastica base state, boundary-integral fluid, Rayleigh-Ritz)
     /// instead of the small-amplitude one.
     #[arg(long)]
@@ -254,7 +254,7 @@ pub struct SweepArgs {
     #[arg(long)]
     pub shard: Option<String>,
     #[command(flatten)]
-    pub model: Model,
+    pub model: ModelFlags,
 }
 
 fn parse_shard(s: &str, points: usize) -> Result<std::ops::Range<usize>, String> {

@@ -1,7 +1,7 @@
 //! FIN: the finite-excess-length model: Rayleigh–Ritz linear stability (FIN-1, 2, 6) and the
 //! nonlinear dynamics (FIN-3..5) of [`crate::finite`], at [`dynamics::Resolution::COARSE`].
 
-use super::moderate::{first_maxima, need, sim};
+use super::dyn_claims::{first_maxima, need, sim};
 use super::{entry, Case, Claim, Entry, Rule, Scope};
 use crate::finite::dynamics;
 use crate::finite::stability::{rayleigh_ritz, Kinematics, Resolution};

@@ -25,10 +25,11 @@
 //! ```
 
 mod dim;
+#[path = "dyn.rs"]
+mod dyn_claims;
 mod fin;
 mod lin;
 mod mat;
-mod moderate;
 mod numerics;
 mod sta;
 
@@ -47,9 +48,6 @@ pub enum Verdict {
     /// Does not agree.
     #[serde(rename = "fails")]
     Fails,
-    /// Needs the finite-amplitude model, not built yet.
-    #[serde(rename = "out of reach")]
-    OutOfReach,
 }
 
 impl Verdict {
@@ -59,7 +57,6 @@ impl Verdict {
             Verdict::Holds => "holds",
             Verdict::HoldsApproximately => "holds approximately",
             Verdict::Fails => "fails",
-            Verdict::OutOfReach => "out of reach",
         }
     }
 }
@@ -393,7 +390,7 @@ pub fn registry() -> Vec<Claim> {
     all.extend(mat::claims());
     all.extend(sta::claims());
     all.extend(lin::claims());
-    all.extend(moderate::claims());
+    all.extend(dyn_claims::claims());
     all.extend(dim::claims());
     all.extend(fin::claims());
     all

@@ -49,7 +49,7 @@ struct Block {
 
 /// The ODE of eq. eom-An with $F_x$ eliminated, and the quantities derived from a state.
 #[derive(Clone, Debug)]
-pub struct Model {
+pub struct ModalSystem {
     n: usize,
     delta: f64,
     ly: f64,
@@ -63,9 +63,9 @@ pub struct Model {
     w: Vec<f64>,
 }
 
-impl Model {
+impl ModalSystem {
     /// Build from the modal matrices and the excess length.
-    pub fn new(m: &ModalMatrices, delta: Excess) -> Result<Model, Error> {
+    pub fn new(m: &ModalMatrices, delta: Excess) -> Result<ModalSystem, Error> {
         let n = m.truncation().sheet_modes();
         let mut blocks = Vec::new();
         for parity in [Parity::Odd, Parity::Even] {
@@ -94,7 +94,7 @@ impl Model {
                 idx,
             });
         }
-        Ok(Model {
+        Ok(ModalSystem {
             n,
             delta: delta.get(),
             ly: m.chamber().ly(),
@@ -221,7 +221,7 @@ impl Model {
     }
 }
 
-impl System for Model {
+impl System for ModalSystem {
     fn rhs(&mut self, y: &[f64], dy: &mut [f64]) {
         let n = self.n;
         let (a, adot) = y.split_at(n);
@@ -250,7 +250,7 @@ pub fn simulate(
     options: Options,
 ) -> Result<(Summary, Vec<Sample>), Error> {
     let delta = v0.delta();
-    let mut model = Model::new(m, delta)?;
+    let mut model = ModalSystem::new(m, delta)?;
     let n = model.sheet_modes();
     let sigma = stability::growth_rate(m)?;
     let t_end = stop_time(options.until, v0, sigma)?;
@@ -263,7 +263,7 @@ pub fn simulate(
     let mut solver = Dop853::new(&mut model, 0.0, &y, options.rtol, atol, options.max_steps)?;
 
     let mut samples = Vec::new();
-    let record = |model: &mut Model, t: f64, y: &[f64], out: &mut Vec<Sample>| {
+    let record = |model: &mut ModalSystem, t: f64, y: &[f64], out: &mut Vec<Sample>| {
         let (a, da) = y.split_at(n);
         let fx = model.fx(a, da);
         let (p_bar, v_du) = model.pressure_and_volume(a, da);
@@ -281,7 +281,7 @@ pub fn simulate(
     if options.record {
         record(&mut model, 0.0, &y, &mut samples);
     }
-    let rates = |model: &Model, s: &[f64]| Rates {
+    let rates = |model: &ModalSystem, s: &[f64]| Rates {
         potential: model.potential_rate(&s[..n], &s[n..]),
         midpoint: model.midpoint_rate(&s[n..]),
     };

@@ -18,3 +18,6 @@ pub mod matrices;
 pub mod moderate;
 pub mod stability;
 pub mod statics;
+
+#[cfg(test)]
+mod generated_tests;

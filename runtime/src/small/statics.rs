@@ -39,11 +39,8 @@ use gauss_quad::GaussLegendre;
 use std::f64::consts::PI;
 use std::num::NonZeroUsize;
 
-/// $v_{du}^{cr} = \frac{2(3+\pi^2)}{\pi\sqrt{3(15+2\pi^2)}}\Delta^{1/2}$, where the asymmetric
-/// branch ends (sec. recap-static; claim STA-3).
-pub fn v_critical(delta: f64) -> f64 {
-    2.0 * (3.0 + PI * PI) / (PI * (3.0 * (15.0 + 2.0 * PI * PI)).sqrt()) * delta.sqrt()
-}
+/// $v_{du}^{cr}$ (defined with the parameters, where `--v0-ratio` needs it).
+pub use crate::params::v_critical;
 
 /// $\sqrt{2\Delta/3}$: the largest volume difference a hinged sheet of excess length $\Delta$
 /// can enclose (a parabola), approached as $F_x \to -\infty$.
