@@ -25,6 +25,8 @@ pub mod integrator;
 pub mod linalg;
 pub mod modal;
 mod params;
+#[cfg(test)]
+mod reference;
 pub mod run;
 pub mod sampling;
 pub mod small;

@@ -325,97 +325,21 @@ mod tests {
     use crate::small::matrices::ModalMatrices;
     use crate::Truncation;
 
-    fn small(about: About, lambda: f64) -> f64 {
-        let m = ModalMatrices::new(
-            Truncation::with_fluid_modes(32, 512).unwrap(),
-            Chamber::new(lambda, 2.0).unwrap(),
-        );
-        let s =
-            crate::small::stability::Spectrum::new(&m, about, Excess::new(0.01).unwrap()).unwrap();
-        let p = s.principal().unwrap();
-        if about == About::Second {
-            p.sigma.re
-        } else {
-            p.sigma.im
-        }
-    }
-
+    /// The rate's limits are in [`crate::reference`]; beta stays finite there too.
     #[test]
-    fn small_delta_recovers_the_small_amplitude_model_linearly() {
-        for about in [About::Second, About::First] {
-            for lambda in [0.1, 10.0] {
-                let target = small(about, lambda);
-                let at = |d: f64| {
-                    rayleigh_ritz(
-                        Excess::new(d).unwrap(),
-                        Chamber::new(lambda, 2.0).unwrap(),
-                        about,
-                        Resolution::STABILITY,
-                        Kinematics::Consistent,
-                    )
-                    .unwrap()
-                    .rate
-                };
-                let (a, b) = (at(1e-3), at(1e-2));
-                let (ea, eb) = ((a - target) / target, (b - target) / target);
-                assert!(
-                    ea.abs() < 2e-2,
-                    "{about:?} lambda={lambda}: Delta=1e-3 rel {ea:e}"
-                );
-                // O(Delta): ten times the excess length, about ten times the correction.
-                assert!(
-                    (eb / ea - 10.0).abs() < 2.0,
-                    "{about:?} lambda={lambda}: {ea:e} -> {eb:e}"
-                );
-            }
-        }
-    }
-
-    #[test]
-    fn extreme_mass_ratios_reach_their_limits() {
-        // As lambda -> 0 the rate goes as sqrt(lambda) (the fluid's inertia alone), as
-        // lambda -> inf it tends to the sheet's own; the corrections are O(lambda) and
-        // O(1/lambda), so at lambda = 1e-12 and 1e12 the limits hold to ~1e-12. Unscaled,
-        // M_f/lambda overflowed: the rate came out 0 at lambda = 1e-200, NaN at 1e-300 and
-        // subnormal lambda.
+    fn beta_is_finite_at_extreme_mass_ratios() {
         let res = Resolution {
             modes: 6,
             panels: 32,
             grid: 32,
         };
         let d = Excess::new(0.3).unwrap();
-        let tiny = [1e-100, 1e-200, 1e-300, f64::MIN_POSITIVE / 4.0];
-        for about in [About::Second, About::First] {
-            let p = FiniteProblem::new(d, 2.0, about, res, Kinematics::Consistent).unwrap();
-            let strong = |lambda: f64| {
-                let ch = Chamber::new(lambda, 2.0).unwrap();
-                crate::finite::strong_form::strong_form(d, ch, about, 24, res)
-                    .unwrap()
-                    .rate
-            };
-            let (rr0, sf0) = (p.at(1e-12).unwrap().rate / 1e-6, strong(1e-12) / 1e-6);
-            for lambda in tiny {
-                let (rr, sf) = (p.at(lambda).unwrap().rate, strong(lambda));
-                let (rr, sf) = (rr / lambda.sqrt(), sf / lambda.sqrt());
-                assert!(
-                    (rr / rr0 - 1.0).abs() < 1e-9,
-                    "{about:?} {lambda:e}: {rr} vs {rr0}"
-                );
-                assert!(
-                    (sf / sf0 - 1.0).abs() < 1e-9,
-                    "{about:?} {lambda:e}: {sf} vs {sf0}"
-                );
-                assert!(p.at(lambda).unwrap().beta.is_some_and(f64::is_finite));
-            }
-            let big = p.at(1e12).unwrap().rate;
-            for lambda in [1e100, 1e300, f64::MAX] {
-                let rr = p.at(lambda).unwrap().rate;
-                assert!(
-                    (rr / big - 1.0).abs() < 1e-9,
-                    "{about:?} {lambda:e}: {rr} vs {big}"
-                );
-                assert!((strong(lambda) / strong(1e12) - 1.0).abs() < 1e-9);
-            }
+        let p = FiniteProblem::new(d, 2.0, About::Second, res, Kinematics::Consistent).unwrap();
+        for lambda in [1e-300, f64::MIN_POSITIVE / 4.0, 1e300, f64::MAX] {
+            assert!(
+                p.at(lambda).unwrap().beta.is_some_and(f64::is_finite),
+                "{lambda:e}"
+            );
         }
     }
 

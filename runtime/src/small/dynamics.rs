@@ -371,25 +371,6 @@ mod tests {
     }
 
     #[test]
-    fn tiny_mass_ratios_reach_the_massless_sheet_limit() {
-        // sigma t_p and pbar(t_p) tend to limits as lambda -> 0, with O(lambda) corrections.
-        // Measured (N = 4): sigma t_p 5.39111459789187 at 1e-12, 5.39111459789175 at 1e-300;
-        // pbar -179.0513405822 and -179.0513405825 (2e-12). Before the DOP853 error norm was
-        // rearranged, every step at lambda <= 1e-200 was rejected (a non-finite error norm) down
-        // to a step-size underflow.
-        let peak = |lambda: f64| {
-            let (s, _) = run(4, lambda, 0.01, Options::default());
-            (s.sigma_t_peak.unwrap(), s.p_bar_peak.unwrap())
-        };
-        let (t0, p0) = peak(1e-12);
-        for lambda in [1e-200, 1e-300, f64::MIN_POSITIVE / 4.0] {
-            let (t, p) = peak(lambda);
-            assert!((t / t0 - 1.0).abs() < 1e-9, "{lambda:e}: {t} vs {t0}");
-            assert!((p / p0 - 1.0).abs() < 1e-9, "{lambda:e}: {p} vs {p0}");
-        }
-    }
-
-    #[test]
     fn peaks_conserve_energy_and_constraint() {
         for (n, lambda) in [(2, 100.0), (2, 0.1), (3, 0.1), (8, 1.0)] {
             let (s, _) = run(n, lambda, 0.01, Options::default());

@@ -306,30 +306,6 @@ mod tests {
     use super::testing::*;
 
     #[test]
-    fn tiny_mass_ratios_reach_the_massless_sheet_limit() {
-        // As lambda -> 0 time scales as lambda^(-1/2): sigma t_p and pbar(t_p) tend to limits
-        // with O(lambda) corrections. The first block row of the KKT system is scaled by
-        // min(1, lambda) (unscaled, M_f/lambda overflowed: dt and sigma came out inf and NaN at
-        // subnormal lambda). Measured: sigma t_p 5.383267560556938 at 1e-12, 5.383267560557885 at
-        // 1e-300; pbar -169.0715615458 and -169.0715615461 (2e-12).
-        let res = Resolution {
-            modes: 6,
-            panels: 32,
-            grid: 32,
-        };
-        let peak = |lambda: f64| {
-            let s = run(0.01, lambda, res, Options::default());
-            (s.sigma_t_peak.unwrap(), s.p_bar_peak.unwrap())
-        };
-        let (t0, p0) = peak(1e-12);
-        for lambda in [1e-300, f64::MIN_POSITIVE / 4.0] {
-            let (t, p) = peak(lambda);
-            assert!((t / t0 - 1.0).abs() < 1e-9, "{lambda:e}: {t} vs {t0}");
-            assert!((p / p0 - 1.0).abs() < 1e-9, "{lambda:e}: {p} vs {p0}");
-        }
-    }
-
-    #[test]
     fn energy_is_conserved_with_the_rk4_order() {
         let m = model(0.01, 100.0, quick());
         let v0 = InitialVolume::from_ratio(Excess::new(0.01).unwrap(), 0.01).unwrap();
