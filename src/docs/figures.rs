@@ -52,44 +52,52 @@ fn run(n: usize, lambda: f64, ratio: f64, until: Until) -> Result<Vec<Sample>, E
     .1)
 }
 
-/// A nonlinear run at Delta = 0.01, L_y = 2, v_du(0) = `ratio` v_cr (recorded with `record`),
-/// memoized: several figures show the same run.
-fn nonlinear(
-    lambda: f64,
-    ratio: f64,
-    until: Until,
-    record: bool,
-) -> Result<finite::dynamics::Run, Error> {
-    use std::collections::HashMap;
-    use std::sync::{Mutex, OnceLock};
-    static RUNS: OnceLock<Mutex<HashMap<String, finite::dynamics::Run>>> = OnceLock::new();
-    let key = format!("{lambda:e} {ratio:e} {until:?} {record}");
-    let runs = RUNS.get_or_init(|| Mutex::new(HashMap::new()));
-    if let Some(r) = runs.lock().ok().and_then(|m| m.get(&key).cloned()) {
-        return Ok(r);
-    }
-    let options = finite::dynamics::Options {
-        until,
-        record,
-        ..finite::dynamics::Options::default()
-    };
-    let run = finite::dynamics::simulate(
-        Chamber::new(lambda, LY)?,
-        InitialVolume::from_ratio(excess(), ratio)?,
-        finite::dynamics::Resolution::COARSE,
-        options,
-    )?;
-    if let Ok(mut m) = runs.lock() {
-        m.insert(key, run.clone());
-    }
-    Ok(run)
+/// The nonlinear runs at Delta = 0.01, L_y = 2 that several figures show, each computed once
+/// per `docs` run: owned by [`all`] and passed to the figures that need them (no global state),
+/// keyed by the run's parameters.
+#[derive(Default)]
+struct NonlinearRuns {
+    runs: std::cell::RefCell<Vec<(RunKey, finite::dynamics::Run)>>,
 }
 
-/// The nonlinear run to 1.3 times its first maximum of y(1/2, t), recorded.
-fn nonlinear_past_first_max(lambda: f64) -> Result<Vec<Sample>, Error> {
-    let first = nonlinear(lambda, 0.01, Until::FirstMax, false)?.summary;
-    let t = first.midpoint_max_t.unwrap_or(first.t_end) * 1.3;
-    Ok(nonlinear(lambda, 0.01, Until::Time(t), true)?.samples)
+/// (lambda, v_du(0)/v_cr, stop rule, recorded): the parameters that decide a run.
+#[derive(Clone, Copy, PartialEq)]
+struct RunKey(f64, f64, Until, bool);
+
+impl NonlinearRuns {
+    /// The run at v_du(0) = `ratio` v_cr (recorded with `record`), at the coarse resolution.
+    fn get(
+        &self,
+        lambda: f64,
+        ratio: f64,
+        until: Until,
+        record: bool,
+    ) -> Result<finite::dynamics::Run, Error> {
+        let key = RunKey(lambda, ratio, until, record);
+        if let Some((_, r)) = self.runs.borrow().iter().find(|(k, _)| *k == key) {
+            return Ok(r.clone());
+        }
+        let options = finite::dynamics::Options {
+            until,
+            record,
+            ..finite::dynamics::Options::default()
+        };
+        let run = finite::dynamics::simulate(
+            Chamber::new(lambda, LY)?,
+            InitialVolume::from_ratio(excess(), ratio)?,
+            finite::dynamics::Resolution::COARSE,
+            options,
+        )?;
+        self.runs.borrow_mut().push((key, run.clone()));
+        Ok(run)
+    }
+
+    /// The run to 1.3 times its first maximum of y(1/2, t), recorded.
+    fn past_first_max(&self, lambda: f64) -> Result<Vec<Sample>, Error> {
+        let first = self.get(lambda, 0.01, Until::FirstMax, false)?.summary;
+        let t = first.midpoint_max_t.unwrap_or(first.t_end) * 1.3;
+        Ok(self.get(lambda, 0.01, Until::Time(t), true)?.samples)
+    }
 }
 
 /// About `k` evenly spread samples (symbols on a curve).
@@ -141,6 +149,7 @@ fn fig(file: &str, label: &'static str, caption: String, chart: Chart) -> Figure
 }
 
 pub fn all() -> Result<Vec<Figure>, Error> {
+    let runs = NonlinearRuns::default();
     let mut out = Vec::new();
     out.extend(static_evolution()?);
     out.push(sigma_second()?);
@@ -150,11 +159,11 @@ pub fn all() -> Result<Vec<Figure>, Error> {
     out.push(compressibility_figure()?);
     out.extend(sigma_first()?);
     out.extend(fields_figure(About::First)?);
-    out.extend(midpoint()?);
-    out.extend(energies()?);
-    out.extend(peak_time()?);
-    out.extend(pressure_volume()?);
-    out.push(sheet_pressure()?);
+    out.extend(midpoint(&runs)?);
+    out.extend(energies(&runs)?);
+    out.extend(peak_time(&runs)?);
+    out.extend(pressure_volume(&runs)?);
+    out.push(sheet_pressure(&runs)?);
     Ok(out)
 }
 
@@ -632,7 +641,7 @@ fn sigma_first() -> Result<Vec<Figure>, Error> {
     Ok(vec![a, b])
 }
 
-fn midpoint() -> Result<Vec<Figure>, Error> {
+fn midpoint(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
     let mut out = Vec::new();
     for (tag, lambda) in [("a", 100.0), ("b", 0.1)] {
         let sigma = stability::growth_rate_n2(lambda, LY);
@@ -652,7 +661,7 @@ fn midpoint() -> Result<Vec<Figure>, Error> {
                 color,
             ));
         }
-        let fin = nonlinear_past_first_max(lambda)?;
+        let fin = runs.past_first_max(lambda)?;
         series.push(Series::new(
             "nonlinear",
             thin(&fin, 40).map(|s| (sigma * s.t, s.y_mid)).collect(),
@@ -669,7 +678,7 @@ fn midpoint() -> Result<Vec<Figure>, Error> {
     Ok(out)
 }
 
-fn energies() -> Result<Vec<Figure>, Error> {
+fn energies(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
     let mut out = Vec::new();
     for (tag, lambda) in [("a", 10.0), ("b", 0.1)] {
         let sigma = stability::growth_rate_n2(lambda, LY);
@@ -682,7 +691,7 @@ fn energies() -> Result<Vec<Figure>, Error> {
                 .map(|x| (sigma * x.t, f(x) / scale))
                 .collect::<Vec<_>>()
         };
-        let fin = nonlinear_past_first_max(lambda)?;
+        let fin = runs.past_first_max(lambda)?;
         let pick_fin = |f: &dyn Fn(&Sample) -> f64| {
             thin(&fin, 30)
                 .map(|x| (sigma * x.t, f(x) / scale))
@@ -733,7 +742,7 @@ fn energies() -> Result<Vec<Figure>, Error> {
             sk.push((l, k / scale));
             sf.push((l, f / scale));
         }
-        let n = nonlinear(l, 0.01, Until::Peak, false)?.summary;
+        let n = runs.get(l, 0.01, Until::Peak, false)?.summary;
         if let (Some(k), Some(f)) = (n.e_sheet_kinetic_peak, n.e_fluid_peak) {
             nk.push((l, k / scale));
             nf.push((l, f / scale));
@@ -756,7 +765,7 @@ fn energies() -> Result<Vec<Figure>, Error> {
     Ok(out)
 }
 
-fn peak_time() -> Result<Vec<Figure>, Error> {
+fn peak_time(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
     let lambdas = logspace(1e-3, 1e3, 25);
     let vcr = statics::v_critical(DELTA);
     let mut series = Vec::new();
@@ -801,10 +810,7 @@ fn peak_time() -> Result<Vec<Figure>, Error> {
         ));
         let mut fin = Vec::new();
         for &l in lambdas.iter().step_by(4) {
-            if let Some(v) = nonlinear(l, ratio, Until::Peak, false)?
-                .summary
-                .sigma_t_peak
-            {
+            if let Some(v) = runs.get(l, ratio, Until::Peak, false)?.summary.sigma_t_peak {
                 fin.push((l, v));
             }
         }
@@ -828,10 +834,7 @@ fn peak_time() -> Result<Vec<Figure>, Error> {
         if let Some(v) = s.sigma_t_peak {
             sims.push((r, v));
         }
-        if let Some(v) = nonlinear(100.0, r, Until::Peak, false)?
-            .summary
-            .sigma_t_peak
-        {
+        if let Some(v) = runs.get(100.0, r, Until::Peak, false)?.summary.sigma_t_peak {
             fin.push((r, v));
         }
     }
@@ -864,7 +867,7 @@ fn peak_time() -> Result<Vec<Figure>, Error> {
     Ok(vec![a, b])
 }
 
-fn pressure_volume() -> Result<Vec<Figure>, Error> {
+fn pressure_volume(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
     let mut out = Vec::new();
     let d = excess();
     for (tag, lambda) in [("a", 100.0), ("b", 0.01)] {
@@ -883,7 +886,7 @@ fn pressure_volume() -> Result<Vec<Figure>, Error> {
             (s[0].p_bar, s[0].v_du),
             (s[s.len() - 1].p_bar, s[s.len() - 1].v_du),
         ];
-        let fin = nonlinear(lambda, 0.01, Until::Peak, true)?.samples;
+        let fin = runs.get(lambda, 0.01, Until::Peak, true)?.samples;
         let fin = spread(fin.iter().map(|x| (x.p_bar, x.v_du)).collect(), 40);
         out.push(fig(
             &format!("pud-vs-vdu-moderate-{tag}.svg"),
@@ -916,7 +919,7 @@ fn pressure_volume() -> Result<Vec<Figure>, Error> {
         if let Some(p) = s.p_bar_peak {
             sims.push((l, -p));
         }
-        if let Some(p) = nonlinear(l, 0.01, Until::Peak, false)?.summary.p_bar_peak {
+        if let Some(p) = runs.get(l, 0.01, Until::Peak, false)?.summary.p_bar_peak {
             fin.push((l, -p));
         }
     }
@@ -931,11 +934,11 @@ fn pressure_volume() -> Result<Vec<Figure>, Error> {
 
 /// The nonlinear model's pointwise pressure jump along the sheet (the Bernoulli route, checked
 /// against the Lagrangian force to 1e-10) at several times up to t_p, lambda = 0.1.
-fn sheet_pressure() -> Result<Figure, Error> {
+fn sheet_pressure(runs: &NonlinearRuns) -> Result<Figure, Error> {
     use finite::dynamics::{Model, Resolution};
     use fluttering_runtime::nalgebra::DVector;
     let lambda = 0.1;
-    let run = nonlinear(lambda, 0.01, Until::Peak, true)?;
+    let run = runs.get(lambda, 0.01, Until::Peak, true)?;
     let model = Model::new(excess(), Chamber::new(lambda, LY)?, Resolution::COARSE)?;
     let (s, _) = model.nodes();
     let sigma = run.summary.sigma;
