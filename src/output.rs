@@ -20,6 +20,8 @@ pub struct Table {
     pub title: String,
     pub header: Vec<String>,
     pub rows: Vec<Vec<String>>,
+    /// Columns aligned left in the plain form (text); the rest align right (numbers).
+    pub left: Vec<usize>,
 }
 
 impl Table {
@@ -28,7 +30,14 @@ impl Table {
             title: title.into(),
             header: header.iter().map(|s| s.to_string()).collect(),
             rows: Vec::new(),
+            left: Vec::new(),
         }
+    }
+
+    /// Align the columns `cols` left in the plain form.
+    pub fn align_left(mut self, cols: &[usize]) -> Table {
+        self.left = cols.to_vec();
+        self
     }
 
     pub fn push(&mut self, row: Vec<String>) {
@@ -53,7 +62,13 @@ impl Table {
             cells
                 .iter()
                 .enumerate()
-                .map(|(i, c)| format!("{:>width$}", c, width = w[i]))
+                .map(|(i, c)| {
+                    if self.left.contains(&i) {
+                        format!("{:<width$}", c, width = w[i])
+                    } else {
+                        format!("{:>width$}", c, width = w[i])
+                    }
+                })
                 .collect::<Vec<_>>()
                 .join("  ")
                 .trim_end()
@@ -117,6 +132,33 @@ pub fn render<T: Serialize>(format: Format, json_value: &T, tables: &[Table]) ->
             .collect::<Vec<_>>()
             .join("\n"),
         Format::Csv => tables.iter().map(Table::csv).collect::<Vec<_>>().join("\n"),
+    }
+}
+
+/// A number for people: about 6 significant digits (`4.72936`, `1.23457e-7`), `0` for zero.
+/// JSON and CSV keep full precision ([`num`]).
+pub fn short(x: f64) -> String {
+    if x == 0.0 {
+        "0".to_string()
+    } else if !x.is_finite() {
+        format!("{x}")
+    } else if x.abs() >= 1e-4 && x.abs() < 1e6 {
+        let digits = (5 - x.abs().log10().floor() as i32).max(0) as usize;
+        let s = format!("{x:.digits$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{x:.5e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = if m.contains('.') {
+            m.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            m
+        };
+        format!("{m}e{e}")
     }
 }
 

@@ -42,7 +42,9 @@ fn every_verdict_and_number_matches_the_golden_file() {
     let current: Vec<Value> = report
         .claims
         .iter()
-        .map(|e| json!({"id": e.id, "case": e.case, "what": e.what, "verdict": e.verdict, "closed_form": e.closed_form, "numeric": e.numeric, "tolerance": e.tolerance, "rule": e.rule}))
+        .chain(&report.beyond_the_paper)
+        .chain(&report.diagnostics)
+        .map(|e| json!({"id": e.id, "kind": e.kind, "case": e.case, "what": e.what, "verdict": e.verdict, "closed_form": e.closed_form, "numeric": e.numeric, "tolerance": e.tolerance, "rule": e.rule, "route": e.route, "cites": e.cites}))
         .collect();
     if std::env::var("UPDATE_GOLDEN").is_ok() {
         let text = serde_json::to_string_pretty(&current).unwrap() + "\n";
@@ -115,13 +117,18 @@ fn the_known_findings_stay_found() {
         "c from the integral: {}",
         c.numeric
     );
-    let m = find("MAT-3b");
-    assert_eq!(
-        m.verdict,
-        Verdict::Fails,
-        "the stationary point is a maximum, not a minimum"
-    );
-    assert_eq!(find("MAT-3c").verdict, Verdict::Holds);
+    // MAT-3 holds: am-sol is the stationary point; that it is a maximum in the fluid
+    // coefficients is a note on the word "minimize", reported beyond the paper.
+    assert!(report
+        .summary
+        .iter()
+        .any(|c| c.id == "MAT-3" && c.verdict == Verdict::Holds));
+    let note = report
+        .beyond_the_paper
+        .iter()
+        .find(|e| e.id == "MAT-3b")
+        .expect("MAT-3b note");
+    assert!(note.numeric < 0.0, "a maximum: {}", note.numeric);
     let b = find("LIN-7e");
     assert_eq!(
         b.verdict,
@@ -142,4 +149,33 @@ fn only_filters_by_claim_and_family() {
     let fam = claims::run(&cases, Some("STA"));
     assert!(fam.claims.iter().all(|e| e.id.starts_with("STA-")));
     assert_eq!(fam.summary.len(), 6);
+}
+
+/// The mutation guard (issue 12): every counted check that holds must change its verdict when
+/// the closed form it cites is perturbed beyond its rule; a check that survives its own
+/// mutation, or that holds without citing a closed form, is a defect.
+#[test]
+fn every_check_fails_under_its_own_mutation() {
+    let g = claims::guard::guard(&claims::default_cases(), None);
+    println!(
+        "mutation guard: {} perturbations caught, {} survived; {} sign/trend statements without a closed form",
+        g.caught.len(),
+        g.survived.len(),
+        g.statements.len()
+    );
+    let survived: Vec<String> = g
+        .survived
+        .iter()
+        .map(|m| format!("{} [{} x {}]", m.check, m.closed_form, m.factor))
+        .collect();
+    assert!(
+        survived.is_empty(),
+        "checks that survive their mutation:\n{}",
+        survived.join("\n")
+    );
+    assert!(
+        g.uncited.is_empty(),
+        "counted checks with no closed form:\n{}",
+        g.uncited.join("\n")
+    );
 }

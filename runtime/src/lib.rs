@@ -18,6 +18,7 @@
 //! working.
 
 pub mod claims;
+pub mod closed_form;
 mod dop853_tableau;
 pub mod error;
 pub mod finite;

@@ -8,7 +8,8 @@ use std::f64::consts::PI;
 /// is the unit of the initial volume ratio `v0_ratio` of both models; the small-amplitude
 /// statics re-export it.
 pub fn v_critical(delta: f64) -> f64 {
-    2.0 * (3.0 + PI * PI) / (PI * (3.0 * (15.0 + 2.0 * PI * PI)).sqrt()) * delta.sqrt()
+    let v = 2.0 * (3.0 + PI * PI) / (PI * (3.0 * (15.0 + 2.0 * PI * PI)).sqrt()) * delta.sqrt();
+    crate::closed_form::claimed(crate::closed_form::ids::V_CRITICAL, v)
 }
 
 /// A strictly positive, finite number, validated under a parameter name.
@@ -83,7 +84,7 @@ impl About {
     /// $F^0 = \pi^2 j^2$.
     pub fn fx(self) -> f64 {
         let j = self.mode() as f64;
-        PI * PI * j * j
+        crate::closed_form::claimed(crate::closed_form::ids::BUCKLING_LOAD, PI * PI * j * j)
     }
 
     /// The point where eigenfunctions are normalized: $\hat y(1/2) = 1$ about the second

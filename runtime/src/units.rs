@@ -11,6 +11,7 @@
 //! # Ok::<(), fluttering_runtime::Error>(())
 //! ```
 
+use crate::closed_form::{claimed, ids};
 use crate::params::positive;
 use crate::Error;
 use std::f64::consts::PI;
@@ -120,12 +121,11 @@ impl Physical {
         let s = self.scales()?;
         let ratio =
             self.fluid_density * self.chamber_height / (self.sheet_density * self.thickness);
-        Ok(
-            3f64.sqrt() * PI * PI / (1.0 + 8.0 / (PI * PI) * ratio).sqrt()
-                * (s.bending_modulus
-                    / (self.sheet_density * self.thickness * self.sheet_length.powi(4)))
-                .sqrt(),
-        )
+        let sigma = 3f64.sqrt() * PI * PI / (1.0 + 8.0 / (PI * PI) * ratio).sqrt()
+            * (s.bending_modulus
+                / (self.sheet_density * self.thickness * self.sheet_length.powi(4)))
+            .sqrt();
+        Ok(claimed(ids::SIGMA_SI, sigma))
     }
 
     /// $\tilde\omega = \frac{2\sqrt3\pi^2}{\sqrt{1 + \frac{128}{9\pi^3}\tanh(\frac{\pi\tilde L_y}{2L})\frac{\rho_\ell L}{\rho_{sh}h}}}
@@ -134,29 +134,31 @@ impl Physical {
         let s = self.scales()?;
         let th = (PI * self.chamber_height / (2.0 * self.sheet_length)).tanh();
         let ratio = self.fluid_density * self.sheet_length / (self.sheet_density * self.thickness);
-        Ok(
-            2.0 * 3f64.sqrt() * PI * PI / (1.0 + 128.0 / (9.0 * PI.powi(3)) * th * ratio).sqrt()
-                * (s.bending_modulus
-                    / (self.sheet_density * self.thickness * self.sheet_length.powi(4)))
-                .sqrt(),
-        )
+        let omega = 2.0 * 3f64.sqrt() * PI * PI
+            / (1.0 + 128.0 / (9.0 * PI.powi(3)) * th * ratio).sqrt()
+            * (s.bending_modulus
+                / (self.sheet_density * self.thickness * self.sheet_length.powi(4)))
+            .sqrt();
+        Ok(claimed(ids::OMEGA_SI, omega))
     }
 
     /// $\tilde v_{du}^{cr} = \frac{2(3+\pi^2)}{\pi\sqrt{3(15+2\pi^2)}}\tilde\Delta^{1/2}L^{3/2}W$ (m^3)
     /// (sec. discussion).
     pub fn v_critical_si(&self) -> f64 {
         let dt = self.sheet_length - self.chamber_length;
-        crate::params::v_critical(1.0)
+        let v = crate::params::v_critical(1.0)
             * dt.sqrt()
             * self.sheet_length.powf(1.5)
-            * self.chamber_width
+            * self.chamber_width;
+        claimed(ids::VCR_SI, v)
     }
 
     /// The first-mode volume difference $\frac{8}{\pi^2}\tilde\Delta^{1/2}L^{3/2}W$ (m^3)
     /// (sec. discussion).
     pub fn first_mode_volume_si(&self) -> f64 {
         let dt = self.sheet_length - self.chamber_length;
-        8.0 / (PI * PI) * dt.sqrt() * self.sheet_length.powf(1.5) * self.chamber_width
+        let v = 8.0 / (PI * PI) * dt.sqrt() * self.sheet_length.powf(1.5) * self.chamber_width;
+        claimed(ids::FIRST_MODE_VOLUME_SI, v)
     }
 }
 

@@ -79,8 +79,8 @@ fn claims_page(
         report
             .summary
             .iter()
-            .find(|(c, _)| c == id)
-            .map(|(_, v)| *v)
+            .find(|c| c.id == id)
+            .map(|c| c.verdict)
     };
     for c in registry {
         let links: Vec<String> = labels_of(c.labels)
@@ -133,19 +133,38 @@ fn claims_page(
         }
         let _ = writeln!(s);
     }
-    let _ = writeln!(s, "## Every check\n\n| id | verdict | case | what | closed form | numeric | rel. error | rule |\n|---|---|---|---|---|---|---|---|");
-    for e in &report.claims {
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} | {} | {} | {} | {} |",
-            e.id,
-            e.verdict.as_str(),
-            e.case,
-            e.what.replace('|', "/"),
-            num(e.closed_form),
-            num(e.numeric),
-            num(e.rel_err),
-            e.rule.replace('|', "/")
+    let table = |s: &mut String, title: &str, entries: &[claims::Entry]| {
+        let _ = writeln!(s, "## {title}\n\n| id | verdict | case | what | closed form | numeric | rel. error | rule | route |\n|---|---|---|---|---|---|---|---|---|");
+        for e in entries {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                e.id,
+                e.verdict.as_str(),
+                e.case,
+                e.what.replace('|', "/"),
+                num(e.closed_form),
+                num(e.numeric),
+                num(e.rel_err),
+                e.rule.replace('|', "/"),
+                e.route.replace('|', "/")
+            );
+        }
+        let _ = writeln!(s);
+    };
+    table(&mut s, "Every check", &report.claims);
+    if !report.beyond_the_paper.is_empty() {
+        table(
+            &mut s,
+            "Beyond the paper (the project's own comparisons; they set no verdict)",
+            &report.beyond_the_paper,
+        );
+    }
+    if !report.diagnostics.is_empty() {
+        table(
+            &mut s,
+            "Diagnostics (cannot fail by design; not counted)",
+            &report.diagnostics,
         );
     }
     s

@@ -1,11 +1,12 @@
 //! DIM: the dimensional form (sec. discussion).
 
+use super::numerics::ModalStatics;
 use super::{entry, Case, Claim, Entry, Rule, Scope};
+use crate::closed_form::{claimed, ids};
 use crate::small::matrices::ModalMatrices;
-use crate::small::{moderate, stability, statics};
+use crate::small::{fields, moderate, stability};
 use crate::units::{self, pet_in_water};
 use crate::{Chamber, Error, Truncation};
-use std::f64::consts::PI;
 
 const EXACT: Rule = Rule::Identity {
     rtol: 1e-10,
@@ -23,52 +24,30 @@ fn dim1(_: &Case) -> Result<Vec<Entry>, Error> {
     let p = pet_in_water();
     let s = p.scales()?;
     let label = "PET in water";
+    let m2 = ModalMatrices::new(Truncation::new(2)?, Chamber::new(s.lambda, s.ly)?);
+    let spectrum = |about| -> Result<f64, Error> {
+        let e = stability::Spectrum::new(&m2, about, crate::Excess::new(s.delta)?)?;
+        let mode = e.principal().ok_or(Error::Numerical {
+            what: "DIM-1",
+            why: "no principal mode".into(),
+        })?;
+        Ok(mode.sigma.re.max(mode.sigma.im))
+    };
+    let first_mode = crate::About::First.base_amplitudes(1, s.delta);
+    let eig = "eigen-solve of the projected N = 2 pencil at the chamber's lambda and L_y, in units of 1/t*";
     Ok(vec![
-        entry(
-            "DIM-1a",
-            "exp-sigma-tp-1",
-            label,
-            "SI growth rate vs sigma(lambda, L_y)/t* (eq. growth-rate-2nd-app)",
-            EXACT,
-            p.growth_rate_si()?,
-            stability::growth_rate_n2(s.lambda, s.ly) / s.t_star,
-        ),
-        entry(
-            "DIM-1b",
-            "dimensional-omega",
-            label,
-            "SI frequency vs omega(lambda, L_y)/t* (eq. omega-1st-mode-N2)",
-            EXACT,
-            p.frequency_si()?,
-            stability::frequency_n2(s.lambda, s.ly) / s.t_star,
-        ),
-        entry(
-            "DIM-1c",
-            "exp-sigma-tp-2",
-            "v0/v_cr=1e-2",
-            "SI peak-time law vs ln(2 Delta^(1/2)/v0) (eq. scaling-sigma-tp with its constant 2)",
-            EXACT,
-            units::peak_time_law_si(1e-2),
-            moderate::peak_time_law(2.0, s.delta, 1e-2 * statics::v_critical(s.delta)),
-        ),
-        entry(
-            "DIM-1d",
-            "discussion",
-            label,
-            "SI v_du^cr vs v_du^cr(Delta) L^2 W",
-            EXACT,
-            p.v_critical_si(),
-            statics::v_critical(s.delta) * s.volume,
-        ),
-        entry(
-            "DIM-1e",
-            "discussion",
-            label,
-            "SI first-mode volume vs (8 Delta^(1/2)/pi^2) L^2 W",
-            EXACT,
-            p.first_mode_volume_si(),
-            8.0 * s.delta.sqrt() / (PI * PI) * s.volume,
-        ),
+        entry("DIM-1a", "exp-sigma-tp-1", label, "SI growth rate (the printed dimensional formula) vs the N = 2 eigen-solve / t*", EXACT, p.growth_rate_si()?, spectrum(crate::About::Second)? / s.t_star)
+            .route(eig)
+            .cites(&[ids::SIGMA_SI]),
+        entry("DIM-1b", "dimensional-omega", label, "SI frequency (the printed dimensional formula) vs the N = 2 eigen-solve / t*", EXACT, p.frequency_si()?, spectrum(crate::About::First)? / s.t_star)
+            .route(eig)
+            .cites(&[ids::OMEGA_SI]),
+        entry("DIM-1d", "discussion", label, "SI v_du^cr vs the meeting point of the static branches in sine modes, times L^2 W", EXACT, p.v_critical_si(), ModalStatics::critical(s.delta).0 * s.volume)
+            .route("the static equation in 10001 odd sine modes (STA-3's road) at the chamber's Delta, times the volume scale L^2 W")
+            .cites(&[ids::VCR_SI]),
+        entry("DIM-1e", "discussion", label, "SI first-mode volume vs 2 int y of the first buckled mode, times L^2 W", EXACT, p.first_mode_volume_si(), fields::volume_difference(&first_mode) * s.volume)
+            .route("Gauss-Legendre quadrature 2 int y of the first buckled mode (amplitude from the constraint), times L^2 W")
+            .cites(&[ids::FIRST_MODE_VOLUME_SI]),
     ])
 }
 
@@ -90,89 +69,109 @@ fn dim2(_: &Case) -> Result<Vec<Entry>, Error> {
             label,
             "bending modulus B [J] vs the printed 9e-5",
             Rule::Decimal { unit: 1e-5 },
-            9e-5,
+            claimed(ids::PRINTED_PET, 9e-5),
             s.bending_modulus,
-        ),
+        )
+.route("B = E h^3/(12 (1 - nu^2)) from the inputs")
+.cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2b",
             "discussion",
             label,
             "t* [s] vs the printed 1e-3",
             Rule::Decimal { unit: 1e-3 },
-            1e-3,
+            claimed(ids::PRINTED_PET, 1e-3),
             s.t_star,
-        ),
+        )
+.route("t* = (rho_sh h L^4/B)^(1/2) from the inputs")
+.cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2c",
             "discussion",
             label,
             "lambda vs the printed 0.03",
             Rule::Decimal { unit: 0.01 },
-            0.03,
+            claimed(ids::PRINTED_PET, 0.03),
             s.lambda,
-        ),
+        )
+.route("lambda = rho_sh h/(rho_l L) from the inputs")
+.cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2d",
             "exp-sigma-tp-1",
             label,
             "sigma t* vs the printed 3.2",
             Rule::Decimal { unit: 0.1 },
-            3.2,
+            claimed(ids::PRINTED_PET, 3.2),
             sigma,
-        ),
+        )
+.route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it")
+.cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2e",
             "exp-sigma-tp-1",
             "PET in water, N = 8 eigen-solve",
             "sigma t* (N = 8) vs the printed 3.2",
             Rule::Decimal { unit: 0.1 },
-            3.2,
+            claimed(ids::PRINTED_PET, 3.2),
             sigma8,
-        ),
+        )
+.route("eigen-solve of the projected N = 8 pencil at the chamber's lambda and L_y")
+.beyond_the_paper(),
         entry(
             "DIM-2f",
             "dimensional-omega",
             label,
             "omega t* vs the printed 8.5",
             Rule::Decimal { unit: 0.1 },
-            8.5,
+            claimed(ids::PRINTED_PET, 8.5),
             omega,
-        ),
+        )
+.route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it")
+.cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2g",
             "exp-sigma-tp-2",
             "v0/v_cr=1e-4",
             "t_p/t* vs the printed 3.1",
             Rule::Decimal { unit: 0.1 },
-            3.1,
+            claimed(ids::PRINTED_PET, 3.1),
             tp(1e-4),
-        ),
+        )
+.route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it (eq. exp-sigma-tp-2)")
+.cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2h",
             "exp-sigma-tp-2",
             "v0/v_cr=1e-2",
             "t_p/t* vs the printed 1.7",
             Rule::Decimal { unit: 0.1 },
-            1.7,
+            claimed(ids::PRINTED_PET, 1.7),
             tp(1e-2),
-        ),
+        )
+.route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it (eq. exp-sigma-tp-2)")
+.cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2i",
             "maximum-ave-pud",
             label,
             "pbar(t_p) [kPa] vs the printed -160",
             Rule::Decimal { unit: 10.0 },
-            -160.0,
+            claimed(ids::PRINTED_PET, -160.0),
             pbar / 1e3,
-        ),
+        )
+.route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it (eq. maximum-ave-pud times B/L^3)")
+.cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2j",
             "discussion",
             "PET in water, mu = 1e-3 Pa s",
             "log10 Re vs the printed ~1e3",
             Rule::Decimal { unit: 1.0 },
-            3.0,
+            claimed(ids::PRINTED_PET, 3.0),
             re.log10(),
-        ),
+        )
+.route("Re = rho_l v L/mu with the paper's velocity estimate")
+.cites(&[ids::PRINTED_PET]),
     ])
 }

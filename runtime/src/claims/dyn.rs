@@ -1,6 +1,7 @@
 //! DYN: moderate times (sec. moderate-time).
 
 use super::{entry, Case, Claim, Entry, Rule, Scope};
+use crate::closed_form::{claimed, ids};
 use crate::small::dynamics::{simulate, Options, Sample, Summary, Until};
 use crate::small::matrices::ModalMatrices;
 use crate::small::moderate as closed;
@@ -89,7 +90,9 @@ fn dyn1(case: &Case) -> Result<Vec<Entry>, Error> {
         EXACT,
         closed::two_mode_energy(case.lambda, case.ly, a, q),
         e,
-    )])
+    )
+.route("A'TA' + AVA from the generator's assembled N = 2 matrices (exact tables; rounds like the closed form)")
+.cites(&[ids::TWO_MODE_ENERGY])])
 }
 
 fn dyn2(case: &Case) -> Result<Vec<Entry>, Error> {
@@ -105,7 +108,9 @@ fn dyn2(case: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Qualitative,
             closed::peak_kinetic_fraction(case.lambda, case.ly),
             need(s.e_sheet_kinetic_peak, "t_p")? / scale,
-        ),
+        )
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
+.cites(&[ids::PEAK_KINETIC]),
         entry(
             "DYN-2b",
             "energies-Ek-Ef-2",
@@ -114,14 +119,20 @@ fn dyn2(case: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Qualitative,
             closed::peak_fluid_fraction(case.lambda, case.ly),
             need(s.e_fluid_peak, "t_p")? / scale,
-        ),
+        )
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
+.cites(&[ids::PEAK_FLUID]),
     ];
     let (d1, d2) = closed::peak_energy_limits(case.delta, case.lambda, case.ly);
     if case.lambda >= 100.0 {
-        out.push(entry("DYN-2c", "energies-Ek-Ef", &label, "solid-dominated: E_f(t_p) ~ delta_1 = 128 Delta tanh(pi L_y/2)/(3 pi lambda) vs simulation", Rule::Qualitative, d1, need(s.e_fluid_peak, "t_p")?));
+        out.push(entry("DYN-2c", "energies-Ek-Ef", &label, "solid-dominated: E_f(t_p) ~ delta_1 = 128 Delta tanh(pi L_y/2)/(3 pi lambda) vs simulation", Rule::Qualitative, d1, need(s.e_fluid_peak, "t_p")?)
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
+.cites(&[ids::DELTA_1]));
     }
     if case.lambda <= 0.01 {
-        out.push(entry("DYN-2d", "energies-Ek-Ef", &label, "fluid-dominated: E_sh^k(t_p) ~ delta_2 = 27 pi^5 Delta lambda/(128 tanh(pi L_y/2)) vs simulation", Rule::Qualitative, d2, need(s.e_sheet_kinetic_peak, "t_p")?));
+        out.push(entry("DYN-2d", "energies-Ek-Ef", &label, "fluid-dominated: E_sh^k(t_p) ~ delta_2 = 27 pi^5 Delta lambda/(128 tanh(pi L_y/2)) vs simulation", Rule::Qualitative, d2, need(s.e_sheet_kinetic_peak, "t_p")?)
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
+.cites(&[ids::DELTA_2]));
     }
     Ok(out)
 }
@@ -131,7 +142,9 @@ fn dyn3(case: &Case) -> Result<Vec<Entry>, Error> {
     let sigma = stability::growth_rate_n2(case.lambda, case.ly);
     let integral = closed::peak_time_integral(case.delta, case.ly, sigma, v0)?;
     let s = peak(case)?;
-    Ok(vec![entry("DYN-3", "sigma-tp-analytic", &case.label(), "sigma t_p: eq. sigma-tp-analytic (tanh-sinh) vs the N = 2 simulation's first minimum of E_sh^p", Rule::Qualitative, integral, need(s.sigma_t_peak, "t_p")?)])
+    Ok(vec![entry("DYN-3", "sigma-tp-analytic", &case.label(), "sigma t_p: eq. sigma-tp-analytic (tanh-sinh) vs the N = 2 simulation's first minimum of E_sh^p", Rule::Qualitative, integral, need(s.sigma_t_peak, "t_p")?)
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output: sigma times the first minimum of E_sh^p")
+.cites(&[ids::PEAK_TIME_INTEGRAL])])
 }
 
 fn dyn4(_: &Case) -> Result<Vec<Entry>, Error> {
@@ -152,10 +165,18 @@ fn dyn4(_: &Case) -> Result<Vec<Entry>, Error> {
     }
     let c_fit = (sum / ratios.len() as f64).exp();
     Ok(vec![
-        entry("DYN-4a", "scaling-sigma-tp", "Delta=0.01, sigma = sqrt(3) pi^2, v0 = 1e-9 v_cr", "the paper's c ~ 2.9 vs c implied by eq. sigma-tp-analytic as v0 -> 0", Rule::Qualitative, closed::PAPER_PEAK_CONSTANT, c_integral),
-        entry("DYN-4b", "scaling-sigma-tp", "Delta=0.01, sigma = sqrt(3) pi^2, v0 = 1e-9 v_cr", "derived closed form c = (4/pi) sqrt((3+pi^2)/8) 4 (2-sqrt3)^(sqrt3/2) exp(-acosh(32/(pi sqrt(8(3+pi^2))))) vs the integral", Rule::Identity { rtol: 1e-6, why: "the integral at v0 = 1e-9 v_cr carries an O(v0) remainder" }, closed::derived_peak_constant(), c_integral),
-        entry("DYN-4c", "scaling-sigma-tp", "lambda=1e3, L_y=2, Delta=0.01, N=2, v0/v_cr in [1e-6, 1e-2]", "the paper's c ~ 2.9 vs c fitted to N = 2 simulations (slope 1)", Rule::Qualitative, closed::PAPER_PEAK_CONSTANT, c_fit),
-        entry("DYN-4d", "exp-sigma-tp-2", "global", "the Discussion's constant: pi sqrt(3(15+2 pi^2))/(3+pi^2) v_cr/Delta^(1/2) = 2 vs the paper's c ~ 2.9", Rule::Qualitative, closed::PAPER_PEAK_CONSTANT, closed::discussion_peak_constant()),
+        entry("DYN-4a", "scaling-sigma-tp", "Delta=0.01, sigma = sqrt(3) pi^2, v0 = 1e-9 v_cr", "the paper's c ~ 2.9 vs c implied by eq. sigma-tp-analytic as v0 -> 0", Rule::Qualitative, claimed(ids::PRINTED_PEAK_CONSTANT, closed::PAPER_PEAK_CONSTANT), c_integral)
+.route("tanh-sinh quadrature of eq. sigma-tp-analytic at v0 = 1e-9 v_cr, minus ln(Delta^(1/2)/v0)")
+.cites(&[ids::PRINTED_PEAK_CONSTANT]),
+        entry("DYN-4b", "scaling-sigma-tp", "Delta=0.01, sigma = sqrt(3) pi^2, v0 = 1e-9 v_cr", "derived closed form c = (4/pi) sqrt((3+pi^2)/8) 4 (2-sqrt3)^(sqrt3/2) exp(-acosh(32/(pi sqrt(8(3+pi^2))))) vs the integral", Rule::Identity { rtol: 1e-6, why: "the integral at v0 = 1e-9 v_cr carries an O(v0) remainder" }, closed::derived_peak_constant(), c_integral)
+.route("tanh-sinh quadrature of eq. sigma-tp-analytic at v0 = 1e-9 v_cr")
+.beyond_the_paper(),
+        entry("DYN-4c", "scaling-sigma-tp", "lambda=1e3, L_y=2, Delta=0.01, N=2, v0/v_cr in [1e-6, 1e-2]", "the paper's c ~ 2.9 vs c fitted to N = 2 simulations (slope 1)", Rule::Qualitative, claimed(ids::PRINTED_PEAK_CONSTANT, closed::PAPER_PEAK_CONSTANT), c_fit)
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output, lambda = 1e3, five v0 over four decades, least squares in ln c")
+.cites(&[ids::PRINTED_PEAK_CONSTANT]),
+        entry("DYN-4d", "exp-sigma-tp-2", "global", "the Discussion's constant pi sqrt(3(15+2 pi^2))/(3+pi^2) v_cr/Delta^(1/2) = 2 vs c fitted to N = 2 simulations (slope 1)", Rule::Qualitative, closed::discussion_peak_constant(), c_fit)
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output, lambda = 1e3, five v0 over four decades, least squares in ln c")
+.cites(&[ids::DISCUSSION_PEAK_CONSTANT]),
     ])
 }
 
@@ -178,28 +199,38 @@ fn dyn5(_: &Case) -> Result<Vec<Entry>, Error> {
             &format!("Delta=0.01, L_y=2, v0={ratio} v_cr, N=2, 13 lambdas in [1e-3, 1e3]"),
             "'less than 5%': (max - min)/min of sigma t_p",
             Rule::Bound,
-            0.05,
+            claimed(ids::PRINTED_TP_SPREAD, 0.05),
             (hi - lo) / lo,
-        ));
+        )
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output at 13 lambdas")
+.cites(&[ids::PRINTED_TP_SPREAD]));
     }
-    out.push(entry(
-        "DYN-5b",
-        "tp-vs-lambda",
-        "lambda=1e-3, L_y=2",
-        "sigma at the lower end against the printed 0.4",
-        Rule::Decimal { unit: 0.1 },
-        0.4,
-        stability::growth_rate_n2(1e-3, 2.0),
-    ));
-    out.push(entry(
-        "DYN-5c",
-        "tp-vs-lambda",
-        "lambda=1e3, L_y=2",
-        "sigma at the upper end against sqrt(3) pi^2",
-        Rule::Qualitative,
-        3f64.sqrt() * PI * PI,
-        stability::growth_rate_n2(1e3, 2.0),
-    ));
+    out.push(
+        entry(
+            "DYN-5b",
+            "tp-vs-lambda",
+            "lambda=1e-3, L_y=2",
+            "sigma at the lower end against the printed 0.4",
+            Rule::Decimal { unit: 0.1 },
+            claimed(ids::PRINTED_SIGMA_LOW, 0.4),
+            stability::growth_rate_n2(1e-3, 2.0),
+        )
+        .route("eq. growth-rate-2nd-app evaluated at lambda = 1e-3")
+        .cites(&[ids::PRINTED_SIGMA_LOW]),
+    );
+    out.push(
+        entry(
+            "DYN-5c",
+            "tp-vs-lambda",
+            "lambda=1e3, L_y=2",
+            "sigma at the upper end against sqrt(3) pi^2",
+            Rule::Qualitative,
+            stability::growth_rate_limits(1e3, 2.0).0,
+            stability::growth_rate_n2(1e3, 2.0),
+        )
+        .route("eq. growth-rate-2nd-app evaluated at lambda = 1e3")
+        .cites(&[ids::GROWTH_RATE_SOLID]),
+    );
     Ok(out)
 }
 
@@ -215,18 +246,22 @@ fn dyn6(case: &Case) -> Result<Vec<Entry>, Error> {
             &label,
             "pbar_ud = (2 L_y/(pi lambda)) A_1'' vs the pressure field integrated along the sheet",
             EXACT,
-            2.0 * case.ly / (PI * case.lambda) * acc[0],
+            closed::mean_pressure_n2(case.lambda, case.ly, acc[0]),
             fields::mean_pressure_difference(&c, case.ly, case.lambda, &acc),
-        ),
+        )
+.route("Gauss-Legendre integral along the sheet of the pressure jump of the potentials of eq. phi-i-after-min (rounds like the closed form at N = 2)")
+.cites(&[ids::PBAR_N2]),
         entry(
             "DYN-6b",
             "pud-vs-vdu-moderate",
             &label,
             "v_du = 4 A_1/pi vs 2 int y (quadrature)",
             EXACT,
-            4.0 * a[0] / PI,
+            closed::volume_n2(a[0]),
             fields::volume_difference(&a),
-        ),
+        )
+.route("Gauss-Legendre quadrature 2 int y of eq. ysh-exp (rounds like the closed form)")
+.cites(&[ids::VDU_N2]),
     ])
 }
 
@@ -234,7 +269,8 @@ fn dyn7(case: &Case) -> Result<Vec<Entry>, Error> {
     let label = case.label();
     let s = peak(case)?;
     let p = need(s.p_bar_peak, "t_p")?;
-    let mut out = vec![entry(
+    let mut out =
+        vec![entry(
         "DYN-7a",
         "maximum-ave-pud",
         &label,
@@ -242,7 +278,9 @@ fn dyn7(case: &Case) -> Result<Vec<Entry>, Error> {
         Rule::Qualitative,
         closed::peak_pressure(case.delta, case.lambda, case.ly),
         p,
-    )];
+    )
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
+.cites(&[ids::PEAK_PRESSURE])];
     if case.ly == 2.0 && case.delta == 0.01 {
         if case.lambda == 0.01 {
             out.push(entry(
@@ -251,9 +289,11 @@ fn dyn7(case: &Case) -> Result<Vec<Entry>, Error> {
                 &label,
                 "figure value 'about -200' vs the N = 2 simulation",
                 Rule::Decimal { unit: 100.0 },
-                -200.0,
+                claimed(ids::PRINTED_PEAK_PRESSURE, -200.0),
                 p,
-            ));
+            )
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
+.cites(&[ids::PRINTED_PEAK_PRESSURE]));
         }
         if case.lambda == 100.0 {
             out.push(entry(
@@ -262,21 +302,40 @@ fn dyn7(case: &Case) -> Result<Vec<Entry>, Error> {
                 &label,
                 "figure value 'about -1' vs the N = 2 simulation",
                 Rule::Decimal { unit: 1.0 },
-                -1.0,
+                claimed(ids::PRINTED_PEAK_PRESSURE, -1.0),
                 p,
-            ));
-            let (solid, _) = closed::peak_pressure_limits(case.delta, 1e5, case.ly);
+            )
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
+.cites(&[ids::PRINTED_PEAK_PRESSURE]));
+            // The limits against N = 2 simulations far into each regime.
+            let far = |lambda: f64| -> Result<f64, Error> {
+                let (s, _) = sim(
+                    2,
+                    lambda,
+                    case.ly,
+                    case.delta,
+                    case.v0_ratio,
+                    Until::Peak,
+                    false,
+                )?;
+                need(s.p_bar_peak, "t_p")
+            };
+            let (solid, _) = closed::peak_pressure_limits(case.delta, 1e4, case.ly);
             out.push(entry(
                 "DYN-7d",
                 "maximum-ave-pud",
-                "lambda=1e5, L_y=2",
-                "solid-dominated limit -48 pi^2 L_y Delta^(1/2)/lambda vs the closed form",
+                "lambda=1e4, L_y=2, N=2",
+                "solid-dominated limit -48 pi^2 L_y Delta^(1/2)/lambda vs the N = 2 simulation",
                 Rule::Qualitative,
                 solid,
-                closed::peak_pressure(case.delta, 1e5, case.ly),
-            ));
-            let (_, fluid) = closed::peak_pressure_limits(case.delta, 1e-5, case.ly);
-            out.push(entry("DYN-7e", "maximum-ave-pud", "lambda=1e-5, L_y=2", "fluid-dominated limit -(27 pi^5/8) L_y Delta^(1/2)/tanh(pi L_y/2) vs the closed form", Rule::Qualitative, fluid, closed::peak_pressure(case.delta, 1e-5, case.ly)));
+                far(1e4)?,
+            )
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output at lambda = 1e4")
+.cites(&[ids::PEAK_PRESSURE_SOLID]));
+            let (_, fluid) = closed::peak_pressure_limits(case.delta, 1e-4, case.ly);
+            out.push(entry("DYN-7e", "maximum-ave-pud", "lambda=1e-4, L_y=2, N=2", "fluid-dominated limit -(27 pi^5/8) L_y Delta^(1/2)/tanh(pi L_y/2) vs the N = 2 simulation", Rule::Qualitative, fluid, far(1e-4)?)
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output at lambda = 1e-4")
+.cites(&[ids::PEAK_PRESSURE_FLUID]));
         }
     }
     Ok(out)
@@ -309,8 +368,12 @@ fn dyn8(_: &Case) -> Result<Vec<Entry>, Error> {
     }
     let _ = (far_at, near_at);
     Ok(vec![
-        entry("DYN-8a", "pud-vs-vdu-moderate", "lambda=0.01, L_y=2, N=2, 0.1 v_cr < v < 0.8 v_cr", "max |pbar_dyn - p_static|/p_static(v_cr): the dynamic relation follows the static one", Rule::Qualitative, 1.0, 1.0 + far),
-        entry("DYN-8b", "pud-vs-vdu-moderate", "lambda=0.01, L_y=2, N=2, v > 0.8 v_cr", "near the transition the deviation is larger: max |pbar_dyn - p_static|/p_static(v_cr) exceeds the one above", Rule::Bound, near, far),
+        entry("DYN-8a", "pud-vs-vdu-moderate", "lambda=0.01, L_y=2, N=2, 0.1 v_cr < v < 0.8 v_cr", "max |pbar_dyn - p_static|/p_static(v_cr): the dynamic relation follows the static one", Rule::Qualitative, 1.0, 1.0 + far)
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output, recorded steps, against the static branch solved at each step's v_du")
+.statement(),
+        entry("DYN-8b", "pud-vs-vdu-moderate", "lambda=0.01, L_y=2, N=2, v > 0.8 v_cr", "near the transition the deviation is larger: max |pbar_dyn - p_static|/p_static(v_cr) exceeds the one above", Rule::Bound, near, far)
+.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output, recorded steps, against the static branch solved at each step's v_du")
+.statement(),
     ])
 }
 
@@ -349,7 +412,9 @@ pub(super) fn first_maxima(
             Rule::Qualitative,
             need(a.midpoint_max, "first maximum")?,
             need(b.midpoint_max, "first maximum")?,
-        ),
+        )
+        .route(format!("both runs integrated ({versus}), the first maximum of y(1/2, t) located on each run's interpolant"))
+        .statement(),
         entry(
             ids[1],
             "ysh-half-two-lambda",
@@ -358,6 +423,8 @@ pub(super) fn first_maxima(
             Rule::Qualitative,
             need(a.midpoint_max_t, "first maximum")?,
             need(b.midpoint_max_t, "first maximum")?,
-        ),
+        )
+        .route(format!("both runs integrated ({versus}), the time of the first maximum located on each run's interpolant"))
+        .statement(),
     ])
 }

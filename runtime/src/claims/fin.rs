@@ -3,6 +3,7 @@
 
 use super::dyn_claims::{first_maxima, need, sim};
 use super::{entry, Case, Claim, Entry, Rule, Scope};
+use crate::closed_form::{claimed, ids};
 use crate::finite::dynamics;
 use crate::finite::stability::{rayleigh_ritz, Kinematics, Resolution};
 use crate::small::dynamics::{Summary, Until};
@@ -68,7 +69,9 @@ fn fin3(_: &Case) -> Result<Vec<Entry>, Error> {
     let spread = logs
         .iter()
         .fold(0.0f64, |m, l| m.max((l - c_fit.ln()).abs()));
-    Ok(vec![entry("FIN-3", "scaling-sigma-tp", "lambda=100, L_y=2, Delta=0.01, nonlinear, v0/v_cr in [1e-4, 1e-1]", &format!("the paper's nonlinear c ~ 2.0 vs c fitted to the nonlinear model (slope 1; largest residual in ln c: {spread:.4})"), Rule::Qualitative, 2.0, c_fit)])
+    Ok(vec![entry("FIN-3", "scaling-sigma-tp", "lambda=100, L_y=2, Delta=0.01, nonlinear, v0/v_cr in [1e-4, 1e-1]", &format!("the paper's nonlinear c ~ 2.0 vs c fitted to the nonlinear model (slope 1; largest residual in ln c: {spread:.4})"), Rule::Qualitative, claimed(ids::PRINTED_NONLINEAR_C, 2.0), c_fit)
+.route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant, seven v0 over three decades, least squares in ln c")
+.cites(&[ids::PRINTED_NONLINEAR_C])])
 }
 
 /// The first maximum of y(1/2, t), height and time: N = 2 (M = 1, the paper's figure) against
@@ -145,7 +148,9 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Qualitative,
             closed::peak_kinetic_fraction(lambda, 2.0),
             ek,
-        ));
+        )
+.route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant")
+.cites(&[ids::PEAK_KINETIC]));
         out.push(entry(
             "FIN-5b",
             "energies-Ek-Ef-2",
@@ -154,7 +159,9 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Qualitative,
             closed::peak_fluid_fraction(lambda, 2.0),
             ef,
-        ));
+        )
+.route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant")
+.cites(&[ids::PEAK_FLUID]));
         out.push(entry(
             "FIN-5c",
             "maximum-ave-pud",
@@ -163,7 +170,9 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Qualitative,
             closed::peak_pressure(NONLINEAR_DELTA, lambda, 2.0),
             pb,
-        ));
+        )
+.route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant")
+.cites(&[ids::PEAK_PRESSURE]));
         out.push(entry(
             "FIN-5d",
             "energies-Ek-Ef-1",
@@ -172,7 +181,9 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Qualitative,
             need(conv.e_sheet_kinetic_peak, "t_p")? / scale,
             ek,
-        ));
+        )
+.route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant, against eom-An converged (N = 12, M = 256)")
+.beyond_the_paper());
         out.push(entry(
             "FIN-5e",
             "energies-Ek-Ef-2",
@@ -181,7 +192,9 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Qualitative,
             need(conv.e_fluid_peak, "t_p")? / scale,
             ef,
-        ));
+        )
+.route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant, against eom-An converged (N = 12, M = 256)")
+.beyond_the_paper());
         out.push(entry(
             "FIN-5f",
             "maximum-ave-pud",
@@ -190,8 +203,12 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Qualitative,
             need(conv.p_bar_peak, "t_p")?,
             pb,
-        ));
-        out.push(entry("FIN-5g", "maximum-ave-pud", &label, "nonlinear pbar_ud(t_p): (L_y/lambda) dQ(1)/dt vs the integral of the Bernoulli pressure -(mu_t + gamma (v_t - x_t . t))/lambda", Rule::Identity { rtol: 1e-8, why: "two exact routes on one discretization (measured 5e-10 at t_p)" }, pb, bernoulli));
+        )
+.route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant, against eom-An converged (N = 12, M = 256)")
+.beyond_the_paper());
+        out.push(entry("FIN-5g", "maximum-ave-pud", &label, "nonlinear pbar_ud(t_p): (L_y/lambda) dQ(1)/dt vs the integral of the Bernoulli pressure -(mu_t + gamma (v_t - x_t . t))/lambda", Rule::Identity { rtol: 1e-8, why: "two exact routes on one discretization (measured 5e-10 at t_p)" }, pb, bernoulli)
+.route("the nonlinear model at t_p: the flux rate against the Gauss-Legendre integral of the pointwise Bernoulli pressure jump")
+.statement());
     }
     Ok(out)
 }
@@ -224,7 +241,9 @@ fn fin1(_: &Case) -> Result<Vec<Entry>, Error> {
         .iter()
         .map(|&lambda| {
             let r = rates(About::Second, lambda, Kinematics::Consistent)?;
-            Ok(entry("FIN-1", "sigma-2nd-mode", &format!("lambda={lambda}, L_y=2, Delta in {DELTAS:?}"), &format!("sigma increases with Delta: -(smallest increment) <= 0 (sigma = {:.5} .. {:.5})", r[0], r[3]), Rule::Bound, 0.0, -min_increment(&r)))
+            Ok(entry("FIN-1", "sigma-2nd-mode", &format!("lambda={lambda}, L_y=2, Delta in {DELTAS:?}"), &format!("sigma increases with Delta: -(smallest increment) <= 0 (sigma = {:.5} .. {:.5})", r[0], r[3]), Rule::Bound, 0.0, -min_increment(&r))
+.route("finite-Delta Rayleigh-Ritz (elastica base state, boundary-integral fluid; 32 cosines, 160 panels) at four Delta")
+.statement())
         })
         .collect()
 }
@@ -247,9 +266,13 @@ fn fin2(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Bound,
             0.0,
             -min_increment(&neg),
-        ));
+        )
+.route("finite-Delta Rayleigh-Ritz (elastica base state, boundary-integral fluid; 32 cosines, 160 panels) at four Delta")
+.statement());
     }
-    out.push(entry("FIN-2b", "sigma-1st-mode", "L_y=2, Delta 0.001 -> 0.1", &format!("'strongly for lambda >> 1': relative drop at lambda = 0.01 ({:.4}) at most that at lambda = 100", drops[0]), Rule::Bound, drops[3], drops[0]));
+    out.push(entry("FIN-2b", "sigma-1st-mode", "L_y=2, Delta 0.001 -> 0.1", &format!("'strongly for lambda >> 1': relative drop at lambda = 0.01 ({:.4}) at most that at lambda = 100", drops[0]), Rule::Bound, drops[3], drops[0])
+.route("finite-Delta Rayleigh-Ritz (elastica base state, boundary-integral fluid; 32 cosines, 160 panels) at four Delta")
+.statement());
     Ok(out)
 }
 
@@ -268,7 +291,11 @@ fn fin6(_: &Case) -> Result<Vec<Entry>, Error> {
     let printed = rates(About::First, lambda, Kinematics::Printed)?;
     let label = "Delta=0.1, lambda=0.01, L_y=2";
     Ok(vec![
-        entry("FIN-6a", "bc-fluid-chamber1", label, &format!("reciprocity of the added mass with the printed condition: max|M_f - M_f^T|/max|M_f| (consistent form: {:.1e})", c.mass_asymmetry), Rule::Zero { atol: 1e-9, why: "the consistent form is symmetric to 1e-12" }, 0.0, p.mass_asymmetry),
-        entry("FIN-6b", "bc-fluid-chamber1", "lambda=0.01, L_y=2, Delta in [0.001, 0.1]", &format!("with the printed condition omega must still fall with Delta (paper's figure sigma-1st-mode): it rises {:.4} -> {:.4}", printed[0], printed[3]), Rule::Bound, 0.0, -min_increment(&printed.iter().map(|x| -x).collect::<Vec<_>>())),
+        entry("FIN-6a", "bc-fluid-chamber1", label, &format!("reciprocity of the added mass with the printed condition: max|M_f - M_f^T|/max|M_f| (consistent form: {:.1e})", c.mass_asymmetry), Rule::Zero { atol: 1e-9, why: "the consistent form is symmetric to 1e-12" }, 0.0, p.mass_asymmetry)
+.route("the discrete added mass of the boundary-integral operator with the consistent condition, before symmetrization")
+.statement(),
+        entry("FIN-6b", "bc-fluid-chamber1", "lambda=0.01, L_y=2, Delta in [0.001, 0.1]", &format!("with the printed condition omega must still fall with Delta (paper's figure sigma-1st-mode): it rises {:.4} -> {:.4}", printed[0], printed[3]), Rule::Bound, 0.0, -min_increment(&printed.iter().map(|x| -x).collect::<Vec<_>>()))
+.route("finite-Delta Rayleigh-Ritz with the printed kinematic condition at four Delta")
+.statement(),
     ])
 }

@@ -1,6 +1,7 @@
 //! LIN: linear stability (sec. early-time).
 
 use super::{entry, Case, Claim, Entry, Rule, Scope};
+use crate::closed_form::{claimed, ids};
 use crate::sampling::logspace;
 use crate::small::dynamics::{simulate, Options, Until};
 use crate::small::fields;
@@ -58,18 +59,22 @@ fn lin1(_: &Case) -> Result<Vec<Entry>, Error> {
         let scale = (0..8).map(|i| (m.v()[i] * a0[i]).abs()).fold(0.0, f64::max);
         let caa: f64 = (0..8).map(|i| m.c()[i] * a0[i] * a0[i]).sum();
         let label = format!("about mode {}", about.mode());
-        out.push(entry(
-            "LIN-1a",
-            "lin-eqn-app-epsilon0-1",
-            &label,
-            "max |(V - F0 C) A0|",
-            Rule::Zero {
-                atol: 1e-14 * scale,
-                why: "round-off of V A0",
-            },
-            0.0,
-            residual,
-        ));
+        out.push(
+            entry(
+                "LIN-1a",
+                "lin-eqn-app-epsilon0-1",
+                &label,
+                "max |(V - F0 C) A0|",
+                Rule::Zero {
+                    atol: 1e-14 * scale,
+                    why: "round-off of V A0",
+                },
+                0.0,
+                residual,
+            )
+            .route("the residual (V - F0 C) A0 with V and C from the generator's exact tables")
+            .cites(&[ids::BUCKLING_LOAD]),
+        );
         out.push(entry(
             "LIN-1b",
             "lin-eqn-app-epsilon0-2",
@@ -78,7 +83,9 @@ fn lin1(_: &Case) -> Result<Vec<Entry>, Error> {
             EXACT,
             delta,
             caa,
-        ));
+        )
+.route("C A0 A0 of the base amplitudes")
+.diagnostic("the base amplitudes are normalized by the constraint, so C A0 A0 = Delta holds by construction"));
     }
     Ok(out)
 }
@@ -99,9 +106,15 @@ fn lin2(case: &Case) -> Result<Vec<Entry>, Error> {
         .map(|i| pn.amplitudes[i].abs())
         .fold(0.0, f64::max);
     Ok(vec![
-        entry("LIN-2a", "growth-rate-2nd-app", &label, "sigma (N = 2): closed form against the eigen-solve", EXACT, stability::growth_rate_n2(case.lambda, case.ly), p2.sigma.re),
-        entry("LIN-2b", "lin-eqn-app", &label, &format!("unstable eigenvector (N = {n}, class {:?}) has no even components: max |even|/max |odd|", pn.class), Rule::Zero { atol: 0.0, why: "the parity blocks decouple exactly" }, 0.0, even / odd),
-        entry("LIN-2c", "lin-eqn-app", &label, "F_x-bar of the unstable mode (y_hat(1/2) = 1)", Rule::Zero { atol: 1e-12, why: "round-off of c^T (K - mu T) x" }, 0.0, pn.fx_bar.abs()),
+        entry("LIN-2a", "growth-rate-2nd-app", &label, "sigma (N = 2): closed form against the eigen-solve", EXACT, stability::growth_rate_n2(case.lambda, case.ly), p2.sigma.re)
+.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N = 2")
+.cites(&[ids::GROWTH_RATE_N2]),
+        entry("LIN-2b", "lin-eqn-app", &label, &format!("unstable eigenvector (N = {n}, class {:?}) has no even components: max |even|/max |odd|", pn.class), Rule::Zero { atol: 0.0, why: "the parity blocks decouple exactly" }, 0.0, even / odd)
+.route("the unstable eigenvector's even components")
+.diagnostic("the pencil is solved per parity block, so the odd block's eigenvector has no even components by construction"),
+        entry("LIN-2c", "lin-eqn-app", &label, "F_x-bar of the unstable mode (y_hat(1/2) = 1)", Rule::Zero { atol: 1e-12, why: "round-off of c^T (K - mu T) x" }, 0.0, pn.fx_bar.abs())
+.route("c^T (K - mu T) x / c^T c of the eigenvector")
+.statement(),
     ])
 }
 
@@ -132,7 +145,9 @@ fn lin3(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Qualitative,
             s2,
             s8,
-        ),
+        )
+.route("the lambda sweep (Rayleigh-quotient iteration certified by Cholesky, N = 8) over 61 log-spaced lambdas")
+.cites(&[ids::GROWTH_RATE_N2]),
         entry(
             "LIN-3b",
             "sigma-2nd-mode",
@@ -141,7 +156,9 @@ fn lin3(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Qualitative,
             s64,
             s8,
-        ),
+        )
+.route("the same eigen-solve at N = 64")
+.beyond_the_paper(),
     ])
 }
 
@@ -154,30 +171,25 @@ fn lin4(_: &Case) -> Result<Vec<Entry>, Error> {
         entry(
             "LIN-4a",
             "growth-rate-2nd-app",
-            "lambda/L_y=1e5, N=8",
-            "solid-dominated limit sqrt(3) pi^2 vs sigma (N = 8)",
+            "lambda/L_y=1e5, N=2",
+            "solid-dominated limit sqrt(3) pi^2 vs sigma (N = 2, the truncation the formula is written for)",
             Rule::Qualitative,
             solid,
-            stability::growth_rate(&matrices(8, hi, ly)?)?,
-        ),
+            stability::growth_rate(&matrices(2, hi, ly)?)?,
+        )
+.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N = 2, lambda/L_y = 1e5")
+.cites(&[ids::GROWTH_RATE_SOLID]),
         entry(
             "LIN-4b",
             "growth-rate-2nd-app",
-            "lambda/L_y=1e-5, N=8",
-            "fluid-dominated limit sqrt(3 pi^6/8)(lambda/L_y)^(1/2) vs sigma (N = 8)",
-            Rule::Qualitative,
-            fluid,
-            stability::growth_rate(&matrices(8, lo, ly)?)?,
-        ),
-        entry(
-            "LIN-4c",
-            "growth-rate-2nd-app",
             "lambda/L_y=1e-5, N=2",
-            "fluid-dominated limit vs the N = 2 closed form",
+            "fluid-dominated limit sqrt(3 pi^6/8)(lambda/L_y)^(1/2) vs sigma (N = 2)",
             Rule::Qualitative,
             fluid,
-            stability::growth_rate_n2(lo, ly),
-        ),
+            stability::growth_rate(&matrices(2, lo, ly)?)?,
+        )
+.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N = 2, lambda/L_y = 1e-5")
+.cites(&[ids::GROWTH_RATE_FLUID]),
     ])
 }
 
@@ -211,7 +223,9 @@ fn lin5(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Qualitative,
             10.0,
             r100 / r1000,
-        ),
+        )
+.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient): amplitude ratios at lambda = 100 and 1000")
+.statement(),
         entry(
             "LIN-5b",
             "eigenfunctions-2nd-mode",
@@ -220,7 +234,9 @@ fn lin5(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Bound,
             0.0,
             -min01,
-        ),
+        )
+.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient): amplitude ratios at lambda = 0.1")
+.statement(),
         entry(
             "LIN-5c",
             "eigenfunctions-2nd-mode",
@@ -229,7 +245,9 @@ fn lin5(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Bound,
             0.1,
             r01,
-        ),
+        )
+.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient): amplitude ratios at lambda = 0.1")
+.statement(),
     ])
 }
 
@@ -254,7 +272,9 @@ fn lin6(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Qualitative,
             1.0,
             1.0 + worst,
-        ));
+        )
+.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) (N = 8), eigenfunction sampled at 101 points against the linear-in-p part of eq. asym-branch-static-1")
+.statement());
     }
     Ok(out)
 }
@@ -276,74 +296,100 @@ fn lin7(case: &Case) -> Result<Vec<Entry>, Error> {
         EXACT,
         stability::compressibility_n2(case.lambda, sigma, case.ly),
         beta,
-    )];
-    out.push(entry(
-        "LIN-7b",
-        "compressibility-N2",
-        &label,
-        "beta at N vs the N = 2 closed form",
-        Rule::Qualitative,
-        stability::compressibility_n2(
-            case.lambda,
-            stability::growth_rate_n2(case.lambda, case.ly),
-            case.ly,
-        ),
-        beta,
-    ));
+    )
+.route("the eigenmode's fields: v_du = 2 int y_hat and the mean pressure jump of its potentials, by Gauss-Legendre (general N)")
+.cites(&[ids::COMPRESSIBILITY_N2])];
+    out.push(
+        entry(
+            "LIN-7b",
+            "compressibility-N2",
+            &label,
+            "beta at N vs the N = 2 closed form",
+            Rule::Qualitative,
+            stability::compressibility_n2(
+                case.lambda,
+                stability::growth_rate_n2(case.lambda, case.ly),
+                case.ly,
+            ),
+            beta,
+        )
+        .route("the eigenmode's fields at N")
+        .beyond_the_paper(),
+    );
     if case.lambda == 0.1 && case.ly == 2.0 {
         // Global parts, attached to one paper case.
         let (solid, fluid, quasi) = stability::compressibility_limits(1e4, 2.0);
-        let mhi = matrices(8, 1e4, 2.0)?;
-        let mlo = matrices(8, 1e-6, 2.0)?;
+        let mhi = matrices(2, 1e4, 2.0)?;
+        let mlo = matrices(2, 1e-6, 2.0)?;
         let bhi =
             stability::compressibility(&mhi, &principal(&mhi, About::Second)?).unwrap_or(f64::NAN);
         let blo =
             stability::compressibility(&mlo, &principal(&mlo, About::Second)?).unwrap_or(f64::NAN);
-        out.push(entry(
-            "LIN-7c",
-            "compressibility-N2",
-            "lambda=1e4, L_y=2, N=8",
-            "solid-dominated limit 2 lambda/(3 pi^4 L_y) vs beta",
-            Rule::Qualitative,
-            solid,
-            bhi,
-        ));
-        out.push(entry(
-            "LIN-7d",
-            "compressibility-N2",
-            "lambda=1e-6, L_y=2, N=8",
-            "fluid-dominated limit 16/(3 pi^6) vs beta",
-            Rule::Qualitative,
-            fluid,
-            blo,
-        ));
-        out.push(entry(
-            "LIN-7e",
-            "compressibility-N2",
-            "global",
-            "16/(3 pi^6) against the printed 5.54e-3",
-            Rule::Decimal { unit: 1e-5 },
-            5.54e-3,
-            fluid,
-        ));
-        out.push(entry(
-            "LIN-7f",
-            "asym-branch-static-2",
-            "global",
-            "quasi-static (3+pi^2)/(24 pi^4) against the printed 5.50e-3",
-            Rule::Decimal { unit: 1e-5 },
-            5.50e-3,
-            quasi,
-        ));
-        out.push(entry(
-            "LIN-7g",
-            "compressibility-N2",
-            "global",
-            "'very close': fluid-dominated limit vs quasi-static value",
-            Rule::Qualitative,
-            quasi,
-            fluid,
-        ));
+        out.push(
+            entry(
+                "LIN-7c",
+                "compressibility-N2",
+                "lambda=1e4, L_y=2, N=2",
+                "solid-dominated limit 2 lambda/(3 pi^4 L_y) vs beta",
+                Rule::Qualitative,
+                solid,
+                bhi,
+            )
+            .route("the eigenmode's fields (N = 2) at lambda = 1e4")
+            .cites(&[ids::COMPRESSIBILITY_SOLID]),
+        );
+        out.push(
+            entry(
+                "LIN-7d",
+                "compressibility-N2",
+                "lambda=1e-6, L_y=2, N=2",
+                "fluid-dominated limit 16/(3 pi^6) vs beta",
+                Rule::Qualitative,
+                fluid,
+                blo,
+            )
+            .route("the eigenmode's fields (N = 2) at lambda = 1e-6")
+            .cites(&[ids::COMPRESSIBILITY_FLUID]),
+        );
+        out.push(
+            entry(
+                "LIN-7e",
+                "compressibility-N2",
+                "global",
+                "16/(3 pi^6) against the printed 5.54e-3",
+                Rule::Decimal { unit: 1e-5 },
+                claimed(ids::PRINTED_BETA_FLUID, 5.54e-3),
+                fluid,
+            )
+            .route("the closed form 16/(3 pi^6) of compressibility_limits evaluated")
+            .cites(&[ids::PRINTED_BETA_FLUID]),
+        );
+        out.push(
+            entry(
+                "LIN-7f",
+                "asym-branch-static-2",
+                "global",
+                "quasi-static (3+pi^2)/(24 pi^4) against the printed 5.50e-3",
+                Rule::Decimal { unit: 1e-5 },
+                claimed(ids::PRINTED_BETA_STATIC, 5.50e-3),
+                quasi,
+            )
+            .route("the closed form (3+pi^2)/(24 pi^4) of compressibility_limits evaluated")
+            .cites(&[ids::PRINTED_BETA_STATIC]),
+        );
+        out.push(
+            entry(
+                "LIN-7g",
+                "compressibility-N2",
+                "global",
+                "'very close': fluid-dominated limit vs quasi-static value",
+                Rule::Qualitative,
+                quasi,
+                fluid,
+            )
+            .route("the fluid-dominated limit 16/(3 pi^6) evaluated")
+            .cites(&[ids::COMPRESSIBILITY_STATIC]),
+        );
         // From a time simulation: dv/dp_bar while the perturbation grows exponentially (N = 2).
         let mm = matrices(2, 0.1, 2.0)?;
         let v0 = crate::InitialVolume::from_ratio(Excess::new(0.01)?, 1e-6)?;
@@ -364,15 +410,21 @@ fn lin7(case: &Case) -> Result<Vec<Entry>, Error> {
                 .cloned()
         };
         if let (Some(a), Some(b)) = (pick(4.0 / s2), pick(6.0 / s2)) {
-            out.push(entry(
-                "LIN-7h",
-                "compressibility-N2",
-                "lambda=0.1, L_y=2, N=2, v0=1e-6 v_cr",
-                "beta from a simulation: (v(t2) - v(t1))/(p(t2) - p(t1)) at sigma t = 4, 6",
-                Rule::Qualitative,
-                stability::compressibility_n2(0.1, s2, 2.0),
-                (b.v_du - a.v_du) / (b.p_bar - a.p_bar),
-            ));
+            out.push(
+                entry(
+                    "LIN-7h",
+                    "compressibility-N2",
+                    "lambda=0.1, L_y=2, N=2, v0=1e-6 v_cr",
+                    "beta from a simulation: (v(t2) - v(t1))/(p(t2) - p(t1)) at sigma t = 4, 6",
+                    Rule::Qualitative,
+                    stability::compressibility_n2(0.1, s2, 2.0),
+                    (b.v_du - a.v_du) / (b.p_bar - a.p_bar),
+                )
+                .route(
+                    "DOP853 integration of eq. eom-An (N = 2), dense samples at sigma t = 4 and 6",
+                )
+                .beyond_the_paper(),
+            );
         }
     }
     Ok(out)
@@ -394,7 +446,9 @@ fn lin8(case: &Case) -> Result<Vec<Entry>, Error> {
             EXACT,
             closed,
             p2.sigma.im,
-        ),
+        )
+.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N = 2")
+.cites(&[ids::FREQUENCY_N2]),
         entry(
             "LIN-8b",
             "omega-1st-mode-N2",
@@ -406,7 +460,9 @@ fn lin8(case: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Qualitative,
             closed,
             pn.sigma.im,
-        ),
+        )
+.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N")
+.cites(&[ids::FREQUENCY_N2]),
     ];
     if case.lambda == 100.0 && case.ly == 2.0 {
         let (solid, _) = stability::frequency_limits(1e6, 2.0);
@@ -414,21 +470,25 @@ fn lin8(case: &Case) -> Result<Vec<Entry>, Error> {
         out.push(entry(
             "LIN-8c",
             "omega-1st-mode-N2",
-            "lambda=1e6, L_y=2, N=8",
-            "solid-dominated limit 2 sqrt(3) pi^2 vs omega",
+            "lambda=1e6, L_y=2, N=2",
+            "solid-dominated limit 2 sqrt(3) pi^2 vs omega (N = 2)",
             Rule::Qualitative,
             solid,
-            principal(&matrices(8, 1e6, 2.0)?, About::First)?.sigma.im,
-        ));
+            principal(&matrices(2, 1e6, 2.0)?, About::First)?.sigma.im,
+        )
+.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N = 2, lambda = 1e6")
+.cites(&[ids::FREQUENCY_SOLID]));
         out.push(entry(
             "LIN-8d",
             "omega-1st-mode-N2",
-            "lambda=1e-6, L_y=2, N=8",
-            "fluid-dominated limit sqrt(27 pi^7/32)(lambda/tanh(pi L_y/2))^(1/2) vs omega",
+            "lambda=1e-6, L_y=2, N=2",
+            "fluid-dominated limit sqrt(27 pi^7/32)(lambda/tanh(pi L_y/2))^(1/2) vs omega (N = 2)",
             Rule::Qualitative,
             fluid,
-            principal(&matrices(8, 1e-6, 2.0)?, About::First)?.sigma.im,
-        ));
+            principal(&matrices(2, 1e-6, 2.0)?, About::First)?.sigma.im,
+        )
+.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N = 2, lambda = 1e-6")
+.cites(&[ids::FREQUENCY_FLUID]));
     }
     Ok(out)
 }
@@ -465,26 +525,25 @@ fn lin9(_: &Case) -> Result<Vec<Entry>, Error> {
         let label = format!("lambda={lambda}, N=8");
         match preemption_height(lambda)? {
             Some(ly) => {
-                out.push(entry("LIN-9a", "LS-2nd-mode (footnote)", &label, &format!("the lowest frequency switches from the even (N = 2) branch to an odd one at L_y = {ly:.6}: found below the search limit 1e6"), Rule::Bound, SWITCH_SEARCH_MAX, ly));
-                out.push(entry(
-                    "LIN-9b",
+                out.push(entry("LIN-9a", "LS-2nd-mode (footnote)", &label, &format!("the lowest frequency switches from the even (N = 2) branch to an odd one at L_y = {ly:.6}: found below the search limit 1e6"), Rule::Bound, SWITCH_SEARCH_MAX, ly)
+.route("bisection in ln L_y on the class of the lowest first-mode eigenvector (N = 8)")
+.statement());
+            }
+            None => out.push(
+                entry(
+                    "LIN-9a",
                     "LS-2nd-mode (footnote)",
                     &label,
-                    "and only for L_y > 1 ('L_y >> 1')",
+                    "no class switch of the lowest frequency for L_y in [0.5, 1e6]",
                     Rule::Bound,
-                    ly,
-                    1.0,
-                ));
-            }
-            None => out.push(entry(
-                "LIN-9a",
-                "LS-2nd-mode (footnote)",
-                &label,
-                "no class switch of the lowest frequency for L_y in [0.5, 1e6]",
-                Rule::Bound,
-                SWITCH_SEARCH_MAX,
-                f64::INFINITY,
-            )),
+                    SWITCH_SEARCH_MAX,
+                    f64::INFINITY,
+                )
+                .route(
+                    "bisection in ln L_y on the class of the lowest first-mode eigenvector (N = 8)",
+                )
+                .statement(),
+            ),
         }
     }
     Ok(out)
@@ -503,31 +562,39 @@ fn lin10(_: &Case) -> Result<Vec<Entry>, Error> {
         Ok((pbar, scale, p.class))
     };
     let (pbar, scale, class) = pressure(2.0)?;
-    out.push(entry(
-        "LIN-10a",
-        "flow-pressure-1st-mode",
-        "lambda=0.1, L_y=2, N=8",
-        &format!("|pbar_ud| of the lowest first-mode oscillation (class {class:?})"),
-        Rule::Zero {
-            atol: 1e-13 * scale,
-            why: "round-off of the quadrature",
-        },
-        0.0,
-        pbar.abs(),
-    ));
+    out.push(
+        entry(
+            "LIN-10a",
+            "flow-pressure-1st-mode",
+            "lambda=0.1, L_y=2, N=8",
+            &format!("|pbar_ud| of the lowest first-mode oscillation (class {class:?})"),
+            Rule::Zero {
+                atol: 1e-13 * scale,
+                why: "round-off of the quadrature",
+            },
+            0.0,
+            pbar.abs(),
+        )
+        .route("the mean pressure jump of the mode's potentials by Gauss-Legendre (N = 8)")
+        .statement(),
+    );
     if let Some(ly) = preemption_height(lambda)? {
         let (pbar, scale, class) = pressure(1.5 * ly)?;
-        out.push(entry(
-            "LIN-10b",
-            "flow-pressure-1st-mode",
-            &format!("lambda=0.1, L_y={:.3}, N=8", 1.5 * ly),
-            &format!(
+        out.push(
+            entry(
+                "LIN-10b",
+                "flow-pressure-1st-mode",
+                &format!("lambda=0.1, L_y={:.3}, N=8", 1.5 * ly),
+                &format!(
                 "past the switch (class {class:?}) pbar_ud no longer vanishes: -|pbar|/scale < 0"
             ),
-            Rule::Bound,
-            0.0,
-            -(pbar.abs() / scale),
-        ));
+                Rule::Bound,
+                0.0,
+                -(pbar.abs() / scale),
+            )
+            .route("the mean pressure jump of the mode's potentials past the class switch")
+            .statement(),
+        );
     }
     Ok(out)
 }

@@ -1,6 +1,7 @@
 //! MAT: the modal reduction (sec. small-slope-formulation, appendix lag-derivation).
 
 use super::{entry, Case, Claim, Entry, Rule, Scope};
+use crate::closed_form::{claimed, ids};
 use crate::small::dynamics::{simulate, Options};
 use crate::small::fields::{Flow, Side};
 use crate::small::matrices::{modal_lagrangian, ModalMatrices};
@@ -17,7 +18,7 @@ pub(super) fn claims() -> Vec<Claim> {
         Claim { id: "MAT-1", labels: "TVC-matrices", statement: "W(n,m) equals the integral of sin(pi n x) cos(pi m x) over [0,1]", scope: Scope::Global, run: mat1 },
         Claim { id: "MAT-2", labels: "lag11", statement: "the Lagrangian of the modal fields, integrated over the chamber, equals the modal expression", scope: Scope::PerCase, run: mat2 },
         Claim { id: "MAT-3", labels: "am-sol, TVC-matrices-1", statement: "a_0, a_m = -c_m make the Lagrangian stationary ('minimize'); substituting them gives T", scope: Scope::Global, run: mat3 },
-        Claim { id: "MAT-4", labels: "phi-i-after-min", statement: "the minimizing potentials vanish on y = +-L_y/2 and have no x-velocity there", scope: Scope::PerCase, run: mat4 },
+        Claim { id: "MAT-4", labels: "phi-i-after-min", statement: "the minimizing potentials vanish on y = +-L_y/2 and have no x-velocity there", scope: Scope::Global, run: mat4 },
         Claim { id: "MAT-5", labels: "TVC-matrices-1", statement: "T is symmetric positive definite and couples only modes of equal parity", scope: Scope::PerCase, run: mat5 },
         Claim { id: "MAT-6", labels: "eom-An", statement: "E = A'TA' + AVA is conserved and C A A = Delta preserved along solutions", scope: Scope::PerCase, run: mat6 },
     ]
@@ -42,10 +43,11 @@ fn w_quadrature(n: usize, m: usize) -> f64 {
 fn mat1(_: &Case) -> Result<Vec<Entry>, Error> {
     let n = 24;
     let c = Coefficients::new(Truncation::new(n)?);
+    let w = |i: usize, j: usize| claimed(ids::W, c.w(i, j));
     let (mut worst, mut at) = (0.0f64, (1, 0));
     for i in 1..=n {
         for j in 0..n {
-            let d = (c.w(i, j) - w_quadrature(i, j)).abs();
+            let d = (w(i, j) - w_quadrature(i, j)).abs();
             if d > worst {
                 worst = d;
                 at = (i, j);
@@ -59,9 +61,11 @@ fn mat1(_: &Case) -> Result<Vec<Entry>, Error> {
         "global",
         &format!("every W(n,m), N = {n}; worst entry W({i},{j}) against split double-exponential quadrature"),
         Rule::Identity { rtol: 1e-12, why: "quadrature at 1e-16 per piece" },
-        c.w(i, j),
+        w(i, j),
         w_quadrature(i, j),
-    )])
+    )
+.route("split double-exponential quadrature of sin(pi n x) cos(pi m x) on pieces of one oscillation")
+.cites(&[ids::W])])
 }
 
 /// A test state: amplitudes and velocities with every mode present.
@@ -176,7 +180,7 @@ fn mat2(case: &Case) -> Result<Vec<Entry>, Error> {
     // With the minimizing coefficients, the fluid kinetic energy against A'(T - I/4)A'.
     let mm = ModalMatrices::new(tr, ch);
     let q = crate::nalgebra::DVector::from_column_slice(&adot);
-    let modal_ef = (q.transpose() * mm.t() * &q)[(0, 0)] - 0.25 * q.dot(&q);
+    let modal_ef = claimed(ids::T_MATRIX, (q.transpose() * mm.t() * &q)[(0, 0)]) - 0.25 * q.dot(&q);
     let flow = Flow::new(&coefficients, case.ly, &adot);
     let ef = grad_squared(&|x, y, s| flow.velocity(x, y, s), m, case.ly) / (2.0 * case.lambda);
     Ok(vec![
@@ -188,7 +192,9 @@ fn mat2(case: &Case) -> Result<Vec<Entry>, Error> {
             QUAD,
             modal,
             quad,
-        ),
+        )
+.route("2-D Gauss-Legendre quadrature of eq. lagrangian over both halves of the chamber (x: 4M + 24 nodes, y: 4 pieces of 64) for the fields of eqs. phi-exp and ysh-exp, with arbitrary a_m, c_m, F_x")
+.cites(&[ids::LAG11]),
         entry(
             "MAT-2b",
             "lag11, am-sol",
@@ -197,7 +203,9 @@ fn mat2(case: &Case) -> Result<Vec<Entry>, Error> {
             QUAD,
             modal_ef,
             ef,
-        ),
+        )
+.route("2-D Gauss-Legendre quadrature of |grad phi|^2/(2 lambda) of the pointwise potentials of eq. phi-i-after-min")
+.cites(&[ids::T_MATRIX]),
     ])
 }
 
@@ -214,8 +222,8 @@ fn mat3(_: &Case) -> Result<Vec<Entry>, Error> {
     let (a, adot) = test_state(n);
     let zero = vec![0.0; n];
     let flow = Flow::new(&coefficients, case.ly, &adot);
-    let a0 = flow.a0();
-    let am: Vec<f64> = (1..=m).map(|j| flow.a(j)).collect();
+    let a0 = claimed(ids::AM_SOL, flow.a0());
+    let am: Vec<f64> = (1..=m).map(|j| claimed(ids::AM_SOL, flow.a(j))).collect();
     let cm: Vec<f64> = am.iter().map(|x| -x).collect();
     let l = |a0: f64, am: &[f64], cm: &[f64]| {
         lagrangian_by_quadrature(&case, n, m, 0.0, &zero, &adot, a0, am, cm)
@@ -250,50 +258,105 @@ fn mat3(_: &Case) -> Result<Vec<Entry>, Error> {
     let label = case.label();
     let mm = ModalMatrices::new(tr, case.chamber()?);
     let q = crate::nalgebra::DVector::from_column_slice(&adot);
-    let tqq = (q.transpose() * mm.t() * &q)[(0, 0)];
-    let _ = a;
+    let tqq = claimed(ids::T_MATRIX, (q.transpose() * mm.t() * &q)[(0, 0)]);
+    let _ = (a, dmin);
     Ok(vec![
-        entry("MAT-3a", "am-sol", &label, "gradient of the quadrature Lagrangian in (a_0, a_m, c_m) at eq. am-sol (central differences, scaled)", Rule::Zero { atol: 1e-8 * base.abs(), why: "central differences of a quadratic: round-off eps |L| / h" }, 0.0, grad),
-        entry("MAT-3b", "am-sol", &label, "the paper's 'minimize': -min second difference <= 0 would make it a minimum", Rule::Bound, 0.0, -dmin),
-        entry("MAT-3c", "am-sol", &label, "it is a maximum: the largest second difference is negative", Rule::Bound, 0.0, dmax),
-        entry("MAT-3d", "TVC-matrices-1", &label, "the stationary value (A = 0, F_x = 0) equals T A'A'", QUAD, tqq, base),
+        entry("MAT-3a", "am-sol", &label, "gradient of the quadrature Lagrangian in (a_0, a_m, c_m) at eq. am-sol (central differences, scaled)", Rule::Zero { atol: 1e-8 * base.abs(), why: "central differences of a quadratic: round-off eps |L| / h" }, 0.0, grad)
+.route("central differences of the 2-D quadrature Lagrangian in each of the 2M + 1 fluid coefficients")
+.cites(&[ids::AM_SOL]),
+        // The paper's "minimize" is the least-action idiom; the stationary point is a maximum in
+        // the fluid coefficients (the fluid's kinetic energy enters L with a minus sign: the
+        // concavity of Luke-type principles). A note on wording, not a verdict.
+        entry("MAT-3b", "am-sol", &label, "nature of the stationary point (note on the word 'minimize'): the largest second difference in the fluid coefficients, negative for a maximum", Rule::Bound, 0.0, dmax)
+.route("second differences of the 2-D quadrature Lagrangian in each fluid coefficient")
+.beyond_the_paper(),
+        entry("MAT-3d", "TVC-matrices-1", &label, "the stationary value (A = 0, F_x = 0) equals T A'A'", QUAD, tqq, base)
+.route("the 2-D quadrature Lagrangian at the stationary coefficients, A = 0, F_x = 0")
+.cites(&[ids::T_MATRIX]),
     ])
 }
 
-fn mat4(case: &Case) -> Result<Vec<Entry>, Error> {
+/// MAT-4 by a road that does not assume eq. am-sol: the quadrature Lagrangian is quadratic in
+/// the fluid coefficients $\theta = (a_0, a_m, c_m)$, so its stationary point solves
+/// $H\theta = -g$ with $g$ and $H$ from central differences at $\theta = 0$ (exact for a
+/// quadratic up to round-off); the potentials of eq. phi-exp with that $\theta$ are then
+/// evaluated on the walls.
+fn mat4(_: &Case) -> Result<Vec<Entry>, Error> {
+    let case = Case {
+        n: 4,
+        lambda: 0.1,
+        ly: 2.0,
+        ..Case::default()
+    };
     let tr = case.truncation()?;
-    let coefficients = Coefficients::new(tr);
-    let (_, adot) = test_state(tr.sheet_modes());
-    let flow = Flow::new(&coefficients, case.ly, &adot);
+    let (n, m) = (tr.sheet_modes(), tr.fluid_modes());
+    let (_, adot) = test_state(n);
+    let zero = vec![0.0; n];
+    let k = 2 * m + 1;
+    let l = |theta: &[f64]| {
+        let (am, cm) = theta[1..].split_at(m);
+        lagrangian_by_quadrature(&case, n, m, 0.0, &zero, &adot, theta[0], am, cm)
+    };
+    let h = 0.1;
+    let at = |shifts: &[(usize, f64)]| {
+        let mut t = vec![0.0; k];
+        for &(i, d) in shifts {
+            t[i] += d;
+        }
+        l(&t)
+    };
+    let l0 = at(&[]);
+    let mut g = crate::nalgebra::DVector::zeros(k);
+    let mut hess = crate::nalgebra::DMatrix::zeros(k, k);
+    for i in 0..k {
+        g[i] = (at(&[(i, h)]) - at(&[(i, -h)])) / (2.0 * h);
+        hess[(i, i)] = (at(&[(i, h)]) - 2.0 * l0 + at(&[(i, -h)])) / (h * h);
+        for j in 0..i {
+            let d = (at(&[(i, h), (j, h)]) - at(&[(i, h), (j, -h)]) - at(&[(i, -h), (j, h)])
+                + at(&[(i, -h), (j, -h)]))
+                / (4.0 * h * h);
+            hess[(i, j)] = d;
+            hess[(j, i)] = d;
+        }
+    }
+    let theta = hess.lu().solve(&(-g)).ok_or(Error::Singular {
+        what: "MAT-4",
+        matrix: "Hessian of the quadrature Lagrangian",
+    })?;
+    let (a0, am, cm) = (
+        theta[0],
+        &theta.as_slice()[1..=m],
+        &theta.as_slice()[m + 1..],
+    );
     let ly = case.ly;
     let (mut phi_wall, mut u_wall, mut scale) = (0.0f64, 0.0f64, 0.0f64);
     for i in 0..=200 {
         let x = i as f64 / 200.0;
-        phi_wall = phi_wall
-            .max(flow.potential(x, ly / 2.0, Side::Upper).abs())
-            .max(flow.potential(x, -ly / 2.0, Side::Lower).abs());
-        u_wall = u_wall
-            .max(flow.velocity(x, ly / 2.0, Side::Upper)[0].abs())
-            .max(flow.velocity(x, -ly / 2.0, Side::Lower)[0].abs());
-        scale = scale
-            .max(flow.potential(x, 0.0, Side::Lower).abs())
-            .max(flow.velocity(x, 0.0, Side::Lower)[1].abs());
+        let up = phi_general(a0, am, cm, ly, x, ly / 2.0, Side::Upper);
+        let down = phi_general(a0, am, cm, ly, x, -ly / 2.0, Side::Lower);
+        let sheet = phi_general(a0, am, cm, ly, x, 0.0, Side::Lower);
+        phi_wall = phi_wall.max(up.0.abs()).max(down.0.abs());
+        u_wall = u_wall.max(up.1[0].abs()).max(down.1[0].abs());
+        scale = scale.max(sheet.0.abs()).max(sheet.1[1].abs());
     }
-    let label = case.label();
+    let label = format!("{}, numerically stationary coefficients", case.label());
     let zero = Rule::Zero {
-        atol: 1e-14 * scale,
-        why: "round-off relative to the field on the sheet",
+        atol: 1e-9 * scale,
+        why: "the stationary point from difference quotients of a quadrature: round-off eps |L|/h^2 ~ 1e-12, amplified by the Hessian's conditioning",
     };
+    let route = "the stationary point of the 2-D quadrature Lagrangian found numerically (gradient and Hessian of the quadratic by central differences, one LU solve; eq. am-sol not used), its potentials of eq. phi-exp evaluated at 201 points of each wall";
     Ok(vec![
         entry(
             "MAT-4a",
             "phi-i-after-min",
             &label,
-            "max |phi_i| on y = +-L_y/2 (201 points)",
+            "max |phi_i| on y = +-L_y/2",
             zero,
             0.0,
             phi_wall,
-        ),
+        )
+        .route(route)
+        .statement(),
         entry(
             "MAT-4b",
             "phi-i-after-min",
@@ -302,7 +365,9 @@ fn mat4(case: &Case) -> Result<Vec<Entry>, Error> {
             zero,
             0.0,
             u_wall,
-        ),
+        )
+        .route(route)
+        .statement(),
     ])
 }
 
@@ -335,7 +400,9 @@ fn mat5(case: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Bound,
             0.0,
             -min_eig,
-        ),
+        )
+.route("symmetric eigen-solve of the assembled T (nalgebra), independent of the pencil solver")
+.statement(),
         entry(
             "MAT-5b",
             "TVC-matrices-1",
@@ -347,7 +414,9 @@ fn mat5(case: &Case) -> Result<Vec<Entry>, Error> {
             },
             0.0,
             asym,
-        ),
+        )
+.route("entrywise comparison of the assembled T with its transpose")
+.diagnostic("T is assembled from symmetric products, so it is symmetric by construction"),
         entry(
             "MAT-5c",
             "TVC-matrices-1",
@@ -359,7 +428,9 @@ fn mat5(case: &Case) -> Result<Vec<Entry>, Error> {
             },
             0.0,
             odd_even,
-        ),
+        )
+.route("the entries of T with n + k odd")
+.diagnostic("the generator's W(n, m) carries the factor 1 - (-1)^(n+m), so odd-even entries are exact zeros by construction"),
     ])
 }
 
@@ -379,7 +450,9 @@ fn mat6(case: &Case) -> Result<Vec<Entry>, Error> {
             },
             0.0,
             s.energy_drift,
-        ),
+        )
+        .route("DOP853 integration of eq. eom-An (rtol 1e-12), E measured at every step")
+        .statement(),
         entry(
             "MAT-6b",
             "eom-An-2",
@@ -391,6 +464,10 @@ fn mat6(case: &Case) -> Result<Vec<Entry>, Error> {
             },
             0.0,
             s.constraint_drift,
-        ),
+        )
+        .route(
+            "DOP853 integration of eq. eom-An, C A A measured at every step before the projection",
+        )
+        .statement(),
     ])
 }

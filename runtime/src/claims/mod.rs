@@ -28,6 +28,7 @@ mod dim;
 #[path = "dyn.rs"]
 mod dyn_claims;
 mod fin;
+pub mod guard;
 mod lin;
 mod mat;
 mod numerics;
@@ -303,6 +304,22 @@ pub fn default_cases() -> Vec<Case> {
     paper.into_iter().chain(spread).collect()
 }
 
+/// What an entry is: a check counted toward its claim's verdict, a diagnostic that cannot fail
+/// by design (a constraint preserved by construction: reported, never counted), or a finding
+/// beyond the paper (a comparison the paper does not make: reported apart, never counted).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Kind {
+    /// Counted toward the claim's verdict.
+    #[serde(rename = "check")]
+    Check,
+    /// Cannot fail by design; reported in `diagnostics`.
+    #[serde(rename = "diagnostic")]
+    Diagnostic,
+    /// The project's own comparison; reported in `beyond_the_paper`.
+    #[serde(rename = "beyond the paper")]
+    Beyond,
+}
+
 /// One check's result.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Entry {
@@ -328,6 +345,52 @@ pub struct Entry {
     pub tolerance: f64,
     /// The rule, in words.
     pub rule: String,
+    /// The independent route of the numeric side, in words.
+    pub route: String,
+    /// The closed forms ([`crate::closed_form::ids`]) the closed-form side evaluates: the
+    /// mutation guard perturbs each and requires the verdict to change.
+    pub cites: Vec<&'static str>,
+    /// Check, diagnostic, or beyond the paper.
+    pub kind: Kind,
+    /// A statement with no closed form to perturb (a sign, a trend, or the agreement of two
+    /// computations): the mutation guard lists it and judges it by its rule alone.
+    pub statement: bool,
+    /// The rule itself (for the guard).
+    #[serde(skip)]
+    pub judged_by: Rule,
+}
+
+impl Entry {
+    /// Name the independent route of the numeric side.
+    pub fn route(mut self, route: impl Into<String>) -> Entry {
+        self.route = route.into();
+        self
+    }
+
+    /// The closed forms the closed-form side evaluates.
+    pub fn cites(mut self, ids: &[&'static str]) -> Entry {
+        self.cites = ids.to_vec();
+        self
+    }
+
+    /// A statement with no closed form (a sign, a trend, two computations that must agree).
+    pub fn statement(mut self) -> Entry {
+        self.statement = true;
+        self
+    }
+
+    /// A diagnostic: cannot fail by design; `why` says why, and it is not counted.
+    pub fn diagnostic(mut self, why: &str) -> Entry {
+        self.kind = Kind::Diagnostic;
+        self.route = format!("{} (diagnostic: {why})", self.route);
+        self
+    }
+
+    /// A comparison the paper does not make: reported apart, sets no verdict.
+    pub fn beyond_the_paper(mut self) -> Entry {
+        self.kind = Kind::Beyond;
+        self
+    }
 }
 
 /// Build an entry and judge it.
@@ -358,6 +421,11 @@ pub(crate) fn entry(
         },
         tolerance: rule.tolerance(),
         rule: rule.describe(),
+        route: String::new(),
+        cites: Vec::new(),
+        kind: Kind::Check,
+        statement: false,
+        judged_by: rule,
     }
 }
 
@@ -396,13 +464,33 @@ pub fn registry() -> Vec<Claim> {
     all
 }
 
-/// The result of running claims: every entry, and the worst verdict per claim.
+/// One claim's line of the report: its worst verdict and worst check.
+#[derive(Clone, Debug, Serialize)]
+pub struct ClaimSummary {
+    /// Claim id, e.g. `LIN-2`.
+    pub id: String,
+    /// The claim's statement.
+    pub statement: String,
+    /// The worst verdict of its counted checks.
+    pub verdict: Verdict,
+    /// Counted checks.
+    pub checks: usize,
+    /// The check with the largest error relative to its tolerance (id, case), and that ratio
+    /// (for the `bound` rule, the amount by which the bound is exceeded, 0 when it holds).
+    pub worst: Option<(String, String, f64)>,
+}
+
+/// The result of running claims.
 #[derive(Clone, Debug, Serialize)]
 pub struct Report {
-    /// Every (claim, case) entry.
+    /// Every counted (claim, case) check.
     pub claims: Vec<Entry>,
-    /// Claim id -> worst verdict.
-    pub summary: Vec<(String, Verdict)>,
+    /// One line per claim.
+    pub summary: Vec<ClaimSummary>,
+    /// Consistency checks that cannot fail by design: reported, never counted.
+    pub diagnostics: Vec<Entry>,
+    /// The project's own comparisons beyond the paper: reported apart, never counted.
+    pub beyond_the_paper: Vec<Entry>,
     /// Checks that could not be computed: (claim id, case, error).
     pub errors: Vec<(String, String, String)>,
 }
@@ -412,48 +500,99 @@ pub fn claim_of(entry_id: &str) -> &str {
     entry_id.trim_end_matches(|c: char| c.is_ascii_lowercase())
 }
 
+/// Whether `claim` is selected by `only` (an id like `LIN-2` or a family like `LIN`).
+fn selected(claim: &Claim, only: Option<&str>) -> bool {
+    only.is_none_or(|prefix| {
+        claim.id == prefix
+            || claim.id.starts_with(&format!("{prefix}-"))
+            || prefix == claim.id.split('-').next().unwrap_or("")
+    })
+}
+
+/// The cases a claim runs on: every case, or its own (once).
+pub fn cases_of(claim: &Claim, cases: &[Case]) -> Vec<Case> {
+    match claim.scope {
+        Scope::PerCase => cases.to_vec(),
+        Scope::Global => vec![Case::default()],
+    }
+}
+
+/// How far an entry is from its rule: error over tolerance (1 at the edge of `holds`).
+fn severity(e: &Entry) -> f64 {
+    match e.judged_by {
+        Rule::Bound => (e.numeric - e.closed_form).max(0.0),
+        Rule::Zero { atol, .. } => e.numeric.abs() / atol.max(f64::MIN_POSITIVE),
+        Rule::Decimal { unit } => e.abs_err / (0.5 * unit),
+        Rule::Identity { rtol, .. } => e.rel_err / rtol,
+        Rule::Qualitative => e.rel_err / 0.01,
+    }
+}
+
 /// Run the registry (or the claims whose id starts with `only`) on `cases`.
 pub fn run(cases: &[Case], only: Option<&str>) -> Report {
-    let mut claims = Vec::new();
-    let mut errors = Vec::new();
-    let mut summary: Vec<(String, Verdict)> = Vec::new();
-    for claim in registry() {
-        if let Some(prefix) = only {
-            if claim.id != prefix
-                && !claim.id.starts_with(&format!("{prefix}-"))
-                && prefix != claim.id.split('-').next().unwrap_or("")
-            {
-                continue;
-            }
-        }
-        let case_list: Vec<Case> = match claim.scope {
-            Scope::PerCase => cases.to_vec(),
-            Scope::Global => vec![Case::default()],
-        };
-        let mut worst: Option<Verdict> = None;
-        for case in &case_list {
-            // Every field of a case is validated, whether or not this claim uses it.
-            if let Err(e) = case.validate() {
-                errors.push((claim.id.to_string(), case.label(), e.to_string()));
-                continue;
-            }
-            match (claim.run)(case) {
+    run_with_progress(cases, only, &mut |_, _| {})
+}
+
+/// [`run`], calling `progress(done, total)` after each (claim, case).
+pub fn run_with_progress(
+    cases: &[Case],
+    only: Option<&str>,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Report {
+    let registry: Vec<Claim> = registry()
+        .into_iter()
+        .filter(|c| selected(c, only))
+        .collect();
+    let total: usize = registry.iter().map(|c| cases_of(c, cases).len()).sum();
+    let mut report = Report {
+        claims: Vec::new(),
+        summary: Vec::new(),
+        diagnostics: Vec::new(),
+        beyond_the_paper: Vec::new(),
+        errors: Vec::new(),
+    };
+    let mut done = 0;
+    for claim in &registry {
+        let mut counted: Vec<Entry> = Vec::new();
+        for case in cases_of(claim, cases) {
+            match run_one(claim, &case) {
                 Ok(entries) => {
                     for e in entries {
-                        worst = Some(worst.map_or(e.verdict, |w| w.max(e.verdict)));
-                        claims.push(e);
+                        match e.kind {
+                            Kind::Check => counted.push(e),
+                            Kind::Diagnostic => report.diagnostics.push(e),
+                            Kind::Beyond => report.beyond_the_paper.push(e),
+                        }
                     }
                 }
-                Err(e) => errors.push((claim.id.to_string(), case.label(), e.to_string())),
+                Err(e) => report
+                    .errors
+                    .push((claim.id.to_string(), case.label(), e.to_string())),
             }
+            done += 1;
+            progress(done, total);
         }
-        if let Some(w) = worst {
-            summary.push((claim.id.to_string(), w));
+        if let Some(verdict) = counted.iter().map(|e| e.verdict).max() {
+            let worst = counted
+                .iter()
+                .max_by(|a, b| severity(a).total_cmp(&severity(b)))
+                .map(|e| (e.id.clone(), e.case.clone(), severity(e)));
+            report.summary.push(ClaimSummary {
+                id: claim.id.to_string(),
+                statement: claim.statement.to_string(),
+                verdict,
+                checks: counted.len(),
+                worst,
+            });
         }
+        report.claims.extend(counted);
     }
-    Report {
-        claims,
-        summary,
-        errors,
-    }
+    report
+}
+
+/// One claim on one case (every field of the case validated first, whether or not the claim
+/// uses it).
+pub fn run_one(claim: &Claim, case: &Case) -> Result<Vec<Entry>, Error> {
+    case.validate()?;
+    (claim.run)(case)
 }

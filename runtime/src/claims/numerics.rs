@@ -82,6 +82,82 @@ pub fn sine_coefficients(f: impl Fn(f64) -> f64, kmax: usize) -> Vec<f64> {
         .collect()
 }
 
+/// The static branches computed in sine modes, without the paper's closed forms: the road of
+/// STA-1d and STA-3. With $y = \sum_k A_k\sin(\pi kx)$ the hinged static equation
+/// $y'' + Fy = p\,x(1-x)/2$ (the twice-integrated $y'''' + Fy'' + p = 0$) is diagonal:
+/// $A_k = 2p(1 - (-1)^k)/(\pi^3k^3(F - \pi^2k^2))$ for the load, plus a free $A_j$ where
+/// $F = \pi^2j^2$ (the second mode on the asymmetric branch). The volume is
+/// $v = 2\int y = \sum_k A_k\,2(1 - (-1)^k)/(\pi k)$ and the excess length
+/// $\frac12\int y'^2 = \sum_k\pi^2k^2A_k^2/4$. Only odd $k$ carry the load; the sums run to
+/// $k = 20001$ (terms fall like $k^{-6}$ and $k^{-8}$: the tail is below $10^{-20}$).
+pub struct ModalStatics;
+
+impl ModalStatics {
+    const KMAX: usize = 20_001;
+
+    /// Load amplitude per unit $p$: $a_k = A_k/p$ (odd $k$) at compression $F$.
+    fn a(k: usize, f: f64) -> f64 {
+        let k = k as f64;
+        4.0 / (PI.powi(3) * k.powi(3) * (f - PI * PI * k * k))
+    }
+
+    /// $(\sum b_k a_k, \sum \pi^2k^2a_k^2/4)$ over odd $k$: volume and excess length per unit
+    /// $p$ and $p^2$.
+    fn sums(f: f64) -> (f64, f64) {
+        let (mut v, mut c) = (0.0, 0.0);
+        // Summed from the small terms up, so the tail is not lost against the first term.
+        for k in (1..=Self::KMAX).rev().step_by(2) {
+            let a = Self::a(k, f);
+            v += a * 4.0 / (PI * k as f64);
+            c += PI * PI * (k * k) as f64 * a * a / 4.0;
+        }
+        (v, c)
+    }
+
+    /// The asymmetric branch ($F = 4\pi^2$): $p$ for the volume `v`.
+    pub fn asymmetric_pressure(v: f64) -> f64 {
+        v / Self::sums(4.0 * PI * PI).0
+    }
+
+    /// Where the asymmetric branch ends: the volume at which the load modes alone use up the
+    /// excess length `delta` (the free $\sin 2\pi x$ amplitude reaches zero), and $p$ there.
+    pub fn critical(delta: f64) -> (f64, f64) {
+        let (v1, c1) = Self::sums(4.0 * PI * PI);
+        let p = (delta / c1).sqrt();
+        (p * v1, p)
+    }
+
+    /// The symmetric branch at volume `v`: the compression $F \in (\pi^2, 4\pi^2)$ at which the
+    /// load modes hold the excess length `delta` (Brent), and $p$.
+    pub fn symmetric(delta: f64, v: f64) -> Option<(f64, f64)> {
+        let excess = |f: f64| {
+            let (vs, cs) = Self::sums(f);
+            let p = v / vs;
+            p * p * cs - delta
+        };
+        let mut conv = roots::SimpleConvergency {
+            eps: 1e-15,
+            max_iter: 200,
+        };
+        let f = roots::find_root_brent(
+            1.0001 * PI * PI,
+            4.0 * PI * PI * (1.0 - 1e-15),
+            excess,
+            &mut conv,
+        )
+        .ok()?;
+        Some((f, v / Self::sums(f).0))
+    }
+
+    /// The shape $\sum_k pa_k\sin(\pi kx)$ of the load modes at compression `f`.
+    pub fn shape(f: f64, p: f64, x: f64) -> f64 {
+        (1..=2001)
+            .step_by(2)
+            .map(|k| p * Self::a(k, f) * (PI * k as f64 * x).sin())
+            .sum()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,3 +177,4 @@ mod tests {
         }
     }
 }
+

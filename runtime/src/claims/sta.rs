@@ -1,10 +1,11 @@
 //! STA: the static branches (sec. recap-static).
 
-use super::numerics::{integrate, sine_coefficients, Chebyshev};
+use super::numerics::{integrate, sine_coefficients, Chebyshev, ModalStatics};
 use super::{entry, Case, Claim, Entry, Rule, Scope};
+use crate::closed_form::{claimed, ids};
 use crate::small::moderate::{initial_first_amplitude, initial_second_amplitude};
 use crate::small::statics::{self, StaticState};
-use crate::{Error, Excess, InitialVolume};
+use crate::{About, Error, Excess, InitialVolume};
 use std::f64::consts::PI;
 
 const EXACT: Rule = Rule::Identity {
@@ -94,7 +95,9 @@ fn sta1(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Zero { atol: 1e-10, why: "round-off of the shape values (~1e-15) times pi^2 K^2 = 5.7e3" },
             0.0,
             galerkin_residual(&shape, s.fx(), s.p_ud()),
-        ));
+        )
+.route("sine-Galerkin residual (K = 24, Gauss-Legendre moments of the shape's values) of the twice-integrated static equation y'' + F y = p x(1-x)/2")
+.cites(&[ids::ASYM_SHAPE]));
         out.push(entry(
             "STA-1b",
             "asym-branch-static-1",
@@ -103,7 +106,9 @@ fn sta1(_: &Case) -> Result<Vec<Entry>, Error> {
             Rule::Zero { atol: 1e-8 * m.max_abs, why: "Chebyshev y'' at the ends: round-off ~ n^4 eps max|y| = 1.2e-9 max|y| at n = 48" },
             0.0,
             m.ends,
-        ));
+        )
+.route("Chebyshev y and y'' of the shape's values at the ends")
+.statement());
         out.push(entry(
             "STA-1c",
             "constraint-app",
@@ -112,16 +117,20 @@ fn sta1(_: &Case) -> Result<Vec<Entry>, Error> {
             SPECTRAL,
             delta,
             m.constraint,
-        ));
+        )
+.route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y'^2")
+.cites(&[ids::ASYM_SHAPE]));
         out.push(entry(
             "STA-1d",
             "asym-branch-static-2",
             &label,
-            "p_ud = 24 pi^4 v/(3+pi^2) at the shape's own volume 2 int y",
+            "p_ud = 24 pi^4 v/(3+pi^2): closed form at v against the modal solution holding v",
             EXACT,
-            s.p_ud(),
-            statics::asymmetric_pressure(m.volume),
-        ));
+            statics::asymmetric_pressure(v),
+            ModalStatics::asymmetric_pressure(v),
+        )
+.route("the asymmetric branch in 10001 odd sine modes (diagonal Galerkin at F = 4 pi^2): p = v / sum b_k a_k")
+.cites(&[ids::ASYM_PRESSURE]));
     }
     Ok(out)
 }
@@ -141,7 +150,9 @@ fn sta2(_: &Case) -> Result<Vec<Entry>, Error> {
             SPECTRAL,
             statics::asymmetric_energy(delta, v),
             m.energy,
-        ));
+        )
+.route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y''^2 of the static shape")
+.cites(&[ids::ASYM_ENERGY]));
     }
     Ok(out)
 }
@@ -150,23 +161,37 @@ fn sta3(_: &Case) -> Result<Vec<Entry>, Error> {
     let delta = 0.01;
     let vcr = statics::v_critical(delta);
     let label = format!("Delta={delta}");
-    // The symmetric branch solved just above v_cr has F_x -> 4 pi^2.
-    let above = state(delta, vcr * (1.0 + 1e-9))?;
+    // The meeting point computed in sine modes: no closed form of the paper is used.
+    let (v_modal, p_modal) = ModalStatics::critical(delta);
+    let (f_above, _) =
+        ModalStatics::symmetric(delta, v_modal * (1.0 + 1e-9)).ok_or(Error::NotConverged {
+            what: "STA-3: the modal symmetric branch",
+            iterations: 200,
+        })?;
     let p_asym = statics::asymmetric_pressure(vcr);
     let mut worst = 0.0f64;
     for i in 0..=100 {
         let x = i as f64 / 100.0;
         worst = worst.max(
             (statics::asymmetric_shape(delta, p_asym, x)
-                - statics::symmetric_shape(delta, PI * PI, x))
+                - ModalStatics::shape(4.0 * PI * PI, p_modal, x))
             .abs(),
         );
     }
+    let route = "the static equation in 10001 odd sine modes (diagonal Galerkin, summed from the tail): the volume where the load modes alone use up the excess length";
     Ok(vec![
-        entry("STA-3a", "recap-static", &label, "v_du^cr against the symmetric branch's volume at u = pi (eq. sym-branch-static-3)", EXACT, vcr, statics::symmetric_volume(PI * PI) * delta.sqrt()),
-        entry("STA-3b", "recap-static", &label, "F_x of the symmetric branch solved (Brent) at v = v_cr (1 + 1e-9) -> 4 pi^2", Rule::Identity { rtol: 1e-6, why: "the root sits 1e-9 above v_cr, dF/dv finite" }, 4.0 * PI * PI, above.fx()),
-        entry("STA-3c", "asym-branch-static-2, sym-branch-static-2", &label, "pressure continuity at v_cr", EXACT, p_asym, statics::symmetric_pressure(PI * PI) * delta.sqrt()),
-        entry("STA-3d", "asym-branch-static-1, sym-branch-static-1", &label, "shape continuity at v_cr: max |y_asym - y_sym| (101 points)", Rule::Zero { atol: 1e-9 * delta.sqrt(), why: "the asymmetric sin(2 pi x) amplitude is a square root of a vanishing radicand: sqrt(eps) ~ 1e-8 relative" }, 0.0, worst),
+        entry("STA-3a", "recap-static", &label, "v_du^cr against the volume where the asymmetric branch's sin(2 pi x) amplitude vanishes, in sine modes", EXACT, vcr, v_modal)
+            .route(route)
+            .cites(&[ids::V_CRITICAL]),
+        entry("STA-3b", "recap-static", &label, "F_x of the symmetric branch (sine modes, Brent) at v = v_cr (1 + 1e-9) -> 4 pi^2", Rule::Identity { rtol: 1e-6, why: "the root sits 1e-9 above v_cr, dF/dv finite" }, About::Second.fx(), f_above)
+            .route("the symmetric branch in 10001 odd sine modes: the compression at which the load modes hold the excess length, by Brent")
+            .cites(&[ids::BUCKLING_LOAD]),
+        entry("STA-3c", "asym-branch-static-2, sym-branch-static-2", &label, "pressure continuity at v_cr: the closed form against the modal meeting point's p", EXACT, p_asym, p_modal)
+            .route(route)
+            .cites(&[ids::ASYM_PRESSURE]),
+        entry("STA-3d", "asym-branch-static-1, sym-branch-static-1", &label, "shape continuity at v_cr: max |y_asym - y_modal| (101 points)", Rule::Zero { atol: 1e-9 * delta.sqrt(), why: "the asymmetric sin(2 pi x) amplitude is a square root of a vanishing radicand: sqrt(eps) ~ 1e-8 relative" }, 0.0, worst)
+            .route("the load modes' shape (1001 odd sine modes) at the modal meeting point")
+            .cites(&[ids::ASYM_SHAPE]),
     ])
 }
 
@@ -189,7 +214,9 @@ fn sta4(_: &Case) -> Result<Vec<Entry>, Error> {
             },
             0.0,
             galerkin_residual(&shape, 4.0 * z, p),
-        ));
+        )
+.route("sine-Galerkin residual (K = 24, Gauss-Legendre moments of the shape's values) of the twice-integrated static equation y'' + F y = p x(1-x)/2")
+.cites(&[ids::SYM_SHAPE]));
         out.push(entry(
             "STA-4b",
             "sym-branch-static-2",
@@ -198,7 +225,9 @@ fn sta4(_: &Case) -> Result<Vec<Entry>, Error> {
             SPECTRAL,
             delta,
             m.constraint,
-        ));
+        )
+.route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y'^2")
+.cites(&[ids::SYM_SHAPE]));
         out.push(entry(
             "STA-4c",
             "sym-branch-static-3",
@@ -207,7 +236,9 @@ fn sta4(_: &Case) -> Result<Vec<Entry>, Error> {
             EXACT,
             statics::symmetric_volume(z) * delta.sqrt(),
             m.volume,
-        ));
+        )
+.route("Gauss-Legendre quadrature 2 int y of eq. sym-branch-static-1's values (agrees with the closed form to the last bit at some F_x: two roads that round alike)")
+.cites(&[ids::SYM_VOLUME]));
     }
     Ok(out)
 }
@@ -223,27 +254,33 @@ fn sta5(_: &Case) -> Result<Vec<Entry>, Error> {
         let x = i as f64 / 100.0;
         worst = worst.max((s0.shape(x) - delta.sqrt() / PI * (2.0 * PI * x).sin()).abs());
     }
-    out.push(entry(
-        "STA-5a",
-        "asym-branch-static-1",
-        &label,
-        "p -> 0 gives the second mode sqrt(Delta)/pi sin(2 pi x): max difference",
-        Rule::Zero {
-            atol: 1e-15,
-            why: "round-off",
-        },
-        0.0,
-        worst,
-    ));
+    out.push(
+        entry(
+            "STA-5a",
+            "asym-branch-static-1",
+            &label,
+            "p -> 0 gives the second mode sqrt(Delta)/pi sin(2 pi x): max difference",
+            Rule::Zero {
+                atol: 1e-15,
+                why: "round-off",
+            },
+            0.0,
+            worst,
+        )
+        .route("the static state solved at v = 0, sampled at 101 points")
+        .cites(&[ids::ASYM_SHAPE]),
+    );
     out.push(entry(
         "STA-5b",
         "energy-as-static",
         &label,
         "second-mode energy 4 pi^2 Delta against (1/2) int y''^2",
         SPECTRAL,
-        4.0 * PI * PI * delta,
+        claimed(ids::SECOND_MODE_ENERGY, 4.0 * PI * PI * delta),
         measure(&|x| s0.shape(x)).energy,
-    ));
+    )
+.route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y''^2 of the v = 0 state")
+.cites(&[ids::SECOND_MODE_ENERGY]));
     // First mode: the zero of the symmetric branch's pressure, found by Brent's method.
     let mut conv = roots::SimpleConvergency {
         eps: 1e-15,
@@ -256,56 +293,74 @@ fn sta5(_: &Case) -> Result<Vec<Entry>, Error> {
                 why: format!("{e:?}"),
             }
         })?;
-    out.push(entry(
-        "STA-5c",
-        "sym-branch-static-2",
-        &label,
-        "p_ud = 0 on the symmetric branch at F_x = pi^2 (root by Brent)",
-        EXACT,
-        PI * PI,
-        4.0 * z,
-    ));
-    out.push(entry(
-        "STA-5d",
-        "sym-branch-static-3",
-        &label,
-        "first-mode volume 8 Delta^(1/2)/pi^2 at that root",
-        EXACT,
-        8.0 * delta.sqrt() / (PI * PI),
-        statics::symmetric_volume(z) * delta.sqrt(),
-    ));
+    out.push(
+        entry(
+            "STA-5c",
+            "sym-branch-static-2",
+            &label,
+            "p_ud = 0 on the symmetric branch at F_x = pi^2 (root by Brent)",
+            EXACT,
+            About::First.fx(),
+            4.0 * z,
+        )
+        .route("Brent's root of the symmetric branch's p_ud(F_x)")
+        .cites(&[ids::BUCKLING_LOAD]),
+    );
+    out.push(
+        entry(
+            "STA-5d",
+            "sym-branch-static-3",
+            &label,
+            "first-mode volume 8 Delta^(1/2)/pi^2 at that root",
+            EXACT,
+            claimed(ids::FIRST_MODE_VOLUME, 8.0 * delta.sqrt() / (PI * PI)),
+            statics::symmetric_volume(z) * delta.sqrt(),
+        )
+        .route("eq. sym-branch-static-3 at that root")
+        .cites(&[ids::FIRST_MODE_VOLUME]),
+    );
     out.push(entry(
         "STA-5e",
         "recap-static",
         &label,
         "first-mode energy pi^2 Delta against (1/2) int y''^2",
         SPECTRAL,
-        PI * PI * delta,
+        claimed(ids::FIRST_MODE_ENERGY, PI * PI * delta),
         measure(&|x| statics::symmetric_shape(delta, z, x)).energy,
-    ));
+    )
+.route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y''^2 of the symmetric shape at that root")
+.cites(&[ids::FIRST_MODE_ENERGY]));
     // The volume limit: v(z) -> sqrt(2 Delta/3) and |p| without bound as F_x -> -infinity.
     let far = -1e14;
-    out.push(entry(
-        "STA-5f",
-        "recap-static",
-        &label,
-        "v_du -> sqrt(2 Delta/3): the volume at F_x = -4e14",
-        Rule::Identity {
-            rtol: 1e-12,
-            why: "v approaches the limit like 1/|F_x|",
-        },
-        statics::v_limit(delta),
-        statics::symmetric_volume(far) * delta.sqrt(),
-    ));
-    out.push(entry(
-        "STA-5g",
-        "recap-static",
-        &label,
-        "p_ud diverges there: 1/|p_ud| at F_x = -4e14 below 1e-6",
-        Rule::Bound,
-        1e-6,
-        1.0 / (statics::symmetric_pressure(far) * delta.sqrt()).abs(),
-    ));
+    out.push(
+        entry(
+            "STA-5f",
+            "recap-static",
+            &label,
+            "v_du -> sqrt(2 Delta/3): the volume at F_x = -4e14",
+            Rule::Identity {
+                rtol: 1e-12,
+                why: "v approaches the limit like 1/|F_x|",
+            },
+            statics::v_limit(delta),
+            statics::symmetric_volume(far) * delta.sqrt(),
+        )
+        .route("eq. sym-branch-static-3 at F_x = -4e14")
+        .cites(&[ids::V_LIMIT]),
+    );
+    out.push(
+        entry(
+            "STA-5g",
+            "recap-static",
+            &label,
+            "p_ud diverges there: 1/|p_ud| at F_x = -4e14 below 1e-6",
+            Rule::Bound,
+            1e-6,
+            1.0 / (statics::symmetric_pressure(far) * delta.sqrt()).abs(),
+        )
+        .route("eq. sym-branch-static-2 at F_x = -4e14")
+        .statement(),
+    );
     Ok(out)
 }
 
@@ -317,37 +372,51 @@ fn sta6(_: &Case) -> Result<Vec<Entry>, Error> {
         let s = state(delta, v)?;
         let a = sine_coefficients(|x| s.shape(x), 2);
         let label = format!("Delta={delta} v_du={frac} v_cr");
-        out.push(entry(
-            "STA-6a",
-            "moderate-time (footnote)",
-            &label,
-            "A_1(0) = 32 v/(3 pi + pi^3) against 2 int y sin(pi x) (quadrature)",
-            EXACT,
-            initial_first_amplitude(v),
-            a[0],
-        ));
+        out.push(
+            entry(
+                "STA-6a",
+                "moderate-time (footnote)",
+                &label,
+                "A_1(0) = 32 v/(3 pi + pi^3) against 2 int y sin(pi x) (quadrature)",
+                EXACT,
+                initial_first_amplitude(v),
+                a[0],
+            )
+            .route("Gauss-Legendre sine moment 2 int y sin(pi x) of the static shape")
+            .cites(&[ids::INITIAL_A1]),
+        );
         let (a1, a2) = (
             initial_first_amplitude(v),
             initial_second_amplitude(delta, v),
         );
-        out.push(entry(
-            "STA-6b",
-            "eom-An-2",
-            &label,
-            "the footnote's (A_1, A_2) satisfy C A A = Delta at N = 2",
-            EXACT,
-            delta,
-            PI * PI / 4.0 * a1 * a1 + PI * PI * a2 * a2,
-        ));
-        out.push(entry(
-            "STA-6c",
-            "moderate-time (footnote)",
-            &label,
-            "the footnote's A_2(0) against the shape's own sin(2 pi x) coefficient",
-            Rule::Qualitative,
-            a2,
-            a[1],
-        ));
+        out.push(
+            entry(
+                "STA-6b",
+                "eom-An-2",
+                &label,
+                "the footnote's (A_1, A_2) satisfy C A A = Delta at N = 2",
+                EXACT,
+                delta,
+                PI * PI / 4.0 * a1 * a1 + PI * PI * a2 * a2,
+            )
+            .route("C A A of the footnote's amplitudes")
+            .diagnostic(
+                "A_2(0) is defined from the constraint, so C A A = Delta holds by construction",
+            ),
+        );
+        out.push(
+            entry(
+                "STA-6c",
+                "moderate-time (footnote)",
+                &label,
+                "the footnote's A_2(0) against the shape's own sin(2 pi x) coefficient",
+                Rule::Qualitative,
+                a2,
+                a[1],
+            )
+            .route("Gauss-Legendre sine moment 2 int y sin(2 pi x) of the static shape")
+            .cites(&[ids::INITIAL_A2]),
+        );
     }
     Ok(out)
 }

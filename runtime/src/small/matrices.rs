@@ -204,6 +204,24 @@ pub fn modal_lagrangian(
     am: &[f64],
     cm: &[f64],
 ) -> f64 {
+    crate::closed_form::claimed(
+        crate::closed_form::ids::LAG11,
+        lagrangian_terms(coefficients, chamber, delta, fx, a, adot, a0, am, cm),
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn lagrangian_terms(
+    coefficients: &Coefficients,
+    chamber: Chamber,
+    delta: f64,
+    fx: f64,
+    a: &[f64],
+    adot: &[f64],
+    a0: f64,
+    am: &[f64],
+    cm: &[f64],
+) -> f64 {
     let (lambda, ly) = (chamber.lambda(), chamber.ly());
     let n = coefficients.truncation().sheet_modes();
     let mut l = -fx * delta;

@@ -7,6 +7,7 @@
 //! assert!((discussion_peak_constant() - 2.0).abs() < 1e-14);
 //! ```
 
+use crate::closed_form::{claimed, ids};
 use crate::Error;
 use std::f64::consts::PI;
 
@@ -19,20 +20,24 @@ fn added_mass_2(lambda: f64, ly: f64) -> f64 {
 /// $E$ at $N = 2$ (eq. two-modes-approx):
 /// $\frac14(1 + \frac{8L_y}{\pi^2\lambda})\dot A_1^2 + \frac14(1 + \frac{128\tanh(\pi L_y/2)}{9\pi^3\lambda})\dot A_2^2 + \frac{\pi^4}{4}A_1^2 + 4\pi^4 A_2^2$.
 pub fn two_mode_energy(lambda: f64, ly: f64, a: [f64; 2], adot: [f64; 2]) -> f64 {
-    0.25 * (1.0 + 8.0 * ly / (PI * PI * lambda)) * adot[0] * adot[0]
+    let e = 0.25 * (1.0 + 8.0 * ly / (PI * PI * lambda)) * adot[0] * adot[0]
         + 0.25 * (1.0 + added_mass_2(lambda, ly)) * adot[1] * adot[1]
         + PI.powi(4) / 4.0 * a[0] * a[0]
-        + 4.0 * PI.powi(4) * a[1] * a[1]
+        + 4.0 * PI.powi(4) * a[1] * a[1];
+    claimed(ids::TWO_MODE_ENERGY, e)
 }
 
 /// $E^k_{sh}(t_p)/(3\pi^2\Delta) = 1/(1 + \frac{128\tanh(\pi L_y/2)}{9\pi^3\lambda})$ (eq. energies-Ek-Ef-1).
 pub fn peak_kinetic_fraction(lambda: f64, ly: f64) -> f64 {
-    1.0 / (1.0 + added_mass_2(lambda, ly))
+    claimed(ids::PEAK_KINETIC, 1.0 / (1.0 + added_mass_2(lambda, ly)))
 }
 
 /// $E_f(t_p)/(3\pi^2\Delta) = 1/(1 + \frac{9\pi^3\lambda}{128\tanh(\pi L_y/2)})$ (eq. energies-Ek-Ef-2).
 pub fn peak_fluid_fraction(lambda: f64, ly: f64) -> f64 {
-    1.0 / (1.0 + 1.0 / added_mass_2(lambda, ly))
+    claimed(
+        ids::PEAK_FLUID,
+        1.0 / (1.0 + 1.0 / added_mass_2(lambda, ly)),
+    )
 }
 
 /// $\delta_1 = 128\Delta\tanh(\pi L_y/2)/(3\pi\lambda)$ and
@@ -40,38 +45,51 @@ pub fn peak_fluid_fraction(lambda: f64, ly: f64) -> f64 {
 pub fn peak_energy_limits(delta: f64, lambda: f64, ly: f64) -> (f64, f64) {
     let th = (PI * ly / 2.0).tanh();
     (
-        128.0 * delta * th / (3.0 * PI * lambda),
-        27.0 * PI.powi(5) * delta * lambda / (128.0 * th),
+        claimed(ids::DELTA_1, 128.0 * delta * th / (3.0 * PI * lambda)),
+        claimed(
+            ids::DELTA_2,
+            27.0 * PI.powi(5) * delta * lambda / (128.0 * th),
+        ),
     )
 }
 
 /// $\bar p_{ud}(t_p) \simeq -\frac{432\pi^5 L_y\Delta^{1/2}}{9\pi^3\lambda + 128\tanh(\pi L_y/2)}$
 /// (eq. maximum-ave-pud).
 pub fn peak_pressure(delta: f64, lambda: f64, ly: f64) -> f64 {
-    -432.0 * PI.powi(5) * ly * delta.sqrt()
-        / (9.0 * PI.powi(3) * lambda + 128.0 * (PI * ly / 2.0).tanh())
+    let p = -432.0 * PI.powi(5) * ly * delta.sqrt()
+        / (9.0 * PI.powi(3) * lambda + 128.0 * (PI * ly / 2.0).tanh());
+    claimed(ids::PEAK_PRESSURE, p)
 }
 
 /// Limits of eq. maximum-ave-pud: $-48\pi^2 L_y\Delta^{1/2}/\lambda$ ($\lambda \gg 1$) and
 /// $-(27\pi^5/8)L_y\Delta^{1/2}/\tanh(\pi L_y/2)$ ($\lambda \ll 1$).
 pub fn peak_pressure_limits(delta: f64, lambda: f64, ly: f64) -> (f64, f64) {
     (
-        -48.0 * PI * PI * ly * delta.sqrt() / lambda,
-        -27.0 * PI.powi(5) / 8.0 * ly * delta.sqrt() / (PI * ly / 2.0).tanh(),
+        claimed(
+            ids::PEAK_PRESSURE_SOLID,
+            -48.0 * PI * PI * ly * delta.sqrt() / lambda,
+        ),
+        claimed(
+            ids::PEAK_PRESSURE_FLUID,
+            -27.0 * PI.powi(5) / 8.0 * ly * delta.sqrt() / (PI * ly / 2.0).tanh(),
+        ),
     )
 }
 
 /// $A_1(0) = 32 v_{du}(0)/(3\pi + \pi^3)$: the first-mode projection of the asymmetric static
 /// shape (footnote of sec. moderate-time).
 pub fn initial_first_amplitude(v0: f64) -> f64 {
-    32.0 * v0 / (3.0 * PI + PI.powi(3))
+    claimed(ids::INITIAL_A1, 32.0 * v0 / (3.0 * PI + PI.powi(3)))
 }
 
 /// $A_2(0) = \sqrt{\Delta/\pi^2 - A_1(0)^2/4}$, which puts the two-mode state on eq. eom-An-2
 /// (footnote of sec. moderate-time).
 pub fn initial_second_amplitude(delta: f64, v0: f64) -> f64 {
     let a1 = initial_first_amplitude(v0);
-    (delta / (PI * PI) - a1 * a1 / 4.0).max(0.0).sqrt()
+    claimed(
+        ids::INITIAL_A2,
+        (delta / (PI * PI) - a1 * a1 / 4.0).max(0.0).sqrt(),
+    )
 }
 
 /// $\sqrt{432\pi^3\Delta + [9\pi(\sigma^2 - 12\pi^4) + 16(3\pi^4 - \sigma^2)\tanh(\pi L_y/2)/L_y]A_1^2}\,/\,(6\sqrt3\pi^{3/2})$:
@@ -162,22 +180,34 @@ pub fn peak_time_integral(delta: f64, ly: f64, sigma: f64, v0: f64) -> Result<f6
         1e-14,
     );
     total += check(out, mid, hi)?;
-    Ok(total)
+    Ok(claimed(ids::PEAK_TIME_INTEGRAL, total))
 }
 
 /// $\sigma t_p \simeq \ln(c\,\Delta^{1/2}/v_{du}(0))$ (eq. scaling-sigma-tp).
 pub fn peak_time_law(c: f64, delta: f64, v0: f64) -> f64 {
-    (c * delta.sqrt() / v0).ln()
+    claimed(ids::PEAK_TIME_LAW, (c * delta.sqrt() / v0).ln())
 }
 
 /// The paper's constant in eq. scaling-sigma-tp: $c \simeq 2.9$.
 pub const PAPER_PEAK_CONSTANT: f64 = 2.9;
 
+/// $\bar p_{ud} = \frac{2L_y}{\pi\lambda}\ddot A_1$: the mean pressure difference at $N = 2$
+/// (sec. moderate-time, from eqs. benuolli-kin-1, phi-exp and am-sol).
+pub fn mean_pressure_n2(lambda: f64, ly: f64, a1_ddot: f64) -> f64 {
+    claimed(ids::PBAR_N2, 2.0 * ly / (PI * lambda) * a1_ddot)
+}
+
+/// $v_{du} = 4A_1/\pi$: the volume difference at $N = 2$ (sec. moderate-time, eq. ysh-exp).
+pub fn volume_n2(a1: f64) -> f64 {
+    claimed(ids::VDU_N2, 4.0 * a1 / PI)
+}
+
 /// The constant implied by eq. exp-sigma-tp-2:
 /// $\frac{\pi\sqrt{3(15+2\pi^2)}}{3+\pi^2}v_{du}^{cr} = 2\Delta^{1/2}$, i.e. $c = 2$ exactly.
 pub fn discussion_peak_constant() -> f64 {
-    PI * (3.0 * (15.0 + 2.0 * PI * PI)).sqrt() / (3.0 + PI * PI)
-        * crate::small::statics::v_critical(1.0)
+    let c = PI * (3.0 * (15.0 + 2.0 * PI * PI)).sqrt() / (3.0 + PI * PI)
+        * crate::small::statics::v_critical(1.0);
+    claimed(ids::DISCUSSION_PEAK_CONSTANT, c)
 }
 
 /// The constant $c$ of eq. scaling-sigma-tp derived here from eq. sigma-tp-analytic in the

@@ -25,6 +25,7 @@
 //! # Ok::<(), fluttering_runtime::Error>(())
 //! ```
 
+use crate::closed_form::{claimed, ids};
 use crate::linalg::{symmetric_pencil, tangent_basis};
 use crate::small::fields;
 use crate::small::matrices::{AddedMass, ModalMatrices, Parity};
@@ -466,37 +467,45 @@ impl GrowthRates {
 /// $\sigma = \sqrt3\pi^2/\sqrt{1 + 8L_y/(\pi^2\lambda)}$: the $N = 2$ growth rate about the
 /// second mode (eq. growth-rate-2nd-app).
 pub fn growth_rate_n2(lambda: f64, ly: f64) -> f64 {
-    3f64.sqrt() * PI * PI / (1.0 + 8.0 * ly / (PI * PI * lambda)).sqrt()
+    let sigma = 3f64.sqrt() * PI * PI / (1.0 + 8.0 * ly / (PI * PI * lambda)).sqrt();
+    claimed(ids::GROWTH_RATE_N2, sigma)
 }
 
 /// Limits of eq. growth-rate-2nd-app: $\sqrt3\pi^2$ for $\lambda/L_y \gg 1$ and
 /// $\sqrt{3\pi^6/8}(\lambda/L_y)^{1/2}$ for $\lambda/L_y \ll 1$ (sec. LS-2nd-mode).
 pub fn growth_rate_limits(lambda: f64, ly: f64) -> (f64, f64) {
     (
-        3f64.sqrt() * PI * PI,
-        (3.0 * PI.powi(6) / 8.0).sqrt() * (lambda / ly).sqrt(),
+        claimed(ids::GROWTH_RATE_SOLID, 3f64.sqrt() * PI * PI),
+        claimed(
+            ids::GROWTH_RATE_FLUID,
+            (3.0 * PI.powi(6) / 8.0).sqrt() * (lambda / ly).sqrt(),
+        ),
     )
 }
 
 /// $\omega = 2\sqrt3\pi^2/\sqrt{1 + \frac{128}{9\pi^3}\frac{\tanh(\pi L_y/2)}{\lambda}}$: the
 /// $N = 2$ frequency about the first mode (eq. omega-1st-mode-N2).
 pub fn frequency_n2(lambda: f64, ly: f64) -> f64 {
-    2.0 * 3f64.sqrt() * PI * PI
-        / (1.0 + 128.0 / (9.0 * PI.powi(3)) * (PI * ly / 2.0).tanh() / lambda).sqrt()
+    let omega = 2.0 * 3f64.sqrt() * PI * PI
+        / (1.0 + 128.0 / (9.0 * PI.powi(3)) * (PI * ly / 2.0).tanh() / lambda).sqrt();
+    claimed(ids::FREQUENCY_N2, omega)
 }
 
 /// Limits of eq. omega-1st-mode-N2: $2\sqrt3\pi^2$ and
 /// $\sqrt{27\pi^7/32}\,[\lambda/\tanh(\pi L_y/2)]^{1/2}$.
 pub fn frequency_limits(lambda: f64, ly: f64) -> (f64, f64) {
     (
-        2.0 * 3f64.sqrt() * PI * PI,
-        (27.0 * PI.powi(7) / 32.0).sqrt() * (lambda / (PI * ly / 2.0).tanh()).sqrt(),
+        claimed(ids::FREQUENCY_SOLID, 2.0 * 3f64.sqrt() * PI * PI),
+        claimed(
+            ids::FREQUENCY_FLUID,
+            (27.0 * PI.powi(7) / 32.0).sqrt() * (lambda / (PI * ly / 2.0).tanh()).sqrt(),
+        ),
     )
 }
 
 /// $\beta = 2\lambda/(\sigma^2 L_y)$ (eq. compressibility-N2).
 pub fn compressibility_n2(lambda: f64, sigma: f64, ly: f64) -> f64 {
-    2.0 * lambda / (sigma * sigma * ly)
+    claimed(ids::COMPRESSIBILITY_N2, 2.0 * lambda / (sigma * sigma * ly))
 }
 
 /// Limits of eq. compressibility-N2 with eq. growth-rate-2nd-app: $2\lambda/(3\pi^4 L_y)$
@@ -504,9 +513,15 @@ pub fn compressibility_n2(lambda: f64, sigma: f64, ly: f64) -> f64 {
 /// $(3+\pi^2)/(24\pi^4)$ of eq. asym-branch-static-2 (sec. LS-2nd-mode).
 pub fn compressibility_limits(lambda: f64, ly: f64) -> (f64, f64, f64) {
     (
-        2.0 * lambda / (3.0 * PI.powi(4) * ly),
-        16.0 / (3.0 * PI.powi(6)),
-        (3.0 + PI * PI) / (24.0 * PI.powi(4)),
+        claimed(
+            ids::COMPRESSIBILITY_SOLID,
+            2.0 * lambda / (3.0 * PI.powi(4) * ly),
+        ),
+        claimed(ids::COMPRESSIBILITY_FLUID, 16.0 / (3.0 * PI.powi(6))),
+        claimed(
+            ids::COMPRESSIBILITY_STATIC,
+            (3.0 + PI * PI) / (24.0 * PI.powi(4)),
+        ),
     )
 }
 

@@ -33,6 +33,7 @@
 //! # Ok::<(), fluttering_runtime::Error>(())
 //! ```
 
+use crate::closed_form::{claimed, ids};
 use crate::params::{Excess, InitialVolume};
 use crate::{Error, Truncation};
 use gauss_quad::GaussLegendre;
@@ -45,17 +46,21 @@ pub use crate::params::v_critical;
 /// $\sqrt{2\Delta/3}$: the largest volume difference a hinged sheet of excess length $\Delta$
 /// can enclose (a parabola), approached as $F_x \to -\infty$.
 pub fn v_limit(delta: f64) -> f64 {
-    (2.0 * delta / 3.0).sqrt()
+    claimed(ids::V_LIMIT, (2.0 * delta / 3.0).sqrt())
 }
 
 /// $p_{ud} = \frac{24\pi^4}{3+\pi^2} v_{du}$ on the asymmetric branch (eq. asym-branch-static-2).
 pub fn asymmetric_pressure(v_du: f64) -> f64 {
-    24.0 * PI.powi(4) / (3.0 + PI * PI) * v_du
+    claimed(
+        ids::ASYM_PRESSURE,
+        24.0 * PI.powi(4) / (3.0 + PI * PI) * v_du,
+    )
 }
 
 /// $E_{as} = 4\pi^2\Delta - \frac{6\pi^4}{3+\pi^2} v_{du}^2$ (eq. energy-as-static).
 pub fn asymmetric_energy(delta: f64, v_du: f64) -> f64 {
-    4.0 * PI * PI * delta - 6.0 * PI.powi(4) / (3.0 + PI * PI) * v_du * v_du
+    let e = 4.0 * PI * PI * delta - 6.0 * PI.powi(4) / (3.0 + PI * PI) * v_du * v_du;
+    claimed(ids::ASYM_ENERGY, e)
 }
 
 /// Coefficient of $\sin 2\pi x$ on the asymmetric branch:
@@ -68,8 +73,10 @@ pub fn asymmetric_second_mode(delta: f64, p_ud: f64) -> f64 {
 
 /// $y(x)$ on the asymmetric branch (eq. asym-branch-static-1).
 pub fn asymmetric_shape(delta: f64, p_ud: f64, x: f64) -> f64 {
-    p_ud / (16.0 * PI.powi(4)) * (2.0 * PI * PI * (1.0 - x) * x + 1.0 - (2.0 * PI * x).cos())
-        + asymmetric_second_mode(delta, p_ud) * (2.0 * PI * x).sin()
+    let y = p_ud / (16.0 * PI.powi(4))
+        * (2.0 * PI * PI * (1.0 - x) * x + 1.0 - (2.0 * PI * x).cos())
+        + asymmetric_second_mode(delta, p_ud) * (2.0 * PI * x).sin();
+    claimed(ids::ASYM_SHAPE, y)
 }
 
 /// Power series in $z$ of the symmetric-branch functions, and their direct forms.
@@ -177,27 +184,29 @@ fn q_r(z: f64) -> Branchwise {
 /// $v_{du}/\Delta^{1/2}$ on the symmetric branch at $z = F_x/4$ (eq. sym-branch-static-3).
 pub fn symmetric_volume(z: f64) -> f64 {
     let k = 2.0 * 2f64.sqrt() / 3f64.sqrt();
-    match q_r(z) {
+    let value = match q_r(z) {
         Branchwise::Plain { q, r, .. } => -k * q / r.sqrt(),
         // q/sqrt(r) = (q_red/z) |z| / sqrt(r_red) = -q_red/sqrt(r_red) for z < 0.
         Branchwise::Reduced { q, r } => k * q / r.sqrt(),
-    }
+    };
+    claimed(ids::SYM_VOLUME, value)
 }
 
 /// $p_{ud}/\Delta^{1/2}$ on the symmetric branch at $z = F_x/4$ (eq. sym-branch-static-2).
 pub fn symmetric_pressure(z: f64) -> f64 {
     let k = -16.0 * 6f64.sqrt();
-    match q_r(z) {
+    let value = match q_r(z) {
         Branchwise::Plain { r, c, .. } => k * c / r.sqrt(),
         Branchwise::Reduced { r, .. } => k * z.abs() / r.sqrt(),
-    }
+    };
+    claimed(ids::SYM_PRESSURE, value)
 }
 
 /// $y(x)$ on the symmetric branch at $z = F_x/4$ (eq. sym-branch-static-1), for $\Delta$.
 pub fn symmetric_shape(delta: f64, z: f64, x: f64) -> f64 {
     let k = -2.0 * 6f64.sqrt() * delta.sqrt();
     let xc = x * (1.0 - x);
-    match q_r(z) {
+    let value = match q_r(z) {
         Branchwise::Plain { r, c, .. } => {
             let kernel = if z.abs() <= series::RADIUS {
                 // x(1-x) E(z, x) = x(1-x) sum_k z^(k-1) (c_k - sum_j s_j s_(k-j) x^2j (1-x)^2(k-j)).
@@ -230,7 +239,8 @@ pub fn symmetric_shape(delta: f64, z: f64, x: f64) -> f64 {
             let rho = (a - kappa).exp() * (1.0 + (-2.0 * a).exp()) / (1.0 + (-2.0 * kappa).exp());
             -k * (xc + (1.0 - rho) / (2.0 * z)) / r.sqrt()
         }
-    }
+    };
+    claimed(ids::SYM_SHAPE, value)
 }
 
 /// Which static branch a state is on.
