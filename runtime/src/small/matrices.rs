@@ -204,24 +204,6 @@ pub fn modal_lagrangian(
     am: &[f64],
     cm: &[f64],
 ) -> f64 {
-    crate::closed_form::claimed(
-        crate::closed_form::ids::LAG11,
-        lagrangian_terms(coefficients, chamber, delta, fx, a, adot, a0, am, cm),
-    )
-}
-
-#[allow(clippy::too_many_arguments)]
-fn lagrangian_terms(
-    coefficients: &Coefficients,
-    chamber: Chamber,
-    delta: f64,
-    fx: f64,
-    a: &[f64],
-    adot: &[f64],
-    a0: f64,
-    am: &[f64],
-    cm: &[f64],
-) -> f64 {
     let (lambda, ly) = (chamber.lambda(), chamber.ly());
     let n = coefficients.truncation().sheet_modes();
     let mut l = -fx * delta;
@@ -238,7 +220,7 @@ fn lagrangian_terms(
         l += 2.0 / lambda * proj * (k * ly / 2.0).sinh() * (am - cm);
         l -= k / (2.0 * lambda) * (k * ly).sinh() * (am * am + cm * cm);
     }
-    l
+    crate::closed_form::claimed(crate::closed_form::ids::LAG11, l)
 }
 
 #[cfg(test)]
