@@ -110,13 +110,19 @@ fn the_known_findings_stay_found() {
             .find(|e| e.id == id)
             .unwrap_or_else(|| panic!("{id}"))
     };
+    // DYN-4: the paper's 2.9 against the exact N = 2 constant (3+pi^2)/2 (2-sqrt3)^(sqrt3/2),
+    // computed by hand here: 6.434802200544679 * 0.319653...
+    let exact =
+        (3.0 + std::f64::consts::PI.powi(2)) / 2.0 * (2.0 - 3f64.sqrt()).powf(3f64.sqrt() / 2.0);
     let c = find("DYN-4a");
     assert_eq!(c.verdict, Verdict::Fails);
+    // At lambda = 1e6 the constant sits O(1/lambda) = 4e-7 below its limit.
     assert!(
-        (c.numeric - 1.8912436731).abs() < 1e-8,
-        "c from the integral: {}",
+        (c.numeric / exact - 1.0).abs() < 1e-6,
+        "c from the simulations: {} vs {exact}",
         c.numeric
     );
+    assert!((exact - 2.0569043463).abs() < 1e-9);
     // MAT-3 holds: am-sol is the stationary point; that it is a maximum in the fluid
     // coefficients is a note on the word "minimize", reported beyond the paper.
     assert!(report

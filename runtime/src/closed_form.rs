@@ -97,6 +97,11 @@ pub mod ids {
     pub const FIRST_MODE_VOLUME_SI: &str = "discussion: first-mode volume in SI units";
     /// The nonlinear model's best-fit constant "c ~ 2.0" (figure tp-vs-lambda b).
     pub const PRINTED_NONLINEAR_C: &str = "printed: nonlinear c ~ 2.0";
+    /// The exact constant $c(\lambda, L_y)$ of the $N = 2$ peak-time law, derived here
+    /// (docs/derivations.md section 1).
+    pub const EXACT_PEAK_CONSTANT: &str = "scaling-sigma-tp: exact N = 2 constant (derived)";
+    /// The constant the printed integral eq. sigma-tp-analytic gives, 1.8912 (derived here).
+    pub const INTEGRAL_PEAK_CONSTANT: &str = "sigma-tp-analytic: its constant (derived)";
     /// $v_{du}^{cr}$ (sec. recap-static).
     pub const V_CRITICAL: &str = "recap-static: v_cr";
     /// $\sqrt{2\Delta/3}$ (sec. recap-static).

@@ -147,37 +147,54 @@ fn dyn3(case: &Case) -> Result<Vec<Entry>, Error> {
 .cites(&[ids::PEAK_TIME_INTEGRAL])])
 }
 
+/// $c$ from $N = 2$ simulations: $\exp(\sigma t_p - \ln(\Delta^{1/2}/v_{du}(0)))$ at
+/// $v_{du}(0) = 10^{-5}v_{du}^{cr}$, where the $O(v_{du}(0)^2/\Delta)$ remainder is ~1e-12 and
+/// the integration's error (rtol 1e-12 over sigma t_p ~ 15) ~1e-10.
+fn simulated_constant(lambda: f64, delta: f64) -> Result<f64, Error> {
+    let ratio = 1e-5;
+    let (s, _) = sim(2, lambda, 2.0, delta, ratio, Until::Peak, false)?;
+    let v0 = ratio * statics::v_critical(delta);
+    Ok((need(s.sigma_t_peak, "t_p")? - (delta.sqrt() / v0).ln()).exp())
+}
+
 fn dyn4(_: &Case) -> Result<Vec<Entry>, Error> {
     let delta = 0.01;
     let solid = 3f64.sqrt() * PI * PI;
-    // c from the integral as v0 -> 0: sigma t_p - ln(Delta^(1/2)/v0) at v0 = 1e-9 v_cr.
+    // c from the paper's integral as v0 -> 0: sigma t_p - ln(Delta^(1/2)/v0) at v0 = 1e-9 v_cr.
     let v0 = 1e-9 * statics::v_critical(delta);
     let st = closed::peak_time_integral(delta, 2.0, solid, v0)?;
     let c_integral = (st - (delta.sqrt() / v0).ln()).exp();
-    // c fitted to N = 2 simulations at lambda = 1e3 over v0/v_cr in [1e-6, 1e-2]:
-    // sigma t_p = ln(Delta^(1/2)/v0) + ln c, least squares in ln c with slope fixed at 1.
-    let mut sum = 0.0;
-    let ratios = [1e-6, 1e-5, 1e-4, 1e-3, 1e-2];
-    for r in ratios {
-        let (s, _) = sim(2, 1e3, 2.0, delta, r, Until::Peak, false)?;
-        let v = r * statics::v_critical(delta);
-        sum += need(s.sigma_t_peak, "t_p")? - (delta.sqrt() / v).ln();
+    // The solid-dominated limit of the N = 2 dynamics, by simulation at lambda = 1e6.
+    let c_solid = simulated_constant(1e6, delta)?;
+    let solid_label = "lambda=1e6, L_y=2, Delta=0.01, N=2, v0 = 1e-5 v_cr";
+    let sim_route = "DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p at v0 = 1e-5 v_cr: c = exp(sigma t_p - ln(Delta^(1/2)/v0))";
+    let mut out = vec![
+        entry("DYN-4a", "scaling-sigma-tp", solid_label, "the paper's c ~ 2.9 vs the N = 2 dynamics' constant in the solid-dominated limit", Rule::Qualitative, claimed(ids::PRINTED_PEAK_CONSTANT, closed::PAPER_PEAK_CONSTANT), c_solid)
+            .route(sim_route)
+            .cites(&[ids::PRINTED_PEAK_CONSTANT]),
+        entry("DYN-4c", "sigma-tp-analytic", "Delta=0.01, sigma = sqrt(3) pi^2, v0 = 1e-9 v_cr", "the constant of the printed integral (tanh-sinh at v0 = 1e-9 v_cr) vs the N = 2 dynamics' constant", Rule::Qualitative, c_integral, c_solid)
+            .route(sim_route)
+            .statement(),
+        entry("DYN-4d", "exp-sigma-tp-2", solid_label, "the Discussion's constant pi sqrt(3(15+2 pi^2))/(3+pi^2) v_cr/Delta^(1/2) = 2 vs the N = 2 dynamics' constant", Rule::Qualitative, closed::discussion_peak_constant(), c_solid)
+            .route(sim_route)
+            .cites(&[ids::DISCUSSION_PEAK_CONSTANT]),
+        entry("DYN-4e", "scaling-sigma-tp", solid_label, "the slip that reproduces the printed 2.9: sqrt(2) times the exact constant", Rule::Decimal { unit: 0.1 }, claimed(ids::PRINTED_PEAK_CONSTANT, closed::PAPER_PEAK_CONSTANT), 2f64.sqrt() * c_solid)
+            .route(sim_route)
+            .beyond_the_paper(),
+        entry("DYN-4f", "sigma-tp-analytic", "Delta=0.01, sigma = sqrt(3) pi^2, v0 = 1e-9 v_cr", "derived closed form of the printed integral's constant (4/pi) sqrt((3+pi^2)/8) 4 (2-sqrt3)^(sqrt3/2) exp(-acosh(32/(pi sqrt(8(3+pi^2))))) vs the integral", Rule::Identity { rtol: 1e-6, why: "the integral at v0 = 1e-9 v_cr carries an O(v0) remainder" }, closed::derived_peak_constant(), c_integral)
+            .route("tanh-sinh quadrature of eq. sigma-tp-analytic at v0 = 1e-9 v_cr")
+            .cites(&[ids::INTEGRAL_PEAK_CONSTANT])
+            .beyond_the_paper(),
+    ];
+    for lambda in [1e-3, 1e-1, 1.0, 10.0, 1e3] {
+        out.push(
+            entry("DYN-4b", "scaling-sigma-tp", &format!("lambda={lambda}, L_y=2, Delta=0.01, N=2, v0 = 1e-5 v_cr"), "the exact constant c(lambda, L_y) derived here (docs/derivations.md 1) vs N = 2 simulations", Rule::Identity { rtol: 1e-8, why: "the O(v0^2/Delta) remainder ~1e-12 and the integration's ~1e-10" }, closed::peak_constant(lambda, 2.0), simulated_constant(lambda, delta)?)
+                .route(sim_route)
+                .cites(&[ids::EXACT_PEAK_CONSTANT])
+                .beyond_the_paper(),
+        );
     }
-    let c_fit = (sum / ratios.len() as f64).exp();
-    Ok(vec![
-        entry("DYN-4a", "scaling-sigma-tp", "Delta=0.01, sigma = sqrt(3) pi^2, v0 = 1e-9 v_cr", "the paper's c ~ 2.9 vs c implied by eq. sigma-tp-analytic as v0 -> 0", Rule::Qualitative, claimed(ids::PRINTED_PEAK_CONSTANT, closed::PAPER_PEAK_CONSTANT), c_integral)
-.route("tanh-sinh quadrature of eq. sigma-tp-analytic at v0 = 1e-9 v_cr, minus ln(Delta^(1/2)/v0)")
-.cites(&[ids::PRINTED_PEAK_CONSTANT]),
-        entry("DYN-4b", "scaling-sigma-tp", "Delta=0.01, sigma = sqrt(3) pi^2, v0 = 1e-9 v_cr", "derived closed form c = (4/pi) sqrt((3+pi^2)/8) 4 (2-sqrt3)^(sqrt3/2) exp(-acosh(32/(pi sqrt(8(3+pi^2))))) vs the integral", Rule::Identity { rtol: 1e-6, why: "the integral at v0 = 1e-9 v_cr carries an O(v0) remainder" }, closed::derived_peak_constant(), c_integral)
-.route("tanh-sinh quadrature of eq. sigma-tp-analytic at v0 = 1e-9 v_cr")
-.beyond_the_paper(),
-        entry("DYN-4c", "scaling-sigma-tp", "lambda=1e3, L_y=2, Delta=0.01, N=2, v0/v_cr in [1e-6, 1e-2]", "the paper's c ~ 2.9 vs c fitted to N = 2 simulations (slope 1)", Rule::Qualitative, claimed(ids::PRINTED_PEAK_CONSTANT, closed::PAPER_PEAK_CONSTANT), c_fit)
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output, lambda = 1e3, five v0 over four decades, least squares in ln c")
-.cites(&[ids::PRINTED_PEAK_CONSTANT]),
-        entry("DYN-4d", "exp-sigma-tp-2", "global", "the Discussion's constant pi sqrt(3(15+2 pi^2))/(3+pi^2) v_cr/Delta^(1/2) = 2 vs c fitted to N = 2 simulations (slope 1)", Rule::Qualitative, closed::discussion_peak_constant(), c_fit)
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output, lambda = 1e3, five v0 over four decades, least squares in ln c")
-.cites(&[ids::DISCUSSION_PEAK_CONSTANT]),
-    ])
+    Ok(out)
 }
 
 fn dyn5(_: &Case) -> Result<Vec<Entry>, Error> {

@@ -1,6 +1,7 @@
 //! The mutation guard: every counted check must be able to fail.
 //!
-//! For each check that holds (or holds approximately), each closed form it cites
+//! For each counted check that holds (or holds approximately), and each of the project's own
+//! closed forms checked beyond the paper, each closed form it cites
 //! ([`Entry::cites`]) is multiplied by a factor beyond the check's rule
 //! ([`crate::closed_form::with_mutation`]: the closed-form *function* is perturbed, wherever it
 //! is called), the check's claim is run again on the same case, and the verdict must change. A
@@ -95,7 +96,10 @@ pub fn guard_claims(claims: &[Claim], cases: &[Case]) -> GuardReport {
             // One re-run per (closed form, factor) of this claim and case.
             let mut runs: Vec<(&'static str, f64, Option<Vec<Entry>>)> = Vec::new();
             for (i, e) in entries.iter().enumerate() {
-                if e.kind != Kind::Check || e.verdict == Verdict::Fails {
+                // Counted checks, and the project's own closed forms checked beyond the paper.
+                let guarded =
+                    e.kind == Kind::Check || (e.kind == Kind::Beyond && !e.cites.is_empty());
+                if !guarded || e.verdict == Verdict::Fails {
                     continue;
                 }
                 if e.cites.is_empty() {

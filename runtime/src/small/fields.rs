@@ -175,7 +175,7 @@ pub fn grid(
 }
 
 /// Gauss-Legendre rule on $[0, 1]$ exact for polynomials of degree $2q - 1$; `q` nodes.
-pub(crate) fn unit_rule(q: usize) -> Vec<(f64, f64)> {
+pub fn unit_rule(q: usize) -> Vec<(f64, f64)> {
     let q = std::num::NonZeroUsize::new(q.max(1)).unwrap_or(std::num::NonZeroUsize::MIN);
     gauss_quad::GaussLegendre::new(q)
         .as_node_weight_pairs()

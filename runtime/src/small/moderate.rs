@@ -222,11 +222,45 @@ pub fn discussion_peak_constant() -> f64 {
 pub fn derived_peak_constant() -> f64 {
     let sq3 = 3f64.sqrt();
     let q = 3.0 + PI * PI;
-    4.0 / PI
+    let c = 4.0 / PI
         * (q / 8.0).sqrt()
         * 4.0
         * (2.0 - sq3).powf(sq3 / 2.0)
-        * (-(32.0 / (PI * (8.0 * q).sqrt())).acosh()).exp()
+        * (-(32.0 / (PI * (8.0 * q).sqrt())).acosh()).exp();
+    claimed(ids::INTEGRAL_PEAK_CONSTANT, c)
+}
+
+/// The exact constant $c$ of the $N = 2$ dynamics,
+/// $\sigma t_p = \ln(c\,\Delta^{1/2}/v_{du}(0)) + O(v_{du}(0)^2/\Delta)$ as $v_{du}(0) \to 0$ (derived here; docs/derivations.md section 1):
+/// on the constraint ellipse $A_1 = (2\Delta^{1/2}/\pi)\sin\varphi$,
+/// $A_2 = (\Delta^{1/2}/\pi)\cos\varphi$ eq. eom-An is one degree of freedom with inertia
+/// $\propto \cos^2\varphi + r\sin^2\varphi$, $r = T_{22}/(4T_{11}) = (1 + g_2)/(4(1 + g_1))$,
+/// $g_1 = 8L_y/(\pi^2\lambda)$, $g_2 = 128\tanh(\pi L_y/2)/(9\pi^3\lambda)$, and potential
+/// $\pi^2\Delta(1 + 3\cos^2\varphi)$; energy conservation from rest at
+/// $\sin\varphi_0 = \pi A_1(0)/(2\Delta^{1/2}) = 16v_{du}(0)/((3+\pi^2)\Delta^{1/2})$ gives
+/// $\sigma t_p = \int_{\varphi_0}^{\pi/2}\sqrt{\cos^2\varphi + r\sin^2\varphi}\,/\sqrt{\sin^2\varphi - \sin^2\varphi_0}\,d\varphi
+/// = \ln(4/\varphi_0) + J(r) + o(1)$, so
+/// $$c = \frac{3+\pi^2}{4}e^{J(r)},\qquad J(r) = -\sqrt{1-r}\,u_1 + 2\operatorname{artanh}\Big(\sqrt{\tfrac{1-\sqrt r}{1+\sqrt r}}\tanh\tfrac{u_1}{2}\Big),\quad u_1 = \operatorname{arcsinh}\sqrt{(1-r)/r}$$
+/// for $r < 1$ (every $L_y \gtrsim 0.05$); $J = -(1-r)\int_0^1 dc/(1 + \sqrt{r + (1-r)c^2})$
+/// in general, used by Gauss-Legendre for $r \ge 1$. Solid-dominated ($r = 1/4$):
+/// $c = \frac{3+\pi^2}{2}(2-\sqrt3)^{\sqrt3/2} = 2.05690$.
+pub fn peak_constant(lambda: f64, ly: f64) -> f64 {
+    let g1 = 8.0 * ly / (PI * PI * lambda);
+    let g2 = added_mass_2(lambda, ly);
+    let r = (1.0 + g2) / (4.0 * (1.0 + g1));
+    let j = if r < 1.0 {
+        let q = 1.0 - r;
+        let u1 = (q / r).sqrt().asinh();
+        -q.sqrt() * u1
+            + 2.0 * (((1.0 - r.sqrt()) / (1.0 + r.sqrt())).sqrt() * (u1 / 2.0).tanh()).atanh()
+    } else {
+        let q = 1.0 - r;
+        -q * crate::small::fields::unit_rule(40)
+            .iter()
+            .map(|&(c, w)| w / (1.0 + (r + q * c * c).sqrt()))
+            .sum::<f64>()
+    };
+    claimed(ids::EXACT_PEAK_CONSTANT, (3.0 + PI * PI) / 4.0 * j.exp())
 }
 
 #[cfg(test)]
