@@ -15,8 +15,8 @@ const EXACT: Rule = Rule::Identity {
 
 pub(super) fn claims() -> Vec<Claim> {
     vec![
-        Claim { id: "DIM-1", labels: "exp-sigma-tp-1, exp-sigma-tp-2, dimensional-omega", statement: "the SI forms of sigma, t_p, omega, v_du^cr and the first-mode volume", scope: Scope::Global, run: dim1 },
-        Claim { id: "DIM-2", labels: "discussion", statement: "the PET-in-water example: B ~ 9e-5 J, t* ~ 1e-3 s, lambda ~ 0.03, sigma ~ 3.2/t*, omega ~ 8.5/t*, t_p ~ 3.1 t* and 1.7 t*, pbar(t_p) ~ -160 kPa, Re ~ 1e3", scope: Scope::Global, run: dim2 },
+        Claim { id: "DIM-1", labels: "exp-sigma-tp-1, exp-sigma-tp-2, dimensional-omega", statement: "the SI forms of sigma, t_p, omega, v_du^cr and the first-mode volume", scope: Scope::Global, run: std::sync::Arc::new(dim1) },
+        Claim { id: "DIM-2", labels: "discussion", statement: "the PET-in-water example: B ~ 9e-5 J, t* ~ 1e-3 s, lambda ~ 0.03, sigma ~ 3.2/t*, omega ~ 8.5/t*, t_p ~ 3.1 t* and 1.7 t*, pbar(t_p) ~ -160 kPa, Re ~ 1e3", scope: Scope::Global, run: std::sync::Arc::new(dim2) },
     ]
 }
 

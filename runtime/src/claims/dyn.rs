@@ -17,15 +17,15 @@ const EXACT: Rule = Rule::Identity {
 
 pub(super) fn claims() -> Vec<Claim> {
     vec![
-        Claim { id: "DYN-1", labels: "two-modes-approx", statement: "the N = 2 energy expression", scope: Scope::PerCase, run: dyn1 },
-        Claim { id: "DYN-2", labels: "energies-Ek-Ef-1, energies-Ek-Ef-2", statement: "E_sh^k(t_p), E_f(t_p) as fractions of 3 pi^2 Delta; the limits delta_1, delta_2", scope: Scope::PerCase, run: dyn2 },
-        Claim { id: "DYN-3", labels: "sigma-tp-analytic", statement: "the integral for sigma t_p against the simulated first minimum of the sheet's potential energy", scope: Scope::PerCase, run: dyn3 },
-        Claim { id: "DYN-4", labels: "scaling-sigma-tp, exp-sigma-tp-2", statement: "sigma t_p ~ ln(c Delta^(1/2)/v_du(0)) with c ~ 2.9 from the N = 2 model, solid-dominated", scope: Scope::Global, run: dyn4 },
-        Claim { id: "DYN-5", labels: "tp-vs-lambda", statement: "sigma t_p changes by less than 5% over lambda in [1e-3, 1e3]; sigma spans [0.4, sqrt(3) pi^2]", scope: Scope::Global, run: dyn5 },
-        Claim { id: "DYN-6", labels: "pud-vs-vdu-moderate", statement: "pbar_ud = (2 L_y/(pi lambda)) A_1'' and v_du = 4 A_1/pi at N = 2", scope: Scope::PerCase, run: dyn6 },
-        Claim { id: "DYN-7", labels: "maximum-ave-pud", statement: "pbar_ud(t_p) = -432 pi^5 L_y Delta^(1/2)/(9 pi^3 lambda + 128 tanh(pi L_y/2)); figure values ~ -200 and ~ -1; limits", scope: Scope::PerCase, run: dyn7 },
-        Claim { id: "DYN-8", labels: "pud-vs-vdu-moderate", statement: "fluid-dominated: the dynamic pbar-v relation follows the static one except near the transition", scope: Scope::Global, run: dyn8 },
-        Claim { id: "DYN-9", labels: "ysh-half-two-lambda", statement: "the two-mode solution and N = 3 agree up to the first maximum of y(1/2, t)", scope: Scope::Global, run: dyn9 },
+        Claim { id: "DYN-1", labels: "two-modes-approx", statement: "the N = 2 energy expression", scope: Scope::PerCase, run: std::sync::Arc::new(dyn1) },
+        Claim { id: "DYN-2", labels: "energies-Ek-Ef-1, energies-Ek-Ef-2", statement: "E_sh^k(t_p), E_f(t_p) as fractions of 3 pi^2 Delta; the limits delta_1, delta_2", scope: Scope::PerCase, run: std::sync::Arc::new(dyn2) },
+        Claim { id: "DYN-3", labels: "sigma-tp-analytic", statement: "the integral for sigma t_p against the simulated first minimum of the sheet's potential energy", scope: Scope::PerCase, run: std::sync::Arc::new(dyn3) },
+        Claim { id: "DYN-4", labels: "scaling-sigma-tp, exp-sigma-tp-2", statement: "sigma t_p ~ ln(c Delta^(1/2)/v_du(0)) with c ~ 2.9 from the N = 2 model, solid-dominated", scope: Scope::Global, run: std::sync::Arc::new(dyn4) },
+        Claim { id: "DYN-5", labels: "tp-vs-lambda", statement: "sigma t_p changes by less than 5% over lambda in [1e-3, 1e3]; sigma spans [0.4, sqrt(3) pi^2]", scope: Scope::Global, run: std::sync::Arc::new(dyn5) },
+        Claim { id: "DYN-6", labels: "pud-vs-vdu-moderate", statement: "pbar_ud = (2 L_y/(pi lambda)) A_1'' and v_du = 4 A_1/pi at N = 2", scope: Scope::PerCase, run: std::sync::Arc::new(dyn6) },
+        Claim { id: "DYN-7", labels: "maximum-ave-pud", statement: "pbar_ud(t_p) = -432 pi^5 L_y Delta^(1/2)/(9 pi^3 lambda + 128 tanh(pi L_y/2)); figure values ~ -200 and ~ -1; limits", scope: Scope::PerCase, run: std::sync::Arc::new(dyn7) },
+        Claim { id: "DYN-8", labels: "pud-vs-vdu-moderate", statement: "fluid-dominated: the dynamic pbar-v relation follows the static one except near the transition", scope: Scope::Global, run: std::sync::Arc::new(dyn8) },
+        Claim { id: "DYN-9", labels: "ysh-half-two-lambda", statement: "the two-mode solution and N = 3 agree up to the first maximum of y(1/2, t)", scope: Scope::Global, run: std::sync::Arc::new(dyn9) },
     ]
 }
 

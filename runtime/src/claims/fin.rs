@@ -17,12 +17,12 @@ const LAMBDAS: [f64; 4] = [0.01, 0.1, 10.0, 100.0];
 
 pub(super) fn claims() -> Vec<Claim> {
     vec![
-        Claim { id: "FIN-1", labels: "sigma-2nd-mode", statement: "growth rate around the second mode increases with Delta at fixed lambda", scope: Scope::Global, run: fin1 },
-        Claim { id: "FIN-2", labels: "sigma-1st-mode", statement: "first-mode frequency decreases with Delta, strongly for lambda >> 1", scope: Scope::Global, run: fin2 },
-        Claim { id: "FIN-3", labels: "scaling-sigma-tp", statement: "the nonlinear model's best fit gives c ~ 2.0", scope: Scope::Global, run: fin3 },
-        Claim { id: "FIN-4", labels: "ysh-half-two-lambda", statement: "the two-mode solution tracks the nonlinear model up to the first maximum", scope: Scope::Global, run: fin4 },
-        Claim { id: "FIN-5", labels: "energies-Ek-Ef, maximum-ave-pud", statement: "nonlinear energies and pbar at t_p agree with the closed forms", scope: Scope::Global, run: fin5 },
-        Claim { id: "FIN-6", labels: "bc-fluid-chamber1", statement: "the appendix's linearized kinematic condition (sigma y_hat + phi_x y_x = phi_y) is consistent", scope: Scope::Global, run: fin6 },
+        Claim { id: "FIN-1", labels: "sigma-2nd-mode", statement: "growth rate around the second mode increases with Delta at fixed lambda", scope: Scope::Global, run: std::sync::Arc::new(fin1) },
+        Claim { id: "FIN-2", labels: "sigma-1st-mode", statement: "first-mode frequency decreases with Delta, strongly for lambda >> 1", scope: Scope::Global, run: std::sync::Arc::new(fin2) },
+        Claim { id: "FIN-3", labels: "scaling-sigma-tp", statement: "the nonlinear model's best fit gives c ~ 2.0", scope: Scope::Global, run: std::sync::Arc::new(fin3) },
+        Claim { id: "FIN-4", labels: "ysh-half-two-lambda", statement: "the two-mode solution tracks the nonlinear model up to the first maximum", scope: Scope::Global, run: std::sync::Arc::new(fin4) },
+        Claim { id: "FIN-5", labels: "energies-Ek-Ef, maximum-ave-pud", statement: "nonlinear energies and pbar at t_p agree with the closed forms", scope: Scope::Global, run: std::sync::Arc::new(fin5) },
+        Claim { id: "FIN-6", labels: "bc-fluid-chamber1", statement: "the appendix's linearized kinematic condition (sigma y_hat + phi_x y_x = phi_y) is consistent", scope: Scope::Global, run: std::sync::Arc::new(fin6) },
     ]
 }
 

@@ -201,15 +201,15 @@ mod tests {
 
     #[test]
     fn catches_a_numeric_side_that_reuses_the_closed_form() {
-        let claim = |id, run| Claim {
+        let claim = |id, run: fn(&Case) -> Result<Vec<Entry>, crate::Error>| Claim {
             id,
             labels: "test",
             statement: "test",
             scope: Scope::Global,
-            run,
+            run: std::sync::Arc::new(run),
         };
         let claims = [
-            claim("T-1", honest as fn(&Case) -> _),
+            claim("T-1", honest),
             claim("T-2", reuses),
             claim("T-3", uncited),
         ];

@@ -17,16 +17,16 @@ const EXACT: Rule = Rule::Identity {
 
 pub(super) fn claims() -> Vec<Claim> {
     vec![
-        Claim { id: "LIN-1", labels: "lin-eqn-app-epsilon0", statement: "the first and second modes are equilibria (F_x = pi^2, 4 pi^2)", scope: Scope::Global, run: lin1 },
-        Claim { id: "LIN-2", labels: "growth-rate-2nd-app", statement: "sigma = sqrt(3) pi^2/sqrt(1 + 8 L_y/(pi^2 lambda)) at N = 2; the unstable eigenvector has no even components and F_x-bar = 0", scope: Scope::PerCase, run: lin2 },
-        Claim { id: "LIN-3", labels: "sigma-2nd-mode", statement: "the N = 8 growth rate is 'almost not visible' apart from N = 2", scope: Scope::Global, run: lin3 },
-        Claim { id: "LIN-4", labels: "growth-rate-2nd-app", statement: "sigma -> sqrt(3) pi^2 for lambda/L_y >> 1 and sqrt(3 pi^6/8)(lambda/L_y)^(1/2) for << 1", scope: Scope::Global, run: lin4 },
-        Claim { id: "LIN-5", labels: "eigenfunctions-2nd-mode", statement: "solid-dominated: one mode up to O(1/lambda); fluid-dominated: all odd modes with |A_n/A_1| << 1", scope: Scope::Global, run: lin5 },
-        Claim { id: "LIN-6", labels: "eigenfunctions-2nd-mode", statement: "the fluid-dominated eigenfunction matches the linear-in-p part of the quasi-static shape", scope: Scope::Global, run: lin6 },
-        Claim { id: "LIN-7", labels: "compressibility-N2", statement: "beta = 2 lambda/(sigma^2 L_y), limits 2 lambda/(3 pi^4 L_y) and 16/(3 pi^6) = 5.54e-3, quasi-static 5.50e-3", scope: Scope::PerCase, run: lin7 },
-        Claim { id: "LIN-8", labels: "omega-1st-mode-N2", statement: "omega = 2 sqrt(3) pi^2/sqrt(1 + 128 tanh(pi L_y/2)/(9 pi^3 lambda)); N = 8 'almost does not alter' it; its limits", scope: Scope::PerCase, run: lin8 },
-        Claim { id: "LIN-9", labels: "LS-2nd-mode (footnote)", statement: "for L_y >> 1 the N = 2 frequency branch is preempted by another branch", scope: Scope::Global, run: lin9 },
-        Claim { id: "LIN-10", labels: "flow-pressure-1st-mode", statement: "the mean pressure difference vanishes for the lowest first-mode oscillation while it is even", scope: Scope::Global, run: lin10 },
+        Claim { id: "LIN-1", labels: "lin-eqn-app-epsilon0", statement: "the first and second modes are equilibria (F_x = pi^2, 4 pi^2)", scope: Scope::Global, run: std::sync::Arc::new(lin1) },
+        Claim { id: "LIN-2", labels: "growth-rate-2nd-app", statement: "sigma = sqrt(3) pi^2/sqrt(1 + 8 L_y/(pi^2 lambda)) at N = 2; the unstable eigenvector has no even components and F_x-bar = 0", scope: Scope::PerCase, run: std::sync::Arc::new(lin2) },
+        Claim { id: "LIN-3", labels: "sigma-2nd-mode", statement: "the N = 8 growth rate is 'almost not visible' apart from N = 2", scope: Scope::Global, run: std::sync::Arc::new(lin3) },
+        Claim { id: "LIN-4", labels: "growth-rate-2nd-app", statement: "sigma -> sqrt(3) pi^2 for lambda/L_y >> 1 and sqrt(3 pi^6/8)(lambda/L_y)^(1/2) for << 1", scope: Scope::Global, run: std::sync::Arc::new(lin4) },
+        Claim { id: "LIN-5", labels: "eigenfunctions-2nd-mode", statement: "solid-dominated: one mode up to O(1/lambda); fluid-dominated: all odd modes with |A_n/A_1| << 1", scope: Scope::Global, run: std::sync::Arc::new(lin5) },
+        Claim { id: "LIN-6", labels: "eigenfunctions-2nd-mode", statement: "the fluid-dominated eigenfunction matches the linear-in-p part of the quasi-static shape", scope: Scope::Global, run: std::sync::Arc::new(lin6) },
+        Claim { id: "LIN-7", labels: "compressibility-N2", statement: "beta = 2 lambda/(sigma^2 L_y), limits 2 lambda/(3 pi^4 L_y) and 16/(3 pi^6) = 5.54e-3, quasi-static 5.50e-3", scope: Scope::PerCase, run: std::sync::Arc::new(lin7) },
+        Claim { id: "LIN-8", labels: "omega-1st-mode-N2", statement: "omega = 2 sqrt(3) pi^2/sqrt(1 + 128 tanh(pi L_y/2)/(9 pi^3 lambda)); N = 8 'almost does not alter' it; its limits", scope: Scope::PerCase, run: std::sync::Arc::new(lin8) },
+        Claim { id: "LIN-9", labels: "LS-2nd-mode (footnote)", statement: "for L_y >> 1 the N = 2 frequency branch is preempted by another branch", scope: Scope::Global, run: std::sync::Arc::new(lin9) },
+        Claim { id: "LIN-10", labels: "flow-pressure-1st-mode", statement: "the mean pressure difference vanishes for the lowest first-mode oscillation while it is even", scope: Scope::Global, run: std::sync::Arc::new(lin10) },
     ]
 }
 

@@ -15,12 +15,12 @@ const QUAD: Rule = Rule::Identity {
 
 pub(super) fn claims() -> Vec<Claim> {
     vec![
-        Claim { id: "MAT-1", labels: "TVC-matrices", statement: "W(n,m) equals the integral of sin(pi n x) cos(pi m x) over [0,1]", scope: Scope::Global, run: mat1 },
-        Claim { id: "MAT-2", labels: "lag11", statement: "the Lagrangian of the modal fields, integrated over the chamber, equals the modal expression", scope: Scope::PerCase, run: mat2 },
-        Claim { id: "MAT-3", labels: "am-sol, TVC-matrices-1", statement: "a_0, a_m = -c_m make the Lagrangian stationary ('minimize'); substituting them gives T", scope: Scope::Global, run: mat3 },
-        Claim { id: "MAT-4", labels: "phi-i-after-min", statement: "the minimizing potentials vanish on y = +-L_y/2 and have no x-velocity there", scope: Scope::Global, run: mat4 },
-        Claim { id: "MAT-5", labels: "TVC-matrices-1", statement: "T is symmetric positive definite and couples only modes of equal parity", scope: Scope::PerCase, run: mat5 },
-        Claim { id: "MAT-6", labels: "eom-An", statement: "E = A'TA' + AVA is conserved and C A A = Delta preserved along solutions", scope: Scope::PerCase, run: mat6 },
+        Claim { id: "MAT-1", labels: "TVC-matrices", statement: "W(n,m) equals the integral of sin(pi n x) cos(pi m x) over [0,1]", scope: Scope::Global, run: std::sync::Arc::new(mat1) },
+        Claim { id: "MAT-2", labels: "lag11", statement: "the Lagrangian of the modal fields, integrated over the chamber, equals the modal expression", scope: Scope::PerCase, run: std::sync::Arc::new(mat2) },
+        Claim { id: "MAT-3", labels: "am-sol, TVC-matrices-1", statement: "a_0, a_m = -c_m make the Lagrangian stationary ('minimize'); substituting them gives T", scope: Scope::Global, run: std::sync::Arc::new(mat3) },
+        Claim { id: "MAT-4", labels: "phi-i-after-min", statement: "the minimizing potentials vanish on y = +-L_y/2 and have no x-velocity there", scope: Scope::Global, run: std::sync::Arc::new(mat4) },
+        Claim { id: "MAT-5", labels: "TVC-matrices-1", statement: "T is symmetric positive definite and couples only modes of equal parity", scope: Scope::PerCase, run: std::sync::Arc::new(mat5) },
+        Claim { id: "MAT-6", labels: "eom-An", statement: "E = A'TA' + AVA is conserved and C A A = Delta preserved along solutions", scope: Scope::PerCase, run: std::sync::Arc::new(mat6) },
     ]
 }
 

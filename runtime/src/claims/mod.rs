@@ -393,8 +393,9 @@ impl Entry {
     }
 }
 
-/// Build an entry and judge it.
-pub(crate) fn entry(
+/// Build an entry and judge it (add its route with [`Entry::route`] and the closed forms it
+/// cites with [`Entry::cites`]).
+pub fn entry(
     id: &str,
     label: &str,
     case: &str,
@@ -449,7 +450,79 @@ pub struct Claim {
     /// Per case or once.
     pub scope: Scope,
     /// The checks (for `Scope::Global` the case argument carries only N, Delta defaults).
-    pub run: fn(&Case) -> Result<Vec<Entry>, Error>,
+    pub run: Checks,
+}
+
+/// The function that computes a claim's entries for one case.
+pub type Checks = std::sync::Arc<dyn Fn(&Case) -> Result<Vec<Entry>, Error> + Send + Sync>;
+
+/// A claim of your own, checked like the paper's (the registry is built from the same
+/// [`Claim`]): `closed_form` evaluates your formula (report it through
+/// [`crate::closed_form::claimed`] under an id listed in `cites`, so the mutation guard can
+/// perturb it), `route` computes the same quantity by another road named `route_name`, and
+/// `rule` judges them. `examples/own_claim.rs` is a whole example.
+///
+/// ```
+/// use fluttering_runtime::claims::{self, Case, Rule, Scope, Verdict};
+/// use fluttering_runtime::closed_form::claimed;
+/// use fluttering_runtime::small::{matrices::ModalMatrices, stability};
+/// use fluttering_runtime::{Chamber, Truncation};
+/// use std::f64::consts::PI;
+/// // sigma^2 (1 + 8 L_y/(pi^2 lambda)) = 3 pi^4 at N = 2.
+/// let mine = claims::custom(
+///     "MY-1",
+///     "sigma^2 (1 + 8 L_y/(pi^2 lambda)) = 3 pi^4 at N = 2",
+///     Scope::PerCase,
+///     Rule::Identity { rtol: 1e-10, why: "exact" },
+///     &["my-identity"],
+///     |_| claimed("my-identity", 3.0 * PI.powi(4)),
+///     "eigen-solve of the N = 2 pencil",
+///     |c| {
+///         let m = ModalMatrices::new(Truncation::new(2)?, Chamber::new(c.lambda, c.ly)?);
+///         let s = stability::growth_rate(&m)?;
+///         Ok(s * s * (1.0 + 8.0 * c.ly / (PI * PI * c.lambda)))
+///     },
+/// );
+/// let cases = [Case { lambda: 0.3, ..Case::default() }];
+/// let report = claims::run_claims(std::slice::from_ref(&mine), &cases);
+/// assert_eq!(report.summary[0].verdict, Verdict::Holds);
+/// let guard = claims::guard::guard_claims(&[mine], &cases);
+/// assert!(guard.survived.is_empty() && guard.caught.len() == 1);
+/// ```
+#[allow(clippy::too_many_arguments)]
+pub fn custom(
+    id: &'static str,
+    statement: &'static str,
+    scope: Scope,
+    rule: Rule,
+    cites: &'static [&'static str],
+    closed_form: impl Fn(&Case) -> f64 + Send + Sync + 'static,
+    route_name: &'static str,
+    route: impl Fn(&Case) -> Result<f64, Error> + Send + Sync + 'static,
+) -> Claim {
+    Claim {
+        id,
+        labels: "",
+        statement,
+        scope,
+        run: std::sync::Arc::new(move |case: &Case| {
+            let label = match scope {
+                Scope::PerCase => case.label(),
+                Scope::Global => "global".to_string(),
+            };
+            Ok(vec![entry(
+                id,
+                "",
+                &label,
+                statement,
+                rule,
+                closed_form(case),
+                route(case)?,
+            )
+            .route(route_name)
+            .cites(cites)])
+        }),
+    }
 }
 
 /// Every claim of ../shared/CLAIMS.md, in order.
@@ -543,6 +616,20 @@ pub fn run_with_progress(
         .into_iter()
         .filter(|c| selected(c, only))
         .collect();
+    run_claims_with_progress(&registry, cases, progress)
+}
+
+/// Run `claims` (your own, [`custom`], or a selection of the registry's) on `cases`.
+pub fn run_claims(claims: &[Claim], cases: &[Case]) -> Report {
+    run_claims_with_progress(claims, cases, &mut |_, _| {})
+}
+
+/// [`run_claims`] with progress.
+pub fn run_claims_with_progress(
+    registry: &[Claim],
+    cases: &[Case],
+    progress: &mut dyn FnMut(usize, usize),
+) -> Report {
     let total: usize = registry.iter().map(|c| cases_of(c, cases).len()).sum();
     let mut report = Report {
         claims: Vec::new(),
@@ -552,7 +639,7 @@ pub fn run_with_progress(
         errors: Vec::new(),
     };
     let mut done = 0;
-    for claim in &registry {
+    for claim in registry {
         let mut counted: Vec<Entry> = Vec::new();
         for case in cases_of(claim, cases) {
             match run_one(claim, &case) {

@@ -19,12 +19,12 @@ const SPECTRAL: Rule = Rule::Identity {
 
 pub(super) fn claims() -> Vec<Claim> {
     vec![
-        Claim { id: "STA-1", labels: "asym-branch-static-1, asym-branch-static-2", statement: "the asymmetric shape solves y'''' + F_x y'' + p_ud = 0 with F_x = 4 pi^2, hinged BCs, the constraint, and p_ud = 24 pi^4 v_du/(3+pi^2)", scope: Scope::Global, run: sta1 },
-        Claim { id: "STA-2", labels: "energy-as-static", statement: "E_as = 4 pi^2 Delta - 6 pi^4 v_du^2/(3+pi^2) equals (1/2) int y''^2", scope: Scope::Global, run: sta2 },
-        Claim { id: "STA-3", labels: "recap-static", statement: "v_du^cr = 2(3+pi^2)/(pi sqrt(3(15+2 pi^2))) Delta^(1/2) is where the branches meet", scope: Scope::Global, run: sta3 },
-        Claim { id: "STA-4", labels: "sym-branch-static-1..3", statement: "the symmetric parametric solution solves force balance, constraint and volume", scope: Scope::Global, run: sta4 },
-        Claim { id: "STA-5", labels: "recap-static", statement: "limits: first mode (v = 8 Delta^(1/2)/pi^2, E = pi^2 Delta), second mode (E = 4 pi^2 Delta), p_ud diverges as v -> sqrt(2 Delta/3)", scope: Scope::Global, run: sta5 },
-        Claim { id: "STA-6", labels: "moderate-time (footnote)", statement: "A_1(0) = 32 v_du(0)/(3 pi + pi^3), A_2(0) from the constraint", scope: Scope::Global, run: sta6 },
+        Claim { id: "STA-1", labels: "asym-branch-static-1, asym-branch-static-2", statement: "the asymmetric shape solves y'''' + F_x y'' + p_ud = 0 with F_x = 4 pi^2, hinged BCs, the constraint, and p_ud = 24 pi^4 v_du/(3+pi^2)", scope: Scope::Global, run: std::sync::Arc::new(sta1) },
+        Claim { id: "STA-2", labels: "energy-as-static", statement: "E_as = 4 pi^2 Delta - 6 pi^4 v_du^2/(3+pi^2) equals (1/2) int y''^2", scope: Scope::Global, run: std::sync::Arc::new(sta2) },
+        Claim { id: "STA-3", labels: "recap-static", statement: "v_du^cr = 2(3+pi^2)/(pi sqrt(3(15+2 pi^2))) Delta^(1/2) is where the branches meet", scope: Scope::Global, run: std::sync::Arc::new(sta3) },
+        Claim { id: "STA-4", labels: "sym-branch-static-1..3", statement: "the symmetric parametric solution solves force balance, constraint and volume", scope: Scope::Global, run: std::sync::Arc::new(sta4) },
+        Claim { id: "STA-5", labels: "recap-static", statement: "limits: first mode (v = 8 Delta^(1/2)/pi^2, E = pi^2 Delta), second mode (E = 4 pi^2 Delta), p_ud diverges as v -> sqrt(2 Delta/3)", scope: Scope::Global, run: std::sync::Arc::new(sta5) },
+        Claim { id: "STA-6", labels: "moderate-time (footnote)", statement: "A_1(0) = 32 v_du(0)/(3 pi + pi^3), A_2(0) from the constraint", scope: Scope::Global, run: std::sync::Arc::new(sta6) },
     ]
 }
 
