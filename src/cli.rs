@@ -211,6 +211,7 @@ const FLAGS: &[(&str, &str)] = &[
     ("rtol", "--rtol"),
     ("until", "--until"),
     ("dt", "--dt"),
+    ("sample_dt", "--sample-dt"),
     ("modes", "--modes"),
     ("basis", "--basis"),
     ("fluid panels", "--panels"),

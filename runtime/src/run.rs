@@ -90,6 +90,10 @@ pub struct Options {
     pub atol_scale: f64,
     /// Fixed step of the nonlinear stepper; `None` for $1/\omega_{max}$ of the initial state.
     pub dt: Option<f64>,
+    /// With `record`: samples at $t = k\,\Delta t$ from the integrator's dense output (and at the
+    /// events) instead of at its accepted steps (small-amplitude model; the nonlinear stepper
+    /// records its fixed steps).
+    pub sample_dt: Option<f64>,
 }
 
 impl Default for Options {
@@ -101,6 +105,7 @@ impl Default for Options {
             rtol: 1e-12,
             atol_scale: 1e-14,
             dt: None,
+            sample_dt: None,
         }
     }
 }

@@ -25,6 +25,10 @@ pub struct Args {
     /// Relative tolerance of the integrator (small-amplitude model).
     #[arg(long, default_value_t = 1e-12)]
     pub rtol: f64,
+    /// CSV rows every T in time, from the integrator's dense output (small-amplitude model;
+    /// default: one row per accepted step).
+    #[arg(long, conflicts_with = "finite")]
+    pub sample_dt: Option<f64>,
     /// The fully nonlinear finite-Delta model (elastica, boundary-integral fluid re-assembled
     /// every stage, RK4) instead of eq. eom-An; `--n` and `--fluid-modes` do not apply.
     #[arg(long)]
@@ -76,6 +80,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         until: until(&args.until)?,
         rtol: args.rtol,
         record: format == Format::Csv,
+        sample_dt: args.sample_dt,
         ..Options::default()
     };
     let (summary, samples) = simulate(&m, v0, options)?;

@@ -48,7 +48,7 @@ pub fn pages(figures: &[Figure], cli: Cli) -> Result<Vec<(String, String)>, Stri
     }
     let registry = claims::registry();
     Ok(vec![
-        ("claims.md".into(), claims_page(&registry, &report, &cases) + &finite_lin_section().map_err(|e| e.to_string())?),
+        ("claims.md".into(), claims_page(&registry, &report, &cases) + &departure_section().map_err(|e| e.to_string())? + &finite_lin_section().map_err(|e| e.to_string())?),
         ("labels.md".into(), labels_page(&registry, &report)),
         ("figures.md".into(), figures_page(figures)),
         ("matrices.md".into(), matrices_page()),
@@ -168,6 +168,25 @@ fn claims_page(
         );
     }
     s
+}
+
+/// DYN-8's curve: the dynamic pbar-v relation against the static one, binned in v/v_cr.
+fn departure_section() -> Result<String, fluttering_runtime::Error> {
+    let curve = claims::static_departure()?;
+    let mut s = String::new();
+    let _ = writeln!(s, "\n## DYN-8: the dynamic pbar-v relation against the static one\n\nN = 2, lambda = 0.01, Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr, sampled every 1e-3 in time on the integrator's dense output up to t_p ({} samples). The departure is |pbar_dyn - p_static(v_du)|/p_static(v_cr), its largest value in each bin of v/v_cr. The paper's 'close to the transition' is read as v >= {} v_cr (the qualitative rule's 10% applied to the distance from the transition; the paper gives no number).\n\n| v/v_cr | largest departure |\n|---|---|", curve.len(), claims::NEAR_TRANSITION);
+    for k in 2..21 {
+        let (lo, hi) = (k as f64 * 0.05, (k + 1) as f64 * 0.05);
+        let worst = curve
+            .iter()
+            .filter(|(v, _)| *v >= lo && *v < hi)
+            .map(|&(_, d)| d)
+            .fold(f64::NAN, f64::max);
+        if worst.is_finite() {
+            let _ = writeln!(s, "| {lo:.2} - {hi:.2} | {} |", crate::output::short(worst));
+        }
+    }
+    Ok(s)
 }
 
 /// The LIN claims' quantities in the finite-Delta model: the paper's N = 2 closed form, the

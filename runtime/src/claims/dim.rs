@@ -72,8 +72,8 @@ fn dim2(_: &Case) -> Result<Vec<Entry>, Error> {
             claimed(ids::PRINTED_PET, 9e-5),
             s.bending_modulus,
         )
-.route("B = E h^3/(12 (1 - nu^2)) from the inputs")
-.cites(&[ids::PRINTED_PET]),
+            .route("B = E h^3/(12 (1 - nu^2)) from the inputs")
+            .cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2b",
             "discussion",
@@ -83,8 +83,8 @@ fn dim2(_: &Case) -> Result<Vec<Entry>, Error> {
             claimed(ids::PRINTED_PET, 1e-3),
             s.t_star,
         )
-.route("t* = (rho_sh h L^4/B)^(1/2) from the inputs")
-.cites(&[ids::PRINTED_PET]),
+            .route("t* = (rho_sh h L^4/B)^(1/2) from the inputs")
+            .cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2c",
             "discussion",
@@ -94,8 +94,8 @@ fn dim2(_: &Case) -> Result<Vec<Entry>, Error> {
             claimed(ids::PRINTED_PET, 0.03),
             s.lambda,
         )
-.route("lambda = rho_sh h/(rho_l L) from the inputs")
-.cites(&[ids::PRINTED_PET]),
+            .route("lambda = rho_sh h/(rho_l L) from the inputs")
+            .cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2d",
             "exp-sigma-tp-1",
@@ -105,8 +105,8 @@ fn dim2(_: &Case) -> Result<Vec<Entry>, Error> {
             claimed(ids::PRINTED_PET, 3.2),
             sigma,
         )
-.route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it")
-.cites(&[ids::PRINTED_PET]),
+            .route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it")
+            .cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2e",
             "exp-sigma-tp-1",
@@ -116,8 +116,8 @@ fn dim2(_: &Case) -> Result<Vec<Entry>, Error> {
             claimed(ids::PRINTED_PET, 3.2),
             sigma8,
         )
-.route("eigen-solve of the projected N = 8 pencil at the chamber's lambda and L_y")
-.beyond_the_paper(),
+            .route("eigen-solve of the projected N = 8 pencil at the chamber's lambda and L_y")
+            .beyond_the_paper(),
         entry(
             "DIM-2f",
             "dimensional-omega",
@@ -127,8 +127,8 @@ fn dim2(_: &Case) -> Result<Vec<Entry>, Error> {
             claimed(ids::PRINTED_PET, 8.5),
             omega,
         )
-.route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it")
-.cites(&[ids::PRINTED_PET]),
+            .route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it")
+            .cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2g",
             "exp-sigma-tp-2",
@@ -138,8 +138,8 @@ fn dim2(_: &Case) -> Result<Vec<Entry>, Error> {
             claimed(ids::PRINTED_PET, 3.1),
             tp(1e-4),
         )
-.route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it (eq. exp-sigma-tp-2)")
-.cites(&[ids::PRINTED_PET]),
+            .route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it (eq. exp-sigma-tp-2)")
+            .cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2h",
             "exp-sigma-tp-2",
@@ -149,8 +149,8 @@ fn dim2(_: &Case) -> Result<Vec<Entry>, Error> {
             claimed(ids::PRINTED_PET, 1.7),
             tp(1e-2),
         )
-.route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it (eq. exp-sigma-tp-2)")
-.cites(&[ids::PRINTED_PET]),
+            .route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it (eq. exp-sigma-tp-2)")
+            .cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2i",
             "maximum-ave-pud",
@@ -160,8 +160,8 @@ fn dim2(_: &Case) -> Result<Vec<Entry>, Error> {
             claimed(ids::PRINTED_PET, -160.0),
             pbar / 1e3,
         )
-.route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it (eq. maximum-ave-pud times B/L^3)")
-.cites(&[ids::PRINTED_PET]),
+            .route("the PET example's inputs through the SI scales (B, t*, lambda, L_y) and the paper's N = 2 closed forms, as the paper computes it (eq. maximum-ave-pud times B/L^3)")
+            .cites(&[ids::PRINTED_PET]),
         entry(
             "DIM-2j",
             "discussion",
@@ -171,7 +171,7 @@ fn dim2(_: &Case) -> Result<Vec<Entry>, Error> {
             claimed(ids::PRINTED_PET, 3.0),
             re.log10(),
         )
-.route("Re = rho_l v L/mu with the paper's velocity estimate")
-.cites(&[ids::PRINTED_PET]),
+            .route("Re = rho_l v L/mu with the paper's velocity estimate")
+            .cites(&[ids::PRINTED_PET]),
     ])
 }

@@ -91,8 +91,8 @@ fn dyn1(case: &Case) -> Result<Vec<Entry>, Error> {
         closed::two_mode_energy(case.lambda, case.ly, a, q),
         e,
     )
-.route("A'TA' + AVA from the generator's assembled N = 2 matrices (exact tables; rounds like the closed form)")
-.cites(&[ids::TWO_MODE_ENERGY])])
+        .route("A'TA' + AVA from the generator's assembled N = 2 matrices (exact tables; rounds like the closed form)")
+        .cites(&[ids::TWO_MODE_ENERGY])])
 }
 
 fn dyn2(case: &Case) -> Result<Vec<Entry>, Error> {
@@ -109,8 +109,8 @@ fn dyn2(case: &Case) -> Result<Vec<Entry>, Error> {
             closed::peak_kinetic_fraction(case.lambda, case.ly),
             need(s.e_sheet_kinetic_peak, "t_p")? / scale,
         )
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
-.cites(&[ids::PEAK_KINETIC]),
+            .route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
+            .cites(&[ids::PEAK_KINETIC]),
         entry(
             "DYN-2b",
             "energies-Ek-Ef-2",
@@ -120,19 +120,19 @@ fn dyn2(case: &Case) -> Result<Vec<Entry>, Error> {
             closed::peak_fluid_fraction(case.lambda, case.ly),
             need(s.e_fluid_peak, "t_p")? / scale,
         )
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
-.cites(&[ids::PEAK_FLUID]),
+            .route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
+            .cites(&[ids::PEAK_FLUID]),
     ];
     let (d1, d2) = closed::peak_energy_limits(case.delta, case.lambda, case.ly);
     if case.lambda >= 100.0 {
         out.push(entry("DYN-2c", "energies-Ek-Ef", &label, "solid-dominated: E_f(t_p) ~ delta_1 = 128 Delta tanh(pi L_y/2)/(3 pi lambda) vs simulation", Rule::Qualitative, d1, need(s.e_fluid_peak, "t_p")?)
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
-.cites(&[ids::DELTA_1]));
+            .route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
+            .cites(&[ids::DELTA_1]));
     }
     if case.lambda <= 0.01 {
         out.push(entry("DYN-2d", "energies-Ek-Ef", &label, "fluid-dominated: E_sh^k(t_p) ~ delta_2 = 27 pi^5 Delta lambda/(128 tanh(pi L_y/2)) vs simulation", Rule::Qualitative, d2, need(s.e_sheet_kinetic_peak, "t_p")?)
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
-.cites(&[ids::DELTA_2]));
+            .route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
+            .cites(&[ids::DELTA_2]));
     }
     Ok(out)
 }
@@ -143,8 +143,8 @@ fn dyn3(case: &Case) -> Result<Vec<Entry>, Error> {
     let integral = closed::peak_time_integral(case.delta, case.ly, sigma, v0)?;
     let s = peak(case)?;
     Ok(vec![entry("DYN-3", "sigma-tp-analytic", &case.label(), "sigma t_p: eq. sigma-tp-analytic (tanh-sinh) vs the N = 2 simulation's first minimum of E_sh^p", Rule::Qualitative, integral, need(s.sigma_t_peak, "t_p")?)
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output: sigma times the first minimum of E_sh^p")
-.cites(&[ids::PEAK_TIME_INTEGRAL])])
+        .route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output: sigma times the first minimum of E_sh^p")
+        .cites(&[ids::PEAK_TIME_INTEGRAL])])
 }
 
 /// $c$ from $N = 2$ simulations: $\exp(\sigma t_p - \ln(\Delta^{1/2}/v_{du}(0)))$ at
@@ -219,8 +219,8 @@ fn dyn5(_: &Case) -> Result<Vec<Entry>, Error> {
             claimed(ids::PRINTED_TP_SPREAD, 0.05),
             (hi - lo) / lo,
         )
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output at 13 lambdas")
-.cites(&[ids::PRINTED_TP_SPREAD]));
+            .route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output at 13 lambdas")
+            .cites(&[ids::PRINTED_TP_SPREAD]));
     }
     out.push(
         entry(
@@ -266,8 +266,8 @@ fn dyn6(case: &Case) -> Result<Vec<Entry>, Error> {
             closed::mean_pressure_n2(case.lambda, case.ly, acc[0]),
             fields::mean_pressure_difference(&c, case.ly, case.lambda, &acc),
         )
-.route("Gauss-Legendre integral along the sheet of the pressure jump of the potentials of eq. phi-i-after-min (rounds like the closed form at N = 2)")
-.cites(&[ids::PBAR_N2]),
+            .route("Gauss-Legendre integral along the sheet of the pressure jump of the potentials of eq. phi-i-after-min (rounds like the closed form at N = 2)")
+            .cites(&[ids::PBAR_N2]),
         entry(
             "DYN-6b",
             "pud-vs-vdu-moderate",
@@ -277,8 +277,8 @@ fn dyn6(case: &Case) -> Result<Vec<Entry>, Error> {
             closed::volume_n2(a[0]),
             fields::volume_difference(&a),
         )
-.route("Gauss-Legendre quadrature 2 int y of eq. ysh-exp (rounds like the closed form)")
-.cites(&[ids::VDU_N2]),
+            .route("Gauss-Legendre quadrature 2 int y of eq. ysh-exp (rounds like the closed form)")
+            .cites(&[ids::VDU_N2]),
     ])
 }
 
@@ -286,8 +286,7 @@ fn dyn7(case: &Case) -> Result<Vec<Entry>, Error> {
     let label = case.label();
     let s = peak(case)?;
     let p = need(s.p_bar_peak, "t_p")?;
-    let mut out =
-        vec![entry(
+    let mut out = vec![entry(
         "DYN-7a",
         "maximum-ave-pud",
         &label,
@@ -296,8 +295,10 @@ fn dyn7(case: &Case) -> Result<Vec<Entry>, Error> {
         closed::peak_pressure(case.delta, case.lambda, case.ly),
         p,
     )
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
-.cites(&[ids::PEAK_PRESSURE])];
+    .route(
+        "DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output",
+    )
+    .cites(&[ids::PEAK_PRESSURE])];
     if case.ly == 2.0 && case.delta == 0.01 {
         if case.lambda == 0.01 {
             out.push(entry(
@@ -309,8 +310,8 @@ fn dyn7(case: &Case) -> Result<Vec<Entry>, Error> {
                 claimed(ids::PRINTED_PEAK_PRESSURE, -200.0),
                 p,
             )
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
-.cites(&[ids::PRINTED_PEAK_PRESSURE]));
+                .route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
+                .cites(&[ids::PRINTED_PEAK_PRESSURE]));
         }
         if case.lambda == 100.0 {
             out.push(entry(
@@ -322,8 +323,8 @@ fn dyn7(case: &Case) -> Result<Vec<Entry>, Error> {
                 claimed(ids::PRINTED_PEAK_PRESSURE, -1.0),
                 p,
             )
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
-.cites(&[ids::PRINTED_PEAK_PRESSURE]));
+                .route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
+                .cites(&[ids::PRINTED_PEAK_PRESSURE]));
             // The limits against N = 2 simulations far into each regime.
             let far = |lambda: f64| -> Result<f64, Error> {
                 let (s, _) = sim(
@@ -347,50 +348,73 @@ fn dyn7(case: &Case) -> Result<Vec<Entry>, Error> {
                 solid,
                 far(1e4)?,
             )
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output at lambda = 1e4")
-.cites(&[ids::PEAK_PRESSURE_SOLID]));
+                .route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output at lambda = 1e4")
+                .cites(&[ids::PEAK_PRESSURE_SOLID]));
             let (_, fluid) = closed::peak_pressure_limits(case.delta, 1e-4, case.ly);
             out.push(entry("DYN-7e", "maximum-ave-pud", "lambda=1e-4, L_y=2, N=2", "fluid-dominated limit -(27 pi^5/8) L_y Delta^(1/2)/tanh(pi L_y/2) vs the N = 2 simulation", Rule::Qualitative, fluid, far(1e-4)?)
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output at lambda = 1e-4")
-.cites(&[ids::PEAK_PRESSURE_FLUID]));
+                .route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output at lambda = 1e-4")
+                .cites(&[ids::PEAK_PRESSURE_FLUID]));
         }
     }
     Ok(out)
 }
 
-fn dyn8(_: &Case) -> Result<Vec<Entry>, Error> {
+/// Where the paper's "close to the asymmetric-to-symmetric transition" begins: within 10% of
+/// $v_{du}^{cr}$ (the qualitative rule's 10% applied to the distance from the transition; the
+/// paper gives no number).
+pub const NEAR_TRANSITION: f64 = 0.9;
+
+/// The departure of the dynamic $\bar p_{ud}$-$v_{du}$ relation from the static one in the
+/// fluid-dominated case (N = 2, $\lambda = 0.01$, $\Delta = 0.01$, $L_y = 2$,
+/// $v_{du}(0) = 0.01v_{du}^{cr}$), on the dense output every $10^{-3}$ in time up to $t_p$:
+/// $(v_{du}/v_{du}^{cr}, |\bar p_{dyn} - p_{static}(v_{du})|/p_{static}(v_{du}^{cr}))$ for
+/// $v_{du} > 0.1v_{du}^{cr}$, in time order.
+pub fn static_departure() -> Result<Vec<(f64, f64)>, Error> {
     let delta = 0.01;
-    let (_, samples) = sim(2, 0.01, 2.0, delta, 0.01, Until::Peak, true)?;
+    let m = ModalMatrices::new(Truncation::new(2)?, Chamber::new(0.01, 2.0)?);
+    let (_, samples) = simulate(
+        &m,
+        InitialVolume::from_ratio(Excess::new(delta)?, 0.01)?,
+        Options {
+            record: true,
+            sample_dt: Some(1e-3),
+            ..Options::default()
+        },
+    )?;
     let vcr = statics::v_critical(delta);
     let d = Excess::new(delta)?;
-    // Compare the dynamic pbar with the static p at the same v, away from and near v_cr.
-    let (mut far, mut far_at) = (0.0f64, (0.0, 0.0));
-    let (mut near, mut near_at) = (0.0f64, (0.0, 0.0));
     let scale = statics::asymmetric_pressure(vcr);
+    let mut out = Vec::new();
     for s in samples
         .iter()
         .filter(|s| s.v_du > 0.1 * vcr && s.v_du < statics::v_limit(delta))
     {
         let stat = StaticState::solve(InitialVolume::new(d, s.v_du)?)?.p_ud();
-        let dev = (s.p_bar - stat).abs() / scale;
-        if s.v_du < 0.8 * vcr {
-            if dev > far {
-                far = dev;
-                far_at = (stat, s.p_bar);
-            }
-        } else if dev > near {
-            near = dev;
-            near_at = (stat, s.p_bar);
-        }
+        out.push((s.v_du / vcr, (s.p_bar - stat).abs() / scale));
     }
-    let _ = (far_at, near_at);
+    Ok(out)
+}
+
+fn dyn8(_: &Case) -> Result<Vec<Entry>, Error> {
+    let curve = static_departure()?;
+    let worst = |keep: &dyn Fn(f64) -> bool| {
+        curve
+            .iter()
+            .filter(|(v, _)| keep(*v))
+            .map(|&(_, d)| d)
+            .fold(0.0f64, f64::max)
+    };
+    let far = worst(&|v| v < NEAR_TRANSITION);
+    let near = worst(&|v| v >= NEAR_TRANSITION);
+    let route = "DOP853 integration of eq. eom-An (N = 2) sampled every 1e-3 on its dense output up to t_p, each sample against the static branch solved at its v_du";
+    let label = |range: &str| format!("lambda=0.01, L_y=2, N=2, {range}, {} samples", curve.len());
     Ok(vec![
-        entry("DYN-8a", "pud-vs-vdu-moderate", "lambda=0.01, L_y=2, N=2, 0.1 v_cr < v < 0.8 v_cr", "max |pbar_dyn - p_static|/p_static(v_cr): the dynamic relation follows the static one", Rule::Qualitative, 1.0, 1.0 + far)
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output, recorded steps, against the static branch solved at each step's v_du")
-.statement(),
-        entry("DYN-8b", "pud-vs-vdu-moderate", "lambda=0.01, L_y=2, N=2, v > 0.8 v_cr", "near the transition the deviation is larger: max |pbar_dyn - p_static|/p_static(v_cr) exceeds the one above", Rule::Bound, near, far)
-.route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output, recorded steps, against the static branch solved at each step's v_du")
-.statement(),
+        entry("DYN-8a", "pud-vs-vdu-moderate", &label(&format!("0.1 v_cr < v < {NEAR_TRANSITION} v_cr")), "'approximately follows the static solution' away from the transition: 1 + max |pbar_dyn - p_static|/p_static(v_cr)", Rule::Qualitative, 1.0, 1.0 + far)
+            .route(route)
+            .statement(),
+        entry("DYN-8b", "pud-vs-vdu-moderate", &label(&format!("v > {NEAR_TRANSITION} v_cr")), "'deviations close to the transition': the deviation there exceeds the one away from it", Rule::Bound, near, far)
+            .route(route)
+            .statement(),
     ])
 }
 

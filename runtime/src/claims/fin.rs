@@ -60,18 +60,33 @@ fn nonlinear_run(
 fn fin3(_: &Case) -> Result<Vec<Entry>, Error> {
     let vcr = statics::v_critical(NONLINEAR_DELTA);
     let ratios = crate::sampling::logspace(1e-4, 1e-1, 7);
-    let mut logs = Vec::new();
+    // The paper does not say which sigma scales t_p in figure tp-vs-lambda (b): both fits, with
+    // the finite-Delta rate of the same basis (FIN-3) and with eq. growth-rate-2nd-app (FIN-3b,
+    // the sigma of panel (a)).
+    let sigma_n2 = crate::small::stability::growth_rate_n2(100.0, 2.0);
+    let (mut fin, mut n2) = (Vec::new(), Vec::new());
     for &r in &ratios {
         let s = nonlinear(100.0, r, Until::Peak)?;
-        logs.push(need(s.sigma_t_peak, "t_p")? - (NONLINEAR_DELTA.sqrt() / (r * vcr)).ln());
+        let log = (NONLINEAR_DELTA.sqrt() / (r * vcr)).ln();
+        fin.push(need(s.sigma_t_peak, "t_p")? - log);
+        n2.push(sigma_n2 * need(s.t_peak, "t_p")? - log);
     }
-    let c_fit = (logs.iter().sum::<f64>() / logs.len() as f64).exp();
-    let spread = logs
-        .iter()
-        .fold(0.0f64, |m, l| m.max((l - c_fit.ln()).abs()));
-    Ok(vec![entry("FIN-3", "scaling-sigma-tp", "lambda=100, L_y=2, Delta=0.01, nonlinear, v0/v_cr in [1e-4, 1e-1]", &format!("the paper's nonlinear c ~ 2.0 vs c fitted to the nonlinear model (slope 1; largest residual in ln c: {spread:.4})"), Rule::Qualitative, claimed(ids::PRINTED_NONLINEAR_C, 2.0), c_fit)
-.route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant, seven v0 over three decades, least squares in ln c")
-.cites(&[ids::PRINTED_NONLINEAR_C])])
+    let fit = |logs: &[f64]| {
+        let c = (logs.iter().sum::<f64>() / logs.len() as f64).exp();
+        let spread = logs.iter().fold(0.0f64, |m, l| m.max((l - c.ln()).abs()));
+        (c, spread)
+    };
+    let ((c_fin, s_fin), (c_n2, s_n2)) = (fit(&fin), fit(&n2));
+    let label = "lambda=100, L_y=2, Delta=0.01, nonlinear, v0/v_cr in [1e-4, 1e-1]";
+    let route = "the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant, seven v0 over three decades, least squares in ln c";
+    Ok(vec![
+        entry("FIN-3", "scaling-sigma-tp", label, &format!("the paper's nonlinear c ~ 2.0 vs c fitted to the nonlinear model, sigma = its finite-Delta growth rate (slope 1; largest residual in ln c: {s_fin:.4})"), Rule::Qualitative, claimed(ids::PRINTED_NONLINEAR_C, 2.0), c_fin)
+            .route(route)
+            .cites(&[ids::PRINTED_NONLINEAR_C]),
+        entry("FIN-3b", "scaling-sigma-tp", label, &format!("the paper's nonlinear c ~ 2.0 vs c fitted to the nonlinear model, sigma = eq. growth-rate-2nd-app (slope 1; largest residual in ln c: {s_n2:.4})"), Rule::Qualitative, claimed(ids::PRINTED_NONLINEAR_C, 2.0), c_n2)
+            .route(route)
+            .cites(&[ids::PRINTED_NONLINEAR_C]),
+    ])
 }
 
 /// The first maximum of y(1/2, t), height and time: N = 2 (M = 1, the paper's figure) against
@@ -149,8 +164,8 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
             closed::peak_kinetic_fraction(lambda, 2.0),
             ek,
         )
-.route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant")
-.cites(&[ids::PEAK_KINETIC]));
+            .route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant")
+            .cites(&[ids::PEAK_KINETIC]));
         out.push(entry(
             "FIN-5b",
             "energies-Ek-Ef-2",
@@ -160,8 +175,8 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
             closed::peak_fluid_fraction(lambda, 2.0),
             ef,
         )
-.route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant")
-.cites(&[ids::PEAK_FLUID]));
+            .route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant")
+            .cites(&[ids::PEAK_FLUID]));
         out.push(entry(
             "FIN-5c",
             "maximum-ave-pud",
@@ -171,8 +186,8 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
             closed::peak_pressure(NONLINEAR_DELTA, lambda, 2.0),
             pb,
         )
-.route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant")
-.cites(&[ids::PEAK_PRESSURE]));
+            .route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant")
+            .cites(&[ids::PEAK_PRESSURE]));
         out.push(entry(
             "FIN-5d",
             "energies-Ek-Ef-1",
@@ -182,8 +197,8 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
             need(conv.e_sheet_kinetic_peak, "t_p")? / scale,
             ek,
         )
-.route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant, against eom-An converged (N = 12, M = 256)")
-.beyond_the_paper());
+            .route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant, against eom-An converged (N = 12, M = 256)")
+            .beyond_the_paper());
         out.push(entry(
             "FIN-5e",
             "energies-Ek-Ef-2",
@@ -193,8 +208,8 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
             need(conv.e_fluid_peak, "t_p")? / scale,
             ef,
         )
-.route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant, against eom-An converged (N = 12, M = 256)")
-.beyond_the_paper());
+            .route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant, against eom-An converged (N = 12, M = 256)")
+            .beyond_the_paper());
         out.push(entry(
             "FIN-5f",
             "maximum-ave-pud",
@@ -204,11 +219,11 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
             need(conv.p_bar_peak, "t_p")?,
             pb,
         )
-.route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant, against eom-An converged (N = 12, M = 256)")
-.beyond_the_paper());
+            .route("the nonlinear model (Lagrangian, fluid operator re-assembled each stage, RK4; 8 modes, 48 panels, grid 48), t_p on the quintic Hermite interpolant, against eom-An converged (N = 12, M = 256)")
+            .beyond_the_paper());
         out.push(entry("FIN-5g", "maximum-ave-pud", &label, "nonlinear pbar_ud(t_p): (L_y/lambda) dQ(1)/dt vs the integral of the Bernoulli pressure -(mu_t + gamma (v_t - x_t . t))/lambda", Rule::Identity { rtol: 1e-8, why: "two exact routes on one discretization (measured 5e-10 at t_p)" }, pb, bernoulli)
-.route("the nonlinear model at t_p: the flux rate against the Gauss-Legendre integral of the pointwise Bernoulli pressure jump")
-.statement());
+            .route("the nonlinear model at t_p: the flux rate against the Gauss-Legendre integral of the pointwise Bernoulli pressure jump")
+            .statement());
     }
     Ok(out)
 }
@@ -242,8 +257,8 @@ fn fin1(_: &Case) -> Result<Vec<Entry>, Error> {
         .map(|&lambda| {
             let r = rates(About::Second, lambda, Kinematics::Consistent)?;
             Ok(entry("FIN-1", "sigma-2nd-mode", &format!("lambda={lambda}, L_y=2, Delta in {DELTAS:?}"), &format!("sigma increases with Delta: -(smallest increment) <= 0 (sigma = {:.5} .. {:.5})", r[0], r[3]), Rule::Bound, 0.0, -min_increment(&r))
-.route("finite-Delta Rayleigh-Ritz (elastica base state, boundary-integral fluid; 32 cosines, 160 panels) at four Delta")
-.statement())
+                .route("finite-Delta Rayleigh-Ritz (elastica base state, boundary-integral fluid; 32 cosines, 160 panels) at four Delta")
+                .statement())
         })
         .collect()
 }
@@ -267,12 +282,12 @@ fn fin2(_: &Case) -> Result<Vec<Entry>, Error> {
             0.0,
             -min_increment(&neg),
         )
-.route("finite-Delta Rayleigh-Ritz (elastica base state, boundary-integral fluid; 32 cosines, 160 panels) at four Delta")
-.statement());
+            .route("finite-Delta Rayleigh-Ritz (elastica base state, boundary-integral fluid; 32 cosines, 160 panels) at four Delta")
+            .statement());
     }
     out.push(entry("FIN-2b", "sigma-1st-mode", "L_y=2, Delta 0.001 -> 0.1", &format!("'strongly for lambda >> 1': relative drop at lambda = 0.01 ({:.4}) at most that at lambda = 100", drops[0]), Rule::Bound, drops[3], drops[0])
-.route("finite-Delta Rayleigh-Ritz (elastica base state, boundary-integral fluid; 32 cosines, 160 panels) at four Delta")
-.statement());
+        .route("finite-Delta Rayleigh-Ritz (elastica base state, boundary-integral fluid; 32 cosines, 160 panels) at four Delta")
+        .statement());
     Ok(out)
 }
 
@@ -292,10 +307,10 @@ fn fin6(_: &Case) -> Result<Vec<Entry>, Error> {
     let label = "Delta=0.1, lambda=0.01, L_y=2";
     Ok(vec![
         entry("FIN-6a", "bc-fluid-chamber1", label, &format!("reciprocity of the added mass with the printed condition: max|M_f - M_f^T|/max|M_f| (consistent form: {:.1e})", c.mass_asymmetry), Rule::Zero { atol: 1e-9, why: "the consistent form is symmetric to 1e-12" }, 0.0, p.mass_asymmetry)
-.route("the discrete added mass of the boundary-integral operator with the consistent condition, before symmetrization")
-.statement(),
+            .route("the discrete added mass of the boundary-integral operator with the consistent condition, before symmetrization")
+            .statement(),
         entry("FIN-6b", "bc-fluid-chamber1", "lambda=0.01, L_y=2, Delta in [0.001, 0.1]", &format!("with the printed condition omega must still fall with Delta (paper's figure sigma-1st-mode): it rises {:.4} -> {:.4}", printed[0], printed[3]), Rule::Bound, 0.0, -min_increment(&printed.iter().map(|x| -x).collect::<Vec<_>>()))
-.route("finite-Delta Rayleigh-Ritz with the printed kinematic condition at four Delta")
-.statement(),
+            .route("finite-Delta Rayleigh-Ritz with the printed kinematic condition at four Delta")
+            .statement(),
     ])
 }

@@ -84,8 +84,8 @@ fn lin1(_: &Case) -> Result<Vec<Entry>, Error> {
             delta,
             caa,
         )
-.route("C A0 A0 of the base amplitudes")
-.diagnostic("the base amplitudes are normalized by the constraint, so C A0 A0 = Delta holds by construction"));
+            .route("C A0 A0 of the base amplitudes")
+            .diagnostic("the base amplitudes are normalized by the constraint, so C A0 A0 = Delta holds by construction"));
     }
     Ok(out)
 }
@@ -107,14 +107,14 @@ fn lin2(case: &Case) -> Result<Vec<Entry>, Error> {
         .fold(0.0, f64::max);
     Ok(vec![
         entry("LIN-2a", "growth-rate-2nd-app", &label, "sigma (N = 2): closed form against the eigen-solve", EXACT, stability::growth_rate_n2(case.lambda, case.ly), p2.sigma.re)
-.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N = 2")
-.cites(&[ids::GROWTH_RATE_N2]),
+            .route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N = 2")
+            .cites(&[ids::GROWTH_RATE_N2]),
         entry("LIN-2b", "lin-eqn-app", &label, &format!("unstable eigenvector (N = {n}, class {:?}) has no even components: max |even|/max |odd|", pn.class), Rule::Zero { atol: 0.0, why: "the parity blocks decouple exactly" }, 0.0, even / odd)
-.route("the unstable eigenvector's even components")
-.diagnostic("the pencil is solved per parity block, so the odd block's eigenvector has no even components by construction"),
+            .route("the unstable eigenvector's even components")
+            .diagnostic("the pencil is solved per parity block, so the odd block's eigenvector has no even components by construction"),
         entry("LIN-2c", "lin-eqn-app", &label, "F_x-bar of the unstable mode (y_hat(1/2) = 1)", Rule::Zero { atol: 1e-12, why: "round-off of c^T (K - mu T) x" }, 0.0, pn.fx_bar.abs())
-.route("c^T (K - mu T) x / c^T c of the eigenvector")
-.statement(),
+            .route("c^T (K - mu T) x / c^T c of the eigenvector")
+            .statement(),
     ])
 }
 
@@ -146,8 +146,8 @@ fn lin3(_: &Case) -> Result<Vec<Entry>, Error> {
             s2,
             s8,
         )
-.route("the lambda sweep (Rayleigh-quotient iteration certified by Cholesky, N = 8) over 61 log-spaced lambdas")
-.cites(&[ids::GROWTH_RATE_N2]),
+            .route("the lambda sweep (Rayleigh-quotient iteration certified by Cholesky, N = 8) over 61 log-spaced lambdas")
+            .cites(&[ids::GROWTH_RATE_N2]),
         entry(
             "LIN-3b",
             "sigma-2nd-mode",
@@ -157,40 +157,94 @@ fn lin3(_: &Case) -> Result<Vec<Entry>, Error> {
             s64,
             s8,
         )
-.route("the same eigen-solve at N = 64")
-.beyond_the_paper(),
+            .route("the same eigen-solve at N = 64")
+            .beyond_the_paper(),
+    ])
+}
+
+/// An asymptotic statement tested in its limit: `numeric(x)` against `limit(x)` along `xs`
+/// (approaching the limit), the counted check at the last point, and the observed order
+/// $p$ of the relative error, $e \propto x^{\pm p}$ from the last two points, reported beyond
+/// the paper against the order of the expansion (1 for every limit here).
+#[allow(clippy::too_many_arguments)]
+fn in_the_limit(
+    id: &str,
+    order_id: &str,
+    label: &str,
+    what: &str,
+    cite: &'static str,
+    route: &str,
+    xs: &[f64],
+    limit: impl Fn(f64) -> f64,
+    numeric: impl Fn(f64) -> Result<f64, Error>,
+) -> Result<Vec<Entry>, Error> {
+    let mut errors = Vec::new();
+    let (mut c, mut v) = (f64::NAN, f64::NAN);
+    for &x in xs {
+        (c, v) = (limit(x), numeric(x)?);
+        errors.push(((v - c) / c).abs());
+    }
+    let k = xs.len() - 1;
+    let order = ((errors[k] / errors[k - 1]).ln() / (xs[k] / xs[k - 1]).ln()).abs();
+    let seq: Vec<String> = xs
+        .iter()
+        .zip(&errors)
+        .map(|(x, e)| format!("{x:e}: {e:.2e}"))
+        .collect();
+    Ok(vec![
+        entry(
+            id,
+            label,
+            &format!("x = {:e}, N = 2", xs[k]),
+            &format!("{what}; relative error along x = {}", seq.join(", ")),
+            Rule::Qualitative,
+            c,
+            v,
+        )
+        .route(route)
+        .cites(&[cite]),
+        entry(
+            order_id,
+            label,
+            &format!("x = {:e} .. {:e}, N = 2", xs[0], xs[k]),
+            &format!("{what}: observed order of the relative error in x"),
+            Rule::Qualitative,
+            1.0,
+            order,
+        )
+        .route(format!("{route}, along the sequence"))
+        .statement()
+        .beyond_the_paper(),
     ])
 }
 
 fn lin4(_: &Case) -> Result<Vec<Entry>, Error> {
     let ly = 2.0;
-    let (hi, lo) = (1e5 * ly, 1e-5 * ly);
-    let (solid, _) = stability::growth_rate_limits(hi, ly);
-    let (_, fluid) = stability::growth_rate_limits(lo, ly);
-    Ok(vec![
-        entry(
-            "LIN-4a",
-            "growth-rate-2nd-app",
-            "lambda/L_y=1e5, N=2",
-            "solid-dominated limit sqrt(3) pi^2 vs sigma (N = 2, the truncation the formula is written for)",
-            Rule::Qualitative,
-            solid,
-            stability::growth_rate(&matrices(2, hi, ly)?)?,
-        )
-.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N = 2, lambda/L_y = 1e5")
-.cites(&[ids::GROWTH_RATE_SOLID]),
-        entry(
-            "LIN-4b",
-            "growth-rate-2nd-app",
-            "lambda/L_y=1e-5, N=2",
-            "fluid-dominated limit sqrt(3 pi^6/8)(lambda/L_y)^(1/2) vs sigma (N = 2)",
-            Rule::Qualitative,
-            fluid,
-            stability::growth_rate(&matrices(2, lo, ly)?)?,
-        )
-.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N = 2, lambda/L_y = 1e-5")
-.cites(&[ids::GROWTH_RATE_FLUID]),
-    ])
+    let eig = "eigen-solve of the constraint-projected N = 2 pencil (general-N code)";
+    let sigma = |x: f64| stability::growth_rate(&matrices(2, x * ly, ly)?);
+    let mut out = in_the_limit(
+        "LIN-4a",
+        "LIN-4d",
+        "growth-rate-2nd-app",
+        "solid-dominated limit sqrt(3) pi^2 vs sigma, x = lambda/L_y -> inf",
+        ids::GROWTH_RATE_SOLID,
+        eig,
+        &[1e3, 1e4, 1e5],
+        |x| stability::growth_rate_limits(x * ly, ly).0,
+        sigma,
+    )?;
+    out.extend(in_the_limit(
+        "LIN-4b",
+        "LIN-4e",
+        "growth-rate-2nd-app",
+        "fluid-dominated limit sqrt(3 pi^6/8)(lambda/L_y)^(1/2) vs sigma, x = lambda/L_y -> 0",
+        ids::GROWTH_RATE_FLUID,
+        eig,
+        &[1e-3, 1e-4, 1e-5],
+        |x| stability::growth_rate_limits(x * ly, ly).1,
+        sigma,
+    )?);
+    Ok(out)
 }
 
 fn ratio_beyond_first(m: &ModalMatrices) -> Result<(f64, f64), Error> {
@@ -224,8 +278,8 @@ fn lin5(_: &Case) -> Result<Vec<Entry>, Error> {
             10.0,
             r100 / r1000,
         )
-.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient): amplitude ratios at lambda = 100 and 1000")
-.statement(),
+            .route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient): amplitude ratios at lambda = 100 and 1000")
+            .statement(),
         entry(
             "LIN-5b",
             "eigenfunctions-2nd-mode",
@@ -235,8 +289,8 @@ fn lin5(_: &Case) -> Result<Vec<Entry>, Error> {
             0.0,
             -min01,
         )
-.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient): amplitude ratios at lambda = 0.1")
-.statement(),
+            .route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient): amplitude ratios at lambda = 0.1")
+            .statement(),
         entry(
             "LIN-5c",
             "eigenfunctions-2nd-mode",
@@ -246,8 +300,8 @@ fn lin5(_: &Case) -> Result<Vec<Entry>, Error> {
             0.1,
             r01,
         )
-.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient): amplitude ratios at lambda = 0.1")
-.statement(),
+            .route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient): amplitude ratios at lambda = 0.1")
+            .statement(),
     ])
 }
 
@@ -273,8 +327,8 @@ fn lin6(_: &Case) -> Result<Vec<Entry>, Error> {
             1.0,
             1.0 + worst,
         )
-.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) (N = 8), eigenfunction sampled at 101 points against the linear-in-p part of eq. asym-branch-static-1")
-.statement());
+            .route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) (N = 8), eigenfunction sampled at 101 points against the linear-in-p part of eq. asym-branch-static-1")
+            .statement());
     }
     Ok(out)
 }
@@ -297,8 +351,8 @@ fn lin7(case: &Case) -> Result<Vec<Entry>, Error> {
         stability::compressibility_n2(case.lambda, sigma, case.ly),
         beta,
     )
-.route("the eigenmode's fields: v_du = 2 int y_hat and the mean pressure jump of its potentials, by Gauss-Legendre (general N)")
-.cites(&[ids::COMPRESSIBILITY_N2])];
+        .route("the eigenmode's fields: v_du = 2 int y_hat and the mean pressure jump of its potentials, by Gauss-Legendre (general N)")
+        .cites(&[ids::COMPRESSIBILITY_N2])];
     out.push(
         entry(
             "LIN-7b",
@@ -318,39 +372,37 @@ fn lin7(case: &Case) -> Result<Vec<Entry>, Error> {
     );
     if case.lambda == 0.1 && case.ly == 2.0 {
         // Global parts, attached to one paper case.
-        let (solid, fluid, quasi) = stability::compressibility_limits(1e4, 2.0);
-        let mhi = matrices(2, 1e4, 2.0)?;
-        let mlo = matrices(2, 1e-6, 2.0)?;
-        let bhi =
-            stability::compressibility(&mhi, &principal(&mhi, About::Second)?).unwrap_or(f64::NAN);
-        let blo =
-            stability::compressibility(&mlo, &principal(&mlo, About::Second)?).unwrap_or(f64::NAN);
-        out.push(
-            entry(
-                "LIN-7c",
-                "compressibility-N2",
-                "lambda=1e4, L_y=2, N=2",
-                "solid-dominated limit 2 lambda/(3 pi^4 L_y) vs beta",
-                Rule::Qualitative,
-                solid,
-                bhi,
-            )
-            .route("the eigenmode's fields (N = 2) at lambda = 1e4")
-            .cites(&[ids::COMPRESSIBILITY_SOLID]),
-        );
-        out.push(
-            entry(
-                "LIN-7d",
-                "compressibility-N2",
-                "lambda=1e-6, L_y=2, N=2",
-                "fluid-dominated limit 16/(3 pi^6) vs beta",
-                Rule::Qualitative,
-                fluid,
-                blo,
-            )
-            .route("the eigenmode's fields (N = 2) at lambda = 1e-6")
-            .cites(&[ids::COMPRESSIBILITY_FLUID]),
-        );
+        let (_, fluid, quasi) = stability::compressibility_limits(1e4, 2.0);
+        let beta2 = |lambda: f64| -> Result<f64, Error> {
+            let m = matrices(2, lambda, 2.0)?;
+            stability::compressibility(&m, &principal(&m, About::Second)?).ok_or(Error::Numerical {
+                what: "LIN-7",
+                why: "zero mean pressure".into(),
+            })
+        };
+        let fields = "the N = 2 eigenmode's fields: 2 int y_hat and the mean pressure jump by Gauss-Legendre";
+        out.extend(in_the_limit(
+            "LIN-7c",
+            "LIN-7i",
+            "compressibility-N2",
+            "solid-dominated limit 2 lambda/(3 pi^4 L_y) vs beta, x = lambda -> inf (L_y = 2)",
+            ids::COMPRESSIBILITY_SOLID,
+            fields,
+            &[1e2, 1e3, 1e4],
+            |x| stability::compressibility_limits(x, 2.0).0,
+            beta2,
+        )?);
+        out.extend(in_the_limit(
+            "LIN-7d",
+            "LIN-7j",
+            "compressibility-N2",
+            "fluid-dominated limit 16/(3 pi^6) vs beta, x = lambda -> 0 (L_y = 2)",
+            ids::COMPRESSIBILITY_FLUID,
+            fields,
+            &[1e-4, 1e-5, 1e-6],
+            |x| stability::compressibility_limits(x, 2.0).1,
+            beta2,
+        )?);
         out.push(
             entry(
                 "LIN-7e",
@@ -447,8 +499,8 @@ fn lin8(case: &Case) -> Result<Vec<Entry>, Error> {
             closed,
             p2.sigma.im,
         )
-.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N = 2")
-.cites(&[ids::FREQUENCY_N2]),
+            .route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N = 2")
+            .cites(&[ids::FREQUENCY_N2]),
         entry(
             "LIN-8b",
             "omega-1st-mode-N2",
@@ -461,34 +513,38 @@ fn lin8(case: &Case) -> Result<Vec<Entry>, Error> {
             closed,
             pn.sigma.im,
         )
-.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N")
-.cites(&[ids::FREQUENCY_N2]),
+            .route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N")
+            .cites(&[ids::FREQUENCY_N2]),
     ];
     if case.lambda == 100.0 && case.ly == 2.0 {
-        let (solid, _) = stability::frequency_limits(1e6, 2.0);
-        let (_, fluid) = stability::frequency_limits(1e-6, 2.0);
-        out.push(entry(
+        let omega2 = |lambda: f64| -> Result<f64, Error> {
+            Ok(principal(&matrices(2, lambda, 2.0)?, About::First)?
+                .sigma
+                .im)
+        };
+        let eig = "eigen-solve of the constraint-projected N = 2 pencil about the first mode";
+        out.extend(in_the_limit(
             "LIN-8c",
+            "LIN-8e",
             "omega-1st-mode-N2",
-            "lambda=1e6, L_y=2, N=2",
-            "solid-dominated limit 2 sqrt(3) pi^2 vs omega (N = 2)",
-            Rule::Qualitative,
-            solid,
-            principal(&matrices(2, 1e6, 2.0)?, About::First)?.sigma.im,
-        )
-.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N = 2, lambda = 1e6")
-.cites(&[ids::FREQUENCY_SOLID]));
-        out.push(entry(
+            "solid-dominated limit 2 sqrt(3) pi^2 vs omega, x = lambda -> inf (L_y = 2)",
+            ids::FREQUENCY_SOLID,
+            eig,
+            &[1e4, 1e5, 1e6],
+            |x| stability::frequency_limits(x, 2.0).0,
+            omega2,
+        )?);
+        out.extend(in_the_limit(
             "LIN-8d",
+            "LIN-8f",
             "omega-1st-mode-N2",
-            "lambda=1e-6, L_y=2, N=2",
-            "fluid-dominated limit sqrt(27 pi^7/32)(lambda/tanh(pi L_y/2))^(1/2) vs omega (N = 2)",
-            Rule::Qualitative,
-            fluid,
-            principal(&matrices(2, 1e-6, 2.0)?, About::First)?.sigma.im,
-        )
-.route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient) at N = 2, lambda = 1e-6")
-.cites(&[ids::FREQUENCY_FLUID]));
+            "fluid-dominated limit sqrt(27 pi^7/32)(lambda/tanh(pi L_y/2))^(1/2) vs omega, x = lambda -> 0 (L_y = 2)",
+            ids::FREQUENCY_FLUID,
+            eig,
+            &[1e-4, 1e-5, 1e-6],
+            |x| stability::frequency_limits(x, 2.0).1,
+            omega2,
+        )?);
     }
     Ok(out)
 }
@@ -526,8 +582,8 @@ fn lin9(_: &Case) -> Result<Vec<Entry>, Error> {
         match preemption_height(lambda)? {
             Some(ly) => {
                 out.push(entry("LIN-9a", "LS-2nd-mode (footnote)", &label, &format!("the lowest frequency switches from the even (N = 2) branch to an odd one at L_y = {ly:.6}: found below the search limit 1e6"), Rule::Bound, SWITCH_SEARCH_MAX, ly)
-.route("bisection in ln L_y on the class of the lowest first-mode eigenvector (N = 8)")
-.statement());
+                    .route("bisection in ln L_y on the class of the lowest first-mode eigenvector (N = 8)")
+                    .statement());
             }
             None => out.push(
                 entry(

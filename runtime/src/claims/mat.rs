@@ -64,8 +64,8 @@ fn mat1(_: &Case) -> Result<Vec<Entry>, Error> {
         w(i, j),
         w_quadrature(i, j),
     )
-.route("split double-exponential quadrature of sin(pi n x) cos(pi m x) on pieces of one oscillation")
-.cites(&[ids::W])])
+        .route("split double-exponential quadrature of sin(pi n x) cos(pi m x) on pieces of one oscillation")
+        .cites(&[ids::W])])
 }
 
 /// A test state: amplitudes and velocities with every mode present.
@@ -193,8 +193,8 @@ fn mat2(case: &Case) -> Result<Vec<Entry>, Error> {
             modal,
             quad,
         )
-.route("2-D Gauss-Legendre quadrature of eq. lagrangian over both halves of the chamber (x: 4M + 24 nodes, y: 4 pieces of 64) for the fields of eqs. phi-exp and ysh-exp, with arbitrary a_m, c_m, F_x")
-.cites(&[ids::LAG11]),
+            .route("2-D Gauss-Legendre quadrature of eq. lagrangian over both halves of the chamber (x: 4M + 24 nodes, y: 4 pieces of 64) for the fields of eqs. phi-exp and ysh-exp, with arbitrary a_m, c_m, F_x")
+            .cites(&[ids::LAG11]),
         entry(
             "MAT-2b",
             "lag11, am-sol",
@@ -204,8 +204,8 @@ fn mat2(case: &Case) -> Result<Vec<Entry>, Error> {
             modal_ef,
             ef,
         )
-.route("2-D Gauss-Legendre quadrature of |grad phi|^2/(2 lambda) of the pointwise potentials of eq. phi-i-after-min")
-.cites(&[ids::T_MATRIX]),
+            .route("2-D Gauss-Legendre quadrature of |grad phi|^2/(2 lambda) of the pointwise potentials of eq. phi-i-after-min")
+            .cites(&[ids::T_MATRIX]),
     ])
 }
 
@@ -262,17 +262,17 @@ fn mat3(_: &Case) -> Result<Vec<Entry>, Error> {
     let _ = (a, dmin);
     Ok(vec![
         entry("MAT-3a", "am-sol", &label, "gradient of the quadrature Lagrangian in (a_0, a_m, c_m) at eq. am-sol (central differences, scaled)", Rule::Zero { atol: 1e-8 * base.abs(), why: "central differences of a quadratic: round-off eps |L| / h" }, 0.0, grad)
-.route("central differences of the 2-D quadrature Lagrangian in each of the 2M + 1 fluid coefficients")
-.cites(&[ids::AM_SOL]),
+            .route("central differences of the 2-D quadrature Lagrangian in each of the 2M + 1 fluid coefficients")
+            .cites(&[ids::AM_SOL]),
         // The paper's "minimize" is the least-action idiom; the stationary point is a maximum in
         // the fluid coefficients (the fluid's kinetic energy enters L with a minus sign: the
         // concavity of Luke-type principles). A note on wording, not a verdict.
         entry("MAT-3b", "am-sol", &label, "nature of the stationary point (note on the word 'minimize'): the largest second difference in the fluid coefficients, negative for a maximum", Rule::Bound, 0.0, dmax)
-.route("second differences of the 2-D quadrature Lagrangian in each fluid coefficient")
-.beyond_the_paper(),
+            .route("second differences of the 2-D quadrature Lagrangian in each fluid coefficient")
+            .beyond_the_paper(),
         entry("MAT-3d", "TVC-matrices-1", &label, "the stationary value (A = 0, F_x = 0) equals T A'A'", QUAD, tqq, base)
-.route("the 2-D quadrature Lagrangian at the stationary coefficients, A = 0, F_x = 0")
-.cites(&[ids::T_MATRIX]),
+            .route("the 2-D quadrature Lagrangian at the stationary coefficients, A = 0, F_x = 0")
+            .cites(&[ids::T_MATRIX]),
     ])
 }
 
@@ -401,8 +401,8 @@ fn mat5(case: &Case) -> Result<Vec<Entry>, Error> {
             0.0,
             -min_eig,
         )
-.route("symmetric eigen-solve of the assembled T (nalgebra), independent of the pencil solver")
-.statement(),
+            .route("symmetric eigen-solve of the assembled T (nalgebra), independent of the pencil solver")
+            .statement(),
         entry(
             "MAT-5b",
             "TVC-matrices-1",
@@ -415,8 +415,8 @@ fn mat5(case: &Case) -> Result<Vec<Entry>, Error> {
             0.0,
             asym,
         )
-.route("entrywise comparison of the assembled T with its transpose")
-.diagnostic("T is assembled from symmetric products, so it is symmetric by construction"),
+            .route("entrywise comparison of the assembled T with its transpose")
+            .diagnostic("T is assembled from symmetric products, so it is symmetric by construction"),
         entry(
             "MAT-5c",
             "TVC-matrices-1",
@@ -429,8 +429,8 @@ fn mat5(case: &Case) -> Result<Vec<Entry>, Error> {
             0.0,
             odd_even,
         )
-.route("the entries of T with n + k odd")
-.diagnostic("the generator's W(n, m) carries the factor 1 - (-1)^(n+m), so odd-even entries are exact zeros by construction"),
+            .route("the entries of T with n + k odd")
+            .diagnostic("the generator's W(n, m) carries the factor 1 - (-1)^(n+m), so odd-even entries are exact zeros by construction"),
     ])
 }
 

@@ -27,6 +27,7 @@
 mod dim;
 #[path = "dyn.rs"]
 mod dyn_claims;
+pub use dyn_claims::{static_departure, NEAR_TRANSITION};
 mod fin;
 pub mod guard;
 mod lin;

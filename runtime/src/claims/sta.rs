@@ -96,8 +96,8 @@ fn sta1(_: &Case) -> Result<Vec<Entry>, Error> {
             0.0,
             galerkin_residual(&shape, s.fx(), s.p_ud()),
         )
-.route("sine-Galerkin residual (K = 24, Gauss-Legendre moments of the shape's values) of the twice-integrated static equation y'' + F y = p x(1-x)/2")
-.cites(&[ids::ASYM_SHAPE]));
+            .route("sine-Galerkin residual (K = 24, Gauss-Legendre moments of the shape's values) of the twice-integrated static equation y'' + F y = p x(1-x)/2")
+            .cites(&[ids::ASYM_SHAPE]));
         out.push(entry(
             "STA-1b",
             "asym-branch-static-1",
@@ -107,8 +107,8 @@ fn sta1(_: &Case) -> Result<Vec<Entry>, Error> {
             0.0,
             m.ends,
         )
-.route("Chebyshev y and y'' of the shape's values at the ends")
-.statement());
+            .route("Chebyshev y and y'' of the shape's values at the ends")
+            .statement());
         out.push(entry(
             "STA-1c",
             "constraint-app",
@@ -118,8 +118,8 @@ fn sta1(_: &Case) -> Result<Vec<Entry>, Error> {
             delta,
             m.constraint,
         )
-.route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y'^2")
-.cites(&[ids::ASYM_SHAPE]));
+            .route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y'^2")
+            .cites(&[ids::ASYM_SHAPE]));
         out.push(entry(
             "STA-1d",
             "asym-branch-static-2",
@@ -129,8 +129,8 @@ fn sta1(_: &Case) -> Result<Vec<Entry>, Error> {
             statics::asymmetric_pressure(v),
             ModalStatics::asymmetric_pressure(v),
         )
-.route("the asymmetric branch in 10001 odd sine modes (diagonal Galerkin at F = 4 pi^2): p = v / sum b_k a_k")
-.cites(&[ids::ASYM_PRESSURE]));
+            .route("the asymmetric branch in 10001 odd sine modes (diagonal Galerkin at F = 4 pi^2): p = v / sum b_k a_k")
+            .cites(&[ids::ASYM_PRESSURE]));
     }
     Ok(out)
 }
@@ -151,8 +151,8 @@ fn sta2(_: &Case) -> Result<Vec<Entry>, Error> {
             statics::asymmetric_energy(delta, v),
             m.energy,
         )
-.route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y''^2 of the static shape")
-.cites(&[ids::ASYM_ENERGY]));
+            .route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y''^2 of the static shape")
+            .cites(&[ids::ASYM_ENERGY]));
     }
     Ok(out)
 }
@@ -215,8 +215,8 @@ fn sta4(_: &Case) -> Result<Vec<Entry>, Error> {
             0.0,
             galerkin_residual(&shape, 4.0 * z, p),
         )
-.route("sine-Galerkin residual (K = 24, Gauss-Legendre moments of the shape's values) of the twice-integrated static equation y'' + F y = p x(1-x)/2")
-.cites(&[ids::SYM_SHAPE]));
+            .route("sine-Galerkin residual (K = 24, Gauss-Legendre moments of the shape's values) of the twice-integrated static equation y'' + F y = p x(1-x)/2")
+            .cites(&[ids::SYM_SHAPE]));
         out.push(entry(
             "STA-4b",
             "sym-branch-static-2",
@@ -226,8 +226,8 @@ fn sta4(_: &Case) -> Result<Vec<Entry>, Error> {
             delta,
             m.constraint,
         )
-.route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y'^2")
-.cites(&[ids::SYM_SHAPE]));
+            .route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y'^2")
+            .cites(&[ids::SYM_SHAPE]));
         out.push(entry(
             "STA-4c",
             "sym-branch-static-3",
@@ -237,8 +237,8 @@ fn sta4(_: &Case) -> Result<Vec<Entry>, Error> {
             statics::symmetric_volume(z) * delta.sqrt(),
             m.volume,
         )
-.route("Gauss-Legendre quadrature 2 int y of eq. sym-branch-static-1's values (agrees with the closed form to the last bit at some F_x: two roads that round alike)")
-.cites(&[ids::SYM_VOLUME]));
+            .route("Gauss-Legendre quadrature 2 int y of eq. sym-branch-static-1's values (agrees with the closed form to the last bit at some F_x: two roads that round alike)")
+            .cites(&[ids::SYM_VOLUME]));
     }
     Ok(out)
 }
@@ -279,8 +279,8 @@ fn sta5(_: &Case) -> Result<Vec<Entry>, Error> {
         claimed(ids::SECOND_MODE_ENERGY, 4.0 * PI * PI * delta),
         measure(&|x| s0.shape(x)).energy,
     )
-.route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y''^2 of the v = 0 state")
-.cites(&[ids::SECOND_MODE_ENERGY]));
+        .route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y''^2 of the v = 0 state")
+        .cites(&[ids::SECOND_MODE_ENERGY]));
     // First mode: the zero of the symmetric branch's pressure, found by Brent's method.
     let mut conv = roots::SimpleConvergency {
         eps: 1e-15,
@@ -328,8 +328,8 @@ fn sta5(_: &Case) -> Result<Vec<Entry>, Error> {
         claimed(ids::FIRST_MODE_ENERGY, PI * PI * delta),
         measure(&|x| statics::symmetric_shape(delta, z, x)).energy,
     )
-.route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y''^2 of the symmetric shape at that root")
-.cites(&[ids::FIRST_MODE_ENERGY]));
+        .route("Chebyshev interpolation (n = 48) of the shape's values, differentiated and integrated by Gauss-Legendre: (1/2) int y''^2 of the symmetric shape at that root")
+        .cites(&[ids::FIRST_MODE_ENERGY]));
     // The volume limit: v(z) -> sqrt(2 Delta/3) and |p| without bound as F_x -> -infinity.
     let far = -1e14;
     out.push(

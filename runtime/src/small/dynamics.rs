@@ -286,6 +286,16 @@ pub fn simulate(
         midpoint: model.midpoint_rate(&s[n..]),
     };
     let mut summary = Summary::new(sigma);
+    if let Some(dt) = options.sample_dt {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(Error::out_of_range(
+                "sample_dt",
+                dt,
+                "a finite time step > 0",
+            ));
+        }
+    }
+    let mut next_sample: u64 = 1;
     let mut start = y.clone();
     let mut buf = vec![0.0; 2 * n];
     let mut done = false;
@@ -317,7 +327,20 @@ pub fn simulate(
             }
         }
         run::in_time_order(&mut events);
+        // Dense samples at k sample_dt up to `upto` (inclusive), from the step's interpolant.
+        let mut flush = |model: &mut ModalSystem, upto: f64, samples: &mut Vec<Sample>| {
+            if let (true, Some(dt)) = (options.record, options.sample_dt) {
+                let mut b = vec![0.0; 2 * n];
+                while (next_sample as f64) * dt <= upto {
+                    let t = next_sample as f64 * dt;
+                    solver.dense(t, &mut b);
+                    record(model, t, &b, samples);
+                    next_sample += 1;
+                }
+            }
+        };
         for (t, event) in events {
+            flush(&mut model, t * (1.0 - 4.0 * f64::EPSILON), &mut samples);
             solver.dense(t, &mut buf);
             let (a, da) = buf.split_at(n);
             match event {
@@ -341,10 +364,11 @@ pub fn simulate(
         if done {
             break;
         }
+        flush(&mut model, solver.x(), &mut samples);
         let mut projected = end;
         model.project(&mut projected);
         solver.replace_state(&mut model, &projected);
-        if options.record {
+        if options.record && options.sample_dt.is_none() {
             record(&mut model, solver.x(), &projected, &mut samples);
         }
         start = projected;
