@@ -102,7 +102,8 @@ pub fn execute(cli: &Cli) -> Outcome {
         },
         Err(e) => Outcome::error(e, 2),
     };
-    match &cli.command {
+    let _ = crate::output::take_warnings();
+    let mut out = match &cli.command {
         Some(Command::Matrices(args)) => model(commands::matrices::run(args, cli.format)),
         Some(Command::Statics(args)) => model(commands::statics::run(args, cli.format)),
         Some(Command::Stability(args)) => model(commands::stability::run(args, cli.format)),
@@ -120,7 +121,17 @@ pub fn execute(cli: &Cli) -> Outcome {
         },
         Some(Command::Verify(args)) => verify(args),
         None => verify(&commands::verify::Args::default()),
+    };
+    // Warnings reach the user in every format: one line each on stderr, before any error.
+    let warnings = crate::output::take_warnings();
+    if !warnings.is_empty() {
+        let lines: Vec<String> = warnings.iter().map(|w| format!("warning: {w}")).collect();
+        out.stderr = Some(match out.stderr {
+            Some(e) => format!("{}\n{e}", lines.join("\n")),
+            None => lines.join("\n"),
+        });
     }
+    out
 }
 
 /// Run the command line `args` (as typed after `fluttering`) in-process: its stdout, or its
@@ -157,13 +168,20 @@ where
             } else {
                 // One line: clap's first paragraph names the flag, the value and (for choices)
                 // the allowed values; the usage block after it is available through --help.
-                let first = text
+                let one_line = |p: &str| p.split_whitespace().collect::<Vec<_>>().join(" ");
+                let mut first = one_line(
+                    text.split("\n\n")
+                        .next()
+                        .unwrap_or("error: invalid arguments"),
+                );
+                // Keep clap's "did you mean" for a misspelled flag or subcommand.
+                if let Some(tip) = text
                     .split("\n\n")
-                    .next()
-                    .unwrap_or("error: invalid arguments")
-                    .split_whitespace()
-                    .collect::<Vec<_>>()
-                    .join(" ");
+                    .map(str::trim)
+                    .find(|p| p.starts_with("tip:"))
+                {
+                    first = format!("{first} ({})", one_line(tip));
+                }
                 Outcome {
                     stdout: String::new(),
                     stderr: Some(first),

@@ -112,8 +112,64 @@ impl Table {
     }
 }
 
+thread_local! {
+    static WARNINGS: std::cell::RefCell<Vec<String>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Note warnings for stderr (one line each, in every format) and return them for the JSON
+/// `warnings` field.
+pub fn warnings(found: impl IntoIterator<Item = String>) -> Vec<String> {
+    let found: Vec<String> = found.into_iter().collect();
+    WARNINGS.with(|w| w.borrow_mut().extend(found.iter().cloned()));
+    found
+}
+
+/// The warnings noted since the last call (the CLI prints them on stderr).
+pub fn take_warnings() -> Vec<String> {
+    WARNINGS.with(|w| std::mem::take(&mut *w.borrow_mut()))
+}
+
+/// A numeric token written for people: the cell or word `s` with about 6 significant digits
+/// when it is a number with more digits than that (`1e308` stays short, `4.729357126985619`
+/// becomes `4.72936`); anything else unchanged. Every table and title of every command passes
+/// through here in the `table` and `md` formats, so the rule lives in one place; CSV and JSON
+/// keep full precision.
+fn humanize(s: &str) -> String {
+    let core = s.trim_matches(|c: char| matches!(c, ',' | ';' | '(' | ')' | ':'));
+    match core.parse::<f64>() {
+        Ok(x) if core.len() > 8 && !core.contains(['i', 'n']) => s.replacen(core, &short(x), 1),
+        _ => s.to_string(),
+    }
+}
+
+/// [`humanize`] every word of `text`.
+fn humanize_words(text: &str) -> String {
+    text.split(' ').map(humanize).collect::<Vec<_>>().join(" ")
+}
+
+impl Table {
+    /// The table as people read it: numbers with about 6 significant digits.
+    fn for_people(&self) -> Table {
+        Table {
+            title: humanize_words(&self.title),
+            header: self.header.clone(),
+            rows: self
+                .rows
+                .iter()
+                .map(|r| r.iter().map(|c| humanize_words(c)).collect())
+                .collect(),
+            left: self.left.clone(),
+        }
+    }
+}
+
 /// Render `tables` (table/md/csv) or `json_value` (json) in `format`.
 pub fn render<T: Serialize>(format: Format, json_value: &T, tables: &[Table]) -> String {
+    let people: Vec<Table> = match format {
+        Format::Table | Format::Md => tables.iter().map(Table::for_people).collect(),
+        _ => Vec::new(),
+    };
+    let tables = if people.is_empty() { tables } else { &people };
     match format {
         Format::Json => {
             let mut s = serde_json::to_string_pretty(json_value)

@@ -48,24 +48,34 @@ pub enum Until {
     Peak,
     /// At the first maximum of $y(1/2, t)$.
     FirstMax,
+    /// Once both events are located (the later of $t_p$ and the first maximum).
+    Both,
     /// At a fixed time.
     Time(f64),
 }
 
 impl Until {
-    /// Whether a run with this stop rule stops at `event`.
-    pub fn stops_at(self, event: Event) -> bool {
-        matches!(
-            (self, event),
-            (Until::Peak, Event::Peak) | (Until::FirstMax, Event::FirstMax)
-        )
+    /// Whether a run with this stop rule stops at `event`, given what `summary` has reached
+    /// before it.
+    pub fn stops_at(self, summary: &Summary, event: Event) -> bool {
+        match self {
+            Until::Peak => event == Event::Peak,
+            Until::FirstMax => event == Event::FirstMax,
+            Until::Both => match event {
+                Event::Peak => summary.reached(Event::FirstMax),
+                Event::FirstMax => summary.reached(Event::Peak),
+            },
+            Until::Time(_) => false,
+        }
     }
 
-    /// The event this rule waits for (`None` for a fixed time).
-    pub fn event(self) -> Option<Event> {
+    /// The event this rule still waits for, given `summary` (`None` for a fixed time).
+    pub fn awaited(self, summary: &Summary) -> Option<Event> {
         match self {
             Until::Peak => Some(Event::Peak),
             Until::FirstMax => Some(Event::FirstMax),
+            Until::Both if !summary.reached(Event::Peak) => Some(Event::Peak),
+            Until::Both => Some(Event::FirstMax),
             Until::Time(_) => None,
         }
     }

@@ -62,7 +62,7 @@ struct Output {
     t_peak_si: f64,
     p_bar_peak_si: f64,
     reynolds: Option<f64>,
-    warning: Option<String>,
+    warnings: Vec<String>,
 }
 
 pub fn run(a: &Args, format: Format) -> Result<String, Error> {
@@ -107,7 +107,7 @@ pub fn run(a: &Args, format: Format) -> Result<String, Error> {
         t_peak_si: sim.t_peak.ok_or_else(missing)? * s.t_star,
         p_bar_peak_si: sim.p_bar_peak.ok_or_else(missing)? * s.pressure,
         reynolds: a.viscosity.map(|mu| reynolds(&p, &s, mu)).transpose()?,
-        warning: delta.warning(),
+        warnings: crate::output::warnings(delta.warning()),
     };
     let mut t = Table::new(
         format!(

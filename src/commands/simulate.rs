@@ -20,10 +20,10 @@ pub struct Args {
     pub volume: Volume,
     /// Stop at the peak time t_p (`peak`), at the first maximum of y(1/2, t) (`first-max`), or
     /// at a time T.
-    #[arg(long, default_value = "peak")]
+    #[arg(long, default_value = "peak", value_parser = parse_until)]
     pub until: String,
     /// Relative tolerance of the integrator (small-amplitude model).
-    #[arg(long, default_value_t = 1e-12)]
+    #[arg(long, default_value = "1e-12")]
     pub rtol: f64,
     /// CSV rows every T in time, from the integrator's dense output (small-amplitude model;
     /// default: one row per accepted step).
@@ -47,9 +47,22 @@ pub struct Args {
     pub dt: Option<f64>,
 }
 
+/// clap's check of `--until`, so a bad value is reported as clap reports any bad value.
+fn parse_until(s: &str) -> Result<String, String> {
+    match s {
+        "peak" | "first-max" => Ok(s.to_string()),
+        t => match t.parse::<f64>() {
+            Ok(t) if t.is_finite() && t > 0.0 => Ok(s.to_string()),
+            _ => Err("expected peak, first-max or a finite time > 0".into()),
+        },
+    }
+}
+
+/// `--until`: `peak` runs on until both events of the summary are located (the time series
+/// is cut at t_p), so the default run reports the first maximum of y(1/2, t) too.
 fn until(s: &str) -> Result<Until, Error> {
     match s {
-        "peak" => Ok(Until::Peak),
+        "peak" => Ok(Until::Both),
         "first-max" => Ok(Until::FirstMax),
         t => match t.parse::<f64>() {
             Ok(t) if t.is_finite() && t > 0.0 => Ok(Until::Time(t)),
@@ -60,6 +73,14 @@ fn until(s: &str) -> Result<Until, Error> {
             }),
         },
     }
+}
+
+/// The time series of `--until peak`: cut at t_p (the run went on to the first maximum).
+fn to_peak(until: &str, summary: &Summary, mut samples: Vec<Sample>) -> Vec<Sample> {
+    if let (true, Some(tp)) = (until == "peak", summary.t_peak) {
+        samples.retain(|s| s.t <= tp);
+    }
+    samples
 }
 
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
@@ -84,6 +105,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         ..Options::default()
     };
     let (summary, samples) = simulate(&m, v0, options)?;
+    let samples = to_peak(&args.until, &summary, samples);
     let n = tr.sheet_modes();
     let setup = Setup {
         model: "small-amplitude",
@@ -99,7 +121,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         v0: v0.get(),
         until: &args.until,
         rtol: Some(args.rtol),
-        warning: v0.delta().warning(),
+        warnings: crate::output::warnings(v0.delta().warning()),
     };
     let title = format!(
         "simulation, N = {n}, lambda = {}, L_y = {}, Delta = {}, v_du(0) = {}",
@@ -137,7 +159,8 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         eprint!("\r{:60}\r", "");
     }
     let run = run?;
-    let (summary, samples) = (run.summary, run.samples);
+    let samples = to_peak(&args.until, &run.summary, run.samples);
+    let summary = run.summary;
     let setup = Setup {
         model: "finite",
         n: None,
@@ -152,7 +175,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         v0: v0.get(),
         until: &args.until,
         rtol: None,
-        warning: None,
+        warnings: Vec::new(),
     };
     let title = format!(
         "finite-Delta nonlinear simulation, {} modes, {} panels, lambda = {}, L_y = {}, Delta = {}, v_du(0) = {}",
@@ -184,7 +207,7 @@ struct Setup<'a> {
     until: &'a str,
     #[serde(skip_serializing_if = "Option::is_none")]
     rtol: Option<f64>,
-    warning: Option<String>,
+    warnings: Vec<String>,
 }
 
 /// The summary table (or JSON), or with `--format csv` the time series, whose coordinate

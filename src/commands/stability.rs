@@ -46,9 +46,10 @@ pub struct Args {
     /// same name as `simulate --finite --modes` (`--basis` is accepted as an alias).
     #[arg(long, alias = "basis", default_value_t = 32)]
     pub modes: usize,
-    /// Excess length Delta (finite model only).
-    #[arg(long, default_value_t = 0.01)]
-    pub delta: f64,
+    /// Excess length Delta (finite model only; default 0.01; the small-amplitude eigenvalues
+    /// do not depend on it).
+    #[arg(long)]
+    pub delta: Option<f64>,
     /// Also solve the finite model in strong form (Chebyshev collocation of degree 2 x basis)
     /// and report its rate and the relative difference: the two discretizations' agreement.
     #[arg(long, requires = "finite")]
@@ -82,7 +83,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         panels: 5 * args.modes,
         ..Resolution::STABILITY
     };
-    let delta = Excess::new(args.delta)?;
+    let delta = Excess::new(args.delta.unwrap_or(0.01))?;
     let chamber = args.model.chamber(args.lambda)?;
     let s = FiniteProblem::new(delta, args.model.ly, about, res, Kinematics::Consistent)?
         .at(args.lambda)?;
@@ -102,7 +103,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
     let out = FiniteOutput {
         model: "finite",
         about: about.mode() as u8,
-        delta: args.delta,
+        delta: delta.get(),
         lambda: args.lambda,
         ly: args.model.ly,
         basis: res.modes,
@@ -162,12 +163,16 @@ struct Output {
     class: Option<Parity>,
     beta: Option<f64>,
     amplitudes: Vec<f64>,
+    warnings: Vec<String>,
 }
 
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     if args.finite {
         return run_finite(args, format);
     }
+    let warnings = crate::output::warnings(args.delta.map(|d| {
+        format!("--delta {d} is ignored without --finite: the small-amplitude eigenvalues do not depend on Delta")
+    }));
     let tr = args.model.truncation()?;
     let m = ModalMatrices::new(tr, args.model.chamber(args.lambda)?);
     let about = args.about.about();
@@ -177,6 +182,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         why: "no eigenmode of the requested kind".into(),
     })?;
     let out = Output {
+        warnings,
         about: about.mode() as u8,
         n: tr.sheet_modes(),
         fluid_modes: tr.fluid_modes(),

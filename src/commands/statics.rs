@@ -94,7 +94,7 @@ struct Output {
     energy: f64,
     v_cr: f64,
     amplitudes: Vec<f64>,
-    warning: Option<String>,
+    warnings: Vec<String>,
 }
 
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
@@ -114,7 +114,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         energy: state.energy(),
         v_cr: v_critical(v0.delta().get()),
         amplitudes,
-        warning: v0.delta().warning(),
+        warnings: crate::output::warnings(v0.delta().warning()),
     };
     let mut t = Table::new(
         format!(
@@ -137,9 +137,6 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     }
     for (i, a) in out.amplitudes.iter().enumerate() {
         t.push(vec![format!("A_{}", i + 1), num(*a)]);
-    }
-    if let Some(w) = &out.warning {
-        t.push(vec!["warning".into(), w.clone()]);
     }
     Ok(render(format, &out, &[t]))
 }

@@ -301,7 +301,7 @@ pub fn simulate(
     let mut done = false;
     while !done {
         if solver.x() >= t_end {
-            match options.until.event() {
+            match options.until.awaited(&summary) {
                 None => break,
                 Some(event) => return Err(Error::NeverPeaks { event, t_end }),
             }
@@ -355,7 +355,7 @@ pub fn simulate(
                 let state = buf.clone();
                 record(&mut model, t, &state, &mut samples);
             }
-            if options.until.stops_at(event) {
+            if options.until.stops_at(&summary, event) {
                 summary.t_end = t;
                 done = true;
                 break;

@@ -128,7 +128,11 @@ impl Spectrum {
     pub fn new(m: &ModalMatrices, about: About, delta: Excess) -> Result<Spectrum, Error> {
         let n = m.truncation().sheet_modes();
         if n < 2 {
-            return Err(Error::out_of_range("N", n as f64, ">= 2"));
+            return Err(Error::out_of_range(
+                "N",
+                n as f64,
+                "in 2..=4096 for linear stability (the constraint leaves N - 1 modes)",
+            ));
         }
         let a0 = about.base_amplitudes(n, delta.get());
         let c_full: Vec<f64> = (0..n).map(|i| m.c()[i] * a0[i]).collect();
@@ -411,7 +415,11 @@ impl GrowthRates {
     ) -> Result<GrowthRates, Error> {
         let n = v.len();
         if n < 2 {
-            return Err(Error::out_of_range("N", n as f64, ">= 2"));
+            return Err(Error::out_of_range(
+                "N",
+                n as f64,
+                "in 2..=4096 for linear stability (the constraint leaves N - 1 modes)",
+            ));
         }
         let about = About::Second;
         let a0 = about.base_amplitudes(n, 1.0);

@@ -157,7 +157,7 @@ pub fn simulate_with_progress(
             });
         }
         if cur.t >= t_end * (1.0 - 1e-12) {
-            match options.until.event() {
+            match options.until.awaited(&summary) {
                 None => break,
                 Some(event) => return Err(Error::NeverPeaks { event, t_end }),
             }
@@ -198,7 +198,7 @@ pub fn simulate_with_progress(
         });
         let mut stop = None;
         for (t, event, q, qd) in events {
-            let stops = options.until.stops_at(event);
+            let stops = options.until.stops_at(&summary, event);
             if event == Event::FirstMax && !stops && !options.record {
                 // Only the midpoint is needed: no fluid solve.
                 summary.record_max(t, model.midpoint(&q, &qd).0);
