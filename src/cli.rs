@@ -17,9 +17,9 @@ use std::process::ExitCode;
     args_conflicts_with_subcommands = true
 )]
 pub struct Cli {
-    /// Output format.
-    #[arg(long, global = true, value_enum, default_value_t = Format::Table)]
-    pub format: Format,
+    /// Output format (default: table; for `sweep`, csv rows streamed as they are computed).
+    #[arg(long, global = true, value_enum)]
+    pub format: Option<Format>,
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -93,7 +93,8 @@ pub fn execute(cli: &Cli) -> Outcome {
         Ok(text) => Outcome::ok(text),
         Err(e) => Outcome::error(flagged(&e), if e.is_input() { 2 } else { 1 }),
     };
-    let verify = |args: &commands::verify::Args| match commands::verify::run(args, cli.format) {
+    let format = cli.format.unwrap_or(Format::Table);
+    let verify = |args: &commands::verify::Args| match commands::verify::run(args, format) {
         Ok((text, true)) => Outcome::ok(text),
         Ok((text, false)) => Outcome {
             stdout: text,
@@ -104,16 +105,18 @@ pub fn execute(cli: &Cli) -> Outcome {
     };
     let _ = crate::output::take_warnings();
     let mut out = match &cli.command {
-        Some(Command::Matrices(args)) => model(commands::matrices::run(args, cli.format)),
-        Some(Command::Statics(args)) => model(commands::statics::run(args, cli.format)),
-        Some(Command::Stability(args)) => model(commands::stability::run(args, cli.format)),
-        Some(Command::Simulate(args)) => model(commands::simulate::run(args, cli.format)),
-        Some(Command::Dimensional(args)) => model(commands::dimensional::run(args, cli.format)),
-        Some(Command::Convergence(args)) => model(commands::convergence::run(args, cli.format)),
-        Some(Command::Sweep(Sweep::Stability(args))) => match commands::stability::sweep(args) {
-            Ok(()) => Outcome::ok(String::new()),
-            Err((e, code)) => Outcome::error(e, code),
-        },
+        Some(Command::Matrices(args)) => model(commands::matrices::run(args, format)),
+        Some(Command::Statics(args)) => model(commands::statics::run(args, format)),
+        Some(Command::Stability(args)) => model(commands::stability::run(args, format)),
+        Some(Command::Simulate(args)) => model(commands::simulate::run(args, format)),
+        Some(Command::Dimensional(args)) => model(commands::dimensional::run(args, format)),
+        Some(Command::Convergence(args)) => model(commands::convergence::run(args, format)),
+        Some(Command::Sweep(Sweep::Stability(args))) => {
+            match commands::stability::sweep(args, cli.format.unwrap_or(Format::Csv)) {
+                Ok(()) => Outcome::ok(String::new()),
+                Err((e, code)) => Outcome::error(e, code),
+            }
+        }
         #[cfg(feature = "docs")]
         Some(Command::Docs(args)) => match docs::run(args, &in_process) {
             Ok(text) => Outcome::ok(text),
@@ -192,19 +195,71 @@ where
     }
 }
 
-/// Set by Ctrl-C: long runs (sweeps) stop after the row in progress, keeping every row
-/// already written, and exit 130. The handler is installed by [`main`] only.
+/// Set by Ctrl-C when the running command stops by itself at a safe point ([`cooperate`]):
+/// `sweep` stops after the row in progress, keeping every row already written, and exits 130.
+/// The handler is installed by [`main`] only.
 pub fn interrupt_flag() -> &'static std::sync::atomic::AtomicBool {
     static FLAG: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
     &FLAG
+}
+
+fn cooperative() -> &'static std::sync::atomic::AtomicBool {
+    static FLAG: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    &FLAG
+}
+
+/// The running command checks [`interrupt_flag`] itself and stops at a safe point.
+pub fn cooperate() {
+    cooperative().store(true, std::sync::atomic::Ordering::SeqCst);
+}
+
+/// Files being written (temporary names, renamed into place when complete): removed if Ctrl-C
+/// ends the process first, so an interrupted command leaves no half-written file.
+fn pending() -> &'static std::sync::Mutex<Vec<std::path::PathBuf>> {
+    static FILES: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+    &FILES
+}
+
+/// Write `text` to `path` through a temporary file in the same folder and a rename, so `path`
+/// is either the old file or the whole new one, also under Ctrl-C.
+pub fn write_atomically(path: &std::path::Path, text: &str) -> std::io::Result<()> {
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    if let Ok(mut p) = pending().lock() {
+        p.push(tmp.clone());
+    }
+    let result = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    if let Ok(mut p) = pending().lock() {
+        p.retain(|f| f != &tmp);
+    }
+    result
+}
+
+/// Ctrl-C: a cooperating command is told through [`interrupt_flag`]; any other command ends at
+/// once with status 130, after removing the files it had not finished writing.
+fn on_interrupt() {
+    use std::sync::atomic::Ordering;
+    interrupt_flag().store(true, Ordering::SeqCst);
+    if cooperative().load(Ordering::SeqCst) {
+        return;
+    }
+    if let Ok(p) = pending().lock() {
+        for f in p.iter() {
+            let _ = std::fs::remove_file(f);
+        }
+    }
+    eprintln!("\ninterrupted");
+    std::process::exit(130);
 }
 
 /// The binary's entry point.
 pub fn main() -> ExitCode {
     // Without a handler (e.g. no signal support) Ctrl-C simply ends the process; rows already
     // written are flushed either way.
-    let _ =
-        ctrlc::set_handler(|| interrupt_flag().store(true, std::sync::atomic::Ordering::Relaxed));
+    let _ = ctrlc::set_handler(on_interrupt);
     let outcome = run_args(std::env::args_os());
     // A closed pipe (e.g. `| head`) is not an error worth a panic.
     let _ = std::io::stdout()
@@ -229,6 +284,7 @@ const FLAGS: &[(&str, &str)] = &[
     ("rtol", "--rtol"),
     ("until", "--until"),
     ("dt", "--dt"),
+    ("n_max", "--n-max"),
     ("sample_dt", "--sample-dt"),
     ("modes", "--modes"),
     ("basis", "--basis"),

@@ -22,6 +22,8 @@ pub struct Table {
     pub rows: Vec<Vec<String>>,
     /// Columns aligned left in the plain form (text); the rest align right (numbers).
     pub left: Vec<usize>,
+    /// The file stem under `--out DIR` (`DIR/NAME.csv`).
+    pub name: String,
 }
 
 impl Table {
@@ -31,7 +33,23 @@ impl Table {
             header: header.iter().map(|s| s.to_string()).collect(),
             rows: Vec::new(),
             left: Vec::new(),
+            name: "table".into(),
         }
+    }
+
+    /// Name the table's file under `--out DIR`.
+    pub fn named(mut self, name: &str) -> Table {
+        self.name = name.to_string();
+        self
+    }
+
+    /// A tidy table of one row: `columns` as header, `values` as the row (a summary of
+    /// quantities as one observation).
+    pub fn one_row(name: &str, title: impl Into<String>, pairs: &[(&str, String)]) -> Table {
+        let mut t =
+            Table::new(title, &pairs.iter().map(|(k, _)| *k).collect::<Vec<_>>()).named(name);
+        t.push(pairs.iter().map(|(_, v)| v.clone()).collect());
+        t
     }
 
     /// Align the columns `cols` left in the plain form.
@@ -159,8 +177,45 @@ impl Table {
                 .map(|r| r.iter().map(|c| humanize_words(c)).collect())
                 .collect(),
             left: self.left.clone(),
+            name: self.name.clone(),
         }
     }
+}
+
+/// `--out DIR`: every tidy table of a command written as `DIR/NAME.csv` (one header, numeric
+/// columns, the parameters repeated on every row), through temporary files and a rename.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct OutDir {
+    /// Also write every table of the output as one tidy CSV file in this folder.
+    #[arg(long)]
+    pub out: Option<std::path::PathBuf>,
+}
+
+/// The output of a command with several tables: `human` tables for `table`/`md`, the first of
+/// the `tidy` ones for `csv` (one tidy table per output), JSON for `json`; with `--out DIR`
+/// every tidy table is also written to its own file.
+pub fn emit<T: Serialize>(
+    format: Format,
+    json_value: &T,
+    human: &[Table],
+    tidy: &[Table],
+    out: &OutDir,
+) -> Result<String, fluttering_runtime::Error> {
+    if let Some(dir) = &out.out {
+        let fail = |e: std::io::Error| fluttering_runtime::Error::Numerical {
+            what: "writing --out",
+            why: format!("{}: {e}", dir.display()),
+        };
+        std::fs::create_dir_all(dir).map_err(fail)?;
+        for t in tidy {
+            crate::cli::write_atomically(&dir.join(format!("{}.csv", t.name)), &t.csv())
+                .map_err(fail)?;
+        }
+    }
+    Ok(match format {
+        Format::Csv => tidy.first().map(Table::csv).unwrap_or_default(),
+        _ => render(format, json_value, human),
+    })
 }
 
 /// Render `tables` (table/md/csv) or `json_value` (json) in `format`.
@@ -187,7 +242,8 @@ pub fn render<T: Serialize>(format: Format, json_value: &T, tables: &[Table]) ->
             .map(Table::markdown)
             .collect::<Vec<_>>()
             .join("\n"),
-        Format::Csv => tables.iter().map(Table::csv).collect::<Vec<_>>().join("\n"),
+        // One tidy table per output: commands with several pass them through [`emit`].
+        Format::Csv => tables.first().map(Table::csv).unwrap_or_default(),
     }
 }
 

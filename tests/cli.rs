@@ -319,3 +319,209 @@ fn finite_stability_cross_checks_its_two_discretizations() {
     ]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// Ctrl-C (SIGINT) ends a long command within 2 s with status 130 (issue 14), whichever
+/// command it is: the claims table, the convergence study, a nonlinear run.
+#[test]
+fn sigint_stops_long_commands_with_130() {
+    for args in [
+        vec!["verify"],
+        vec!["convergence"],
+        vec![
+            "simulate", "--finite", "--lambda", "0.1", "--modes", "16", "--panels", "96",
+        ],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_fluttering"))
+            .args(&args)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("spawn");
+        std::thread::sleep(std::time::Duration::from_millis(400));
+        let sent = std::time::Instant::now();
+        let status = Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .expect("kill");
+        assert!(status.success());
+        let code = loop {
+            if let Some(s) = child.try_wait().expect("wait") {
+                break s.code();
+            }
+            assert!(
+                sent.elapsed().as_secs_f64() < 2.0,
+                "{args:?} still running 2 s after SIGINT"
+            );
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        assert_eq!(code, Some(130), "{args:?}");
+    }
+}
+
+/// Warnings are on stderr in the table format too, one line each, and in JSON's `warnings`.
+#[test]
+fn warnings_reach_stderr_in_every_format() {
+    let out = run(&["statics", "--delta", "0.5", "--v0-ratio", "0.1"]);
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.starts_with("warning: Delta = 0.5"), "{err}");
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("warning"));
+    let v = json(&["statics", "--delta", "0.5", "--v0-ratio", "0.1"]);
+    assert_eq!(v["warnings"].as_array().map(Vec::len), Some(1));
+    let out = run(&[
+        "stability",
+        "--about",
+        "2",
+        "--lambda",
+        "0.1",
+        "--delta",
+        "0.5",
+    ]);
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("--delta 0.5 is ignored without --finite")
+    );
+}
+
+/// Every error names its flag; misspellings get clap's suggestion; a numerical failure is not
+/// bad input.
+#[test]
+fn errors_name_their_flag() {
+    one_line_error(
+        &["stability", "--about", "2", "--lambda", "0.1", "--n", "1"],
+        "--n",
+    );
+    one_line_error(
+        &["simulate", "--lambda", "1", "--until", "never"],
+        "--until",
+    );
+    one_line_error(&["simulate", "--lambda", "1", "--rtol", "1"], "--rtol");
+    one_line_error(
+        &["simulate", "--finite", "--lambda", "1", "--modes", "99"],
+        "--modes",
+    );
+    one_line_error(&["simulate", "--lambda", "1", "--lamda", "2"], "'--lambda'");
+    one_line_error(&["stabilty"], "'stability'");
+}
+
+/// `docs` checks `--out` before computing, refuses a folder of something else, and `--check`
+/// on a missing folder says so.
+#[test]
+fn docs_checks_its_folder_first() {
+    let t = std::time::Instant::now();
+    one_line_error(&["docs", "--out", "/proc/no-such-place/x"], "--out");
+    assert!(
+        t.elapsed().as_secs_f64() < 1.0,
+        "computed before checking --out"
+    );
+    let dir = std::env::temp_dir().join(format!("fluttering-not-docs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+    one_line_error(&["docs", "--out", dir.to_str().unwrap()], "--force");
+    let missing = dir.join("missing");
+    one_line_error(
+        &["docs", "--check", "--out", missing.to_str().unwrap()],
+        "no folder",
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The default `simulate` reports both events of its summary.
+#[test]
+fn simulate_reports_both_events_by_default() {
+    for args in [
+        vec!["simulate", "--lambda", "25", "--n", "2"],
+        vec!["simulate", "--lambda", "0.1"],
+    ] {
+        let v = json(&args);
+        assert!(
+            v["t_peak"].is_f64() && v["midpoint_max"].is_f64(),
+            "{args:?}: {v}"
+        );
+    }
+}
+
+/// Every CSV is one tidy table: one header, every row as wide, numeric columns that parse (the
+/// text columns are named), no blank lines or second tables (issue 14).
+#[test]
+fn every_csv_is_one_tidy_table() {
+    let text_columns = [
+        "class",
+        "principal",
+        "branch",
+        "id",
+        "verdict",
+        "case",
+        "what",
+        "route",
+        "rule",
+        "label",
+        "kind",
+    ];
+    let commands: Vec<Vec<&str>> = vec![
+        vec!["stability", "--about", "2", "--lambda", "0.1"],
+        vec!["stability", "--about", "1", "--lambda", "0.1", "--n", "4"],
+        vec![
+            "stability",
+            "--finite",
+            "--about",
+            "2",
+            "--lambda",
+            "0.1",
+            "--delta",
+            "0.1",
+            "--modes",
+            "8",
+        ],
+        vec!["statics", "--delta", "0.01", "--v0-ratio", "0.5"],
+        vec!["statics", "--finite", "--delta", "0.1", "--v0-ratio", "0.5"],
+        vec!["convergence", "--n-max", "8"],
+        vec!["simulate", "--lambda", "100", "--n", "2"],
+        vec![
+            "sweep",
+            "stability",
+            "--about",
+            "2",
+            "--lambda-min",
+            "0.1",
+            "--lambda-max",
+            "10",
+            "--points",
+            "5",
+        ],
+        vec!["verify", "--only", "LIN-2"],
+    ];
+    for args in commands {
+        let mut a = args.clone();
+        a.extend(["--format", "csv"]);
+        let out = run(&a);
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8(out.stdout).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+        let mut rows = 0;
+        for line in lines {
+            assert!(!line.is_empty(), "{args:?}: a blank line (a second table?)");
+            // Quoted cells (free text) may hold commas; only check unquoted rows' widths.
+            if line.contains('"') {
+                rows += 1;
+                continue;
+            }
+            let cells: Vec<&str> = line.split(',').collect();
+            assert_eq!(cells.len(), header.len(), "{args:?}: {line}");
+            for (h, c) in header.iter().zip(&cells) {
+                if !text_columns.contains(h) && !c.is_empty() {
+                    assert!(
+                        c.parse::<f64>().is_ok(),
+                        "{args:?}: column {h}: {c:?} is not a number"
+                    );
+                }
+            }
+            rows += 1;
+        }
+        assert!(rows > 0, "{args:?}: no rows");
+    }
+}

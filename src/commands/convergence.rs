@@ -1,7 +1,7 @@
 //! `fluttering convergence`: sigma, omega and beta as N grows (M = N - 1 and M converged), and
 //! the effect of the paper's fluid-sum cut over lambda and L_y.
 
-use crate::output::{num, render, Format, Table};
+use crate::output::{num, Format, Table};
 use fluttering_runtime::convergence::{in_n, truncation_effect};
 use fluttering_runtime::Error;
 
@@ -13,9 +13,24 @@ pub struct Args {
     /// Chamber height L_y of the N study.
     #[arg(long, default_value_t = 2.0)]
     pub ly: f64,
+    #[command(flatten)]
+    pub out: crate::output::OutDir,
 }
 
+/// The largest `--n-max`: the study solves every power of two up to it at four lambdas with
+/// the fluid sum converged; N = 1024 takes about a minute, N = 4096 over an hour.
+pub const N_MAX: usize = 1024;
+
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
+    if !(2..=N_MAX).contains(&args.n_max) {
+        return Err(Error::OutOfRange {
+            name: "n_max",
+            value: args.n_max as f64,
+            range: format!(
+                "in 2..={N_MAX} (the study's time grows like N^3: N = 1024 takes about a minute)"
+            ),
+        });
+    }
     let mut ns = vec![2usize];
     while ns[ns.len() - 1] * 2 <= args.n_max.min(fluttering_derive::MAX_SHEET_MODES) {
         let next = ns[ns.len() - 1] * 2;
@@ -23,6 +38,22 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     }
     let mut rows = Vec::new();
     let mut tables = Vec::new();
+    let mut tidy = Table::new(
+        "convergence in N",
+        &[
+            "lambda",
+            "ly",
+            "n",
+            "sigma_paper_m",
+            "sigma_m_converged",
+            "m_converged",
+            "omega_paper_m",
+            "omega_m_converged",
+            "beta_paper_m",
+            "beta_m_converged",
+        ],
+    )
+    .named("convergence");
     for lambda in [1e-3, 0.1, 10.0, 1e3] {
         let r = in_n(&ns, lambda, args.ly)?;
         let mut t = Table::new(
@@ -39,6 +70,18 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
             ],
         );
         for row in &r {
+            tidy.push(vec![
+                num(lambda),
+                num(args.ly),
+                row.paper.n.to_string(),
+                num(row.paper.sigma),
+                num(row.converged.sigma),
+                row.converged.m.to_string(),
+                num(row.paper.omega),
+                num(row.converged.omega),
+                num(row.paper.beta),
+                num(row.converged.beta),
+            ]);
             t.push(vec![
                 row.paper.n.to_string(),
                 num(row.paper.sigma),
@@ -59,9 +102,26 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     let mut t = Table::new(
         "effect of the fluid-sum cut m <= N - 1 at N = 8 (relative changes against M converged)",
         &["L_y", "lambda", "T (max-norm)", "sigma", "omega", "beta"],
-    );
+    )
+    .named("truncation_effect");
     for e in &effect {
         t.push(vec![
+            num(e.ly),
+            num(e.lambda),
+            num(e.t),
+            num(e.sigma),
+            num(e.omega),
+            num(e.beta),
+        ]);
+    }
+    let mut effect_tidy = Table::new(
+        t.title.clone(),
+        &["n", "ly", "lambda", "t_max_norm", "sigma", "omega", "beta"],
+    )
+    .named("truncation_effect");
+    for e in &effect {
+        effect_tidy.push(vec![
+            "8".into(),
             num(e.ly),
             num(e.lambda),
             num(e.t),
@@ -77,7 +137,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         convergence: &'a [fluttering_runtime::convergence::ConvergenceRow],
         truncation_effect: &'a [fluttering_runtime::convergence::TruncationEffect],
     }
-    Ok(render(
+    crate::output::emit(
         format,
         &Out {
             ly: args.ly,
@@ -85,5 +145,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
             truncation_effect: &effect,
         },
         &tables,
-    ))
+        &[tidy, effect_tidy],
+        &args.out,
+    )
 }

@@ -1,7 +1,7 @@
 //! `fluttering stability` and `fluttering sweep stability` (sec. early-time).
 
 use super::ModelFlags;
-use crate::output::{num, render, Format, Table};
+use crate::output::{num, Format, Table};
 use fluttering_runtime::matrices::{AddedMass, ModalMatrices, Parity};
 use fluttering_runtime::stability::{compressibility, About, GrowthRates, Spectrum};
 use fluttering_runtime::{Coefficients, Error, Excess};
@@ -50,6 +50,8 @@ pub struct Args {
     /// do not depend on it).
     #[arg(long)]
     pub delta: Option<f64>,
+    #[command(flatten)]
+    pub out: crate::output::OutDir,
     /// Also solve the finite model in strong form (Chebyshev collocation of degree 2 x basis)
     /// and report its rate and the relative difference: the two discretizations' agreement.
     #[arg(long, requires = "finite")]
@@ -140,7 +142,45 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
     for (a, b) in s.shape.iter().step_by(4) {
         sh.push(vec![num(*a), num(*b)]);
     }
-    Ok(render(format, &out, &[t, sh]))
+    let meta = [
+        out.about.to_string(),
+        num(out.delta),
+        num(out.lambda),
+        num(out.ly),
+        res.modes.to_string(),
+        res.panels.to_string(),
+    ];
+    let mut shape = Table::new(
+        "eigenfunction",
+        &[
+            "about", "delta", "lambda", "ly", "modes", "panels", "s", "y_hat",
+        ],
+    )
+    .named("eigenfunction");
+    for (a, b) in &s.shape {
+        shape.push(meta.iter().cloned().chain([num(*a), num(*b)]).collect());
+    }
+    let summary = Table::one_row(
+        "summary",
+        "summary",
+        &[
+            ("about", meta[0].clone()),
+            ("delta", meta[1].clone()),
+            ("lambda", meta[2].clone()),
+            ("ly", meta[3].clone()),
+            ("modes", meta[4].clone()),
+            ("panels", meta[5].clone()),
+            ("rate", num(s.rate)),
+            ("mass_asymmetry", num(s.mass_asymmetry)),
+            ("beta", s.beta.map(num).unwrap_or_default()),
+            ("strong_form_rate", strong.map(num).unwrap_or_default()),
+            (
+                "discretization_difference",
+                difference.map(num).unwrap_or_default(),
+            ),
+        ],
+    );
+    crate::output::emit(format, &out, &[t, sh], &[shape, summary], &args.out)
 }
 
 #[derive(Serialize)]
@@ -239,7 +279,58 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         };
         e.push(vec![num(m.mu), s, format!("{:?}", m.class).to_lowercase()]);
     }
-    Ok(render(format, &out, &[t, e]))
+    // Tidy tables: the parameters on every row, growth rates as real and imaginary parts.
+    let meta = |row: &mut Vec<String>| {
+        row.splice(
+            0..0,
+            [
+                out.about.to_string(),
+                num(out.lambda),
+                num(out.ly),
+                out.n.to_string(),
+                out.fluid_modes.to_string(),
+            ],
+        );
+    };
+    let meta_cols = ["about", "lambda", "ly", "n", "fluid_modes"];
+    let cols = |extra: &[&'static str]| -> Vec<&'static str> {
+        meta_cols.iter().chain(extra).copied().collect()
+    };
+    let mut eig = Table::new(
+        "eigenvalues",
+        &cols(&["mu", "sigma_re", "sigma_im", "class", "principal"]),
+    )
+    .named("eigenvalues");
+    for mode in spectrum.modes() {
+        let mut row = vec![
+            num(mode.mu),
+            num(mode.sigma.re),
+            num(mode.sigma.im),
+            format!("{:?}", mode.class).to_lowercase(),
+            (std::ptr::eq(mode, principal)).to_string(),
+        ];
+        meta(&mut row);
+        eig.push(row);
+    }
+    let mut amp = Table::new("eigenvector", &cols(&["k", "amplitude"])).named("eigenvector");
+    for (i, a) in out.amplitudes.iter().enumerate() {
+        let mut row = vec![(i + 1).to_string(), num(*a)];
+        meta(&mut row);
+        amp.push(row);
+    }
+    let mut summary = vec![
+        ("about", out.about.to_string()),
+        ("lambda", num(out.lambda)),
+        ("ly", num(out.ly)),
+        ("n", out.n.to_string()),
+        ("fluid_modes", out.fluid_modes.to_string()),
+    ];
+    summary.push(("sigma", out.sigma.map(num).unwrap_or_default()));
+    summary.push(("omega", out.omega.map(num).unwrap_or_default()));
+    summary.push(("class", format!("{:?}", principal.class).to_lowercase()));
+    summary.push(("beta", out.beta.map(num).unwrap_or_default()));
+    let summary = Table::one_row("summary", "summary", &summary);
+    crate::output::emit(format, &out, &[t, e], &[eig, amp, summary], &args.out)
 }
 
 #[derive(clap::Args, Debug)]
@@ -278,7 +369,11 @@ fn parse_shard(s: &str, points: usize) -> Result<std::ops::Range<usize>, String>
 
 /// Streams `lambda,sigma` (or `lambda,omega`) rows to stdout, flushed one by one, with a
 /// progress line on stderr when it is a terminal. Errors are (message, exit status).
-pub fn sweep(args: &SweepArgs) -> Result<(), (String, u8)> {
+/// CSV streams its rows as they are computed; the other formats collect them and print once
+/// at the end (an interrupted table sweep prints the rows done so far).
+pub fn sweep(args: &SweepArgs, format: Format) -> Result<(), (String, u8)> {
+    // Rows are flushed one by one: Ctrl-C stops after the row in progress.
+    crate::cli::cooperate();
     let bad = |e: Error| (format!("{e}"), 2u8);
     let (lo, hi) = (args.lambda_min, args.lambda_max);
     if !(lo.is_finite() && lo > 0.0) {
@@ -316,19 +411,43 @@ pub fn sweep(args: &SweepArgs) -> Result<(), (String, u8)> {
     let delta = Excess::new(0.01).map_err(bad)?;
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
-    let header = if about == About::Second {
-        "lambda,sigma"
+    let name = if about == About::Second {
+        "sigma"
     } else {
-        "lambda,omega"
+        "omega"
     };
-    if writeln!(out, "{header}").and_then(|_| out.flush()).is_err() {
+    let stream = format == Format::Csv;
+    if stream
+        && writeln!(out, "lambda,{name}")
+            .and_then(|_| out.flush())
+            .is_err()
+    {
         return Ok(());
     }
+    let mut rows: Vec<(f64, f64)> = Vec::new();
+    let finish = |rows: &[(f64, f64)], out: &mut std::io::StdoutLock| {
+        if stream {
+            return;
+        }
+        let mut t = Table::new(
+            format!("sweep about mode {}, L_y = {}", about.mode(), args.model.ly),
+            &["lambda", name],
+        );
+        for (l, v) in rows {
+            t.push(vec![num(*l), num(*v)]);
+        }
+        let json: Vec<serde_json::Value> = rows
+            .iter()
+            .map(|(l, v)| serde_json::json!({"lambda": l, name: v}))
+            .collect();
+        let _ = write!(out, "{}", crate::output::render(format, &json, &[t]));
+    };
     let progress = std::io::stderr().is_terminal();
     let total = range.len();
     let interrupted = crate::cli::interrupt_flag();
     for (done, i) in range.enumerate() {
         if interrupted.load(std::sync::atomic::Ordering::Relaxed) {
+            finish(&rows, &mut out);
             return Err((
                 format!("interrupted after {done} of {total} rows (every row written is complete)"),
                 130,
@@ -354,7 +473,9 @@ pub fn sweep(args: &SweepArgs) -> Result<(), (String, u8)> {
         }
         .map_err(|e| (format!("lambda = {lambda}: {e}"), 1u8))?;
         // A closed pipe ends the sweep quietly; every row written so far is complete.
-        if writeln!(out, "{lambda:e},{value:e}")
+        if !stream {
+            rows.push((lambda, value));
+        } else if writeln!(out, "{lambda:e},{value:e}")
             .and_then(|_| out.flush())
             .is_err()
         {
@@ -367,5 +488,6 @@ pub fn sweep(args: &SweepArgs) -> Result<(), (String, u8)> {
     if progress {
         eprintln!();
     }
+    finish(&rows, &mut out);
     Ok(())
 }

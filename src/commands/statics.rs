@@ -1,7 +1,7 @@
 //! `fluttering statics`: the static equilibrium holding a volume difference (sec. recap-static).
 
 use super::Volume;
-use crate::output::{num, render, Format, Table};
+use crate::output::{num, Format, Table};
 use fluttering_runtime::statics::{v_critical, Branch, StaticState};
 use fluttering_runtime::{Error, Truncation};
 use serde::Serialize;
@@ -17,6 +17,8 @@ pub struct Args {
     /// small-amplitude model picks for v_du(0)) instead of the small-amplitude model.
     #[arg(long)]
     pub finite: bool,
+    #[command(flatten)]
+    pub out: crate::output::OutDir,
 }
 
 #[derive(Serialize)]
@@ -80,7 +82,40 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
     for [s, x, y] in &out.shape {
         sh.push(vec![num(*s), num(*x), num(*y)]);
     }
-    Ok(render(format, &out, &[t, sh]))
+    let branch = format!("{:?}", out.branch).to_lowercase();
+    let meta = [
+        num(out.delta),
+        num(out.v0),
+        out.degree.to_string(),
+        branch.clone(),
+    ];
+    let mut shape =
+        Table::new("shape", &["delta", "v0", "degree", "branch", "s", "x", "y"]).named("shape");
+    for [s, x, y] in &out.shape {
+        shape.push(
+            meta.iter()
+                .cloned()
+                .chain([num(*s), num(*x), num(*y)])
+                .collect(),
+        );
+    }
+    let summary = Table::one_row(
+        "summary",
+        "summary",
+        &[
+            ("delta", num(out.delta)),
+            ("v0", num(out.v0)),
+            ("degree", out.degree.to_string()),
+            ("branch", branch),
+            ("fx", num(out.fx)),
+            ("fy", num(out.fy)),
+            ("p_ud", num(out.p_ud)),
+            ("energy", num(out.energy)),
+            ("v_du", num(out.v_du)),
+            ("newton_iterations", out.newton_iterations.to_string()),
+        ],
+    );
+    crate::output::emit(format, &out, &[t, sh], &[shape, summary], &args.out)
 }
 
 #[derive(Serialize)]
@@ -138,5 +173,39 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     for (i, a) in out.amplitudes.iter().enumerate() {
         t.push(vec![format!("A_{}", i + 1), num(*a)]);
     }
-    Ok(render(format, &out, &[t]))
+    let branch = format!("{:?}", out.branch).to_lowercase();
+    let meta = [
+        num(out.delta),
+        num(out.v0),
+        out.n.to_string(),
+        branch.clone(),
+    ];
+    let mut amp = Table::new(
+        "amplitudes",
+        &["delta", "v0", "n", "branch", "k", "amplitude"],
+    )
+    .named("amplitudes");
+    for (i, a) in out.amplitudes.iter().enumerate() {
+        amp.push(
+            meta.iter()
+                .cloned()
+                .chain([(i + 1).to_string(), num(*a)])
+                .collect(),
+        );
+    }
+    let summary = Table::one_row(
+        "summary",
+        "summary",
+        &[
+            ("delta", num(out.delta)),
+            ("v0", num(out.v0)),
+            ("n", out.n.to_string()),
+            ("branch", branch),
+            ("fx", num(out.fx)),
+            ("p_ud", num(out.p_ud)),
+            ("energy", num(out.energy)),
+            ("v_cr", num(out.v_cr)),
+        ],
+    );
+    crate::output::emit(format, &out, &[t], &[summary, amp], &args.out)
 }
