@@ -54,7 +54,15 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         ],
     )
     .named("convergence");
-    for lambda in [1e-3, 0.1, 10.0, 1e3] {
+    let on_terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    for (i, lambda) in [1e-3, 0.1, 10.0, 1e3].into_iter().enumerate() {
+        if on_terminal {
+            eprint!(
+                "\rconvergence: lambda {} of 4, N up to {}",
+                i + 1,
+                ns[ns.len() - 1]
+            );
+        }
         let r = in_n(&ns, lambda, args.ly)?;
         let mut t = Table::new(
             format!("convergence in N, lambda = {lambda}, L_y = {}", args.ly),
@@ -95,6 +103,9 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         }
         tables.push(t);
         rows.extend(r);
+    }
+    if on_terminal {
+        eprint!("\rconvergence: the fluid-sum cut at N = 8{:20}\r", "");
     }
     let lambdas = [1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0, 1e3];
     let lys = [0.5, 1.0, 2.0, 5.0];

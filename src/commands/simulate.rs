@@ -3,7 +3,7 @@
 
 use super::{ModelFlags, Volume};
 use crate::output::{num, render, Format, Table};
-use fluttering_runtime::dynamics::{simulate, Options, Sample, Summary, Until};
+use fluttering_runtime::dynamics::{simulate_with_progress, Options, Sample, Summary, Until};
 use fluttering_runtime::finite::dynamics as finite;
 use fluttering_runtime::matrices::ModalMatrices;
 use fluttering_runtime::Error;
@@ -104,7 +104,31 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         sample_dt: args.sample_dt,
         ..Options::default()
     };
-    let (summary, samples) = simulate(&m, v0, options)?;
+    let n_modes = tr.sheet_modes();
+    // The explicit step is bounded by the stiffest bending mode (~pi^2 N^2): measured 3.6 s to
+    // t_p at N = 64, lambda = 0.1, growing like N^4.
+    let estimate = 3.6 * (n_modes as f64 / 64.0).powi(4);
+    let mut warnings = Vec::new();
+    if estimate > 30.0 && args.until.parse::<f64>().is_err() {
+        warnings.push(format!(
+            "N = {n_modes}: expect about {} s to the event (the explicit step is bounded by the stiffest bending mode, ~pi^2 N^2; 3.6 s at N = 64, growing like N^4)",
+            crate::output::short(estimate.round())
+        ));
+    }
+    let warnings = crate::output::warnings(warnings);
+    let on_terminal = std::io::stderr().is_terminal();
+    let mut last = std::time::Instant::now();
+    let mut progress = |t: f64, bound: f64| {
+        if on_terminal && last.elapsed().as_secs_f64() > 0.25 {
+            eprint!("\rsimulation: t = {t:.4} (bound {bound:.4})");
+            last = std::time::Instant::now();
+        }
+    };
+    let result = simulate_with_progress(&m, v0, options, &mut progress);
+    if on_terminal {
+        eprint!("\r{:60}\r", "");
+    }
+    let (summary, samples) = result?;
     let samples = to_peak(&args.until, &summary, samples);
     let n = tr.sheet_modes();
     let setup = Setup {
@@ -121,7 +145,10 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         v0: v0.get(),
         until: &args.until,
         rtol: Some(args.rtol),
-        warnings: crate::output::warnings(v0.delta().warning()),
+        warnings: warnings
+            .into_iter()
+            .chain(crate::output::warnings(v0.delta().warning()))
+            .collect(),
     };
     let title = format!(
         "simulation, N = {n}, lambda = {}, L_y = {}, Delta = {}, v_du(0) = {}",

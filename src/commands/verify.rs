@@ -123,7 +123,7 @@ fn progress_run(cases: &[Case], only: Option<&str>) -> Report {
     }
     let bar = indicatif::ProgressBar::new(0).with_style(
         indicatif::ProgressStyle::with_template(
-            "verify {bar:30} {pos}/{len} checks run, {elapsed}",
+            "verify {bar:30} {pos}/{len} (claim, case) runs, {elapsed}",
         )
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );

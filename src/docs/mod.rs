@@ -70,8 +70,20 @@ fn check_out(args: &Args) -> Result<(), (String, u8)> {
 
 /// Every generated file: (path relative to the docs directory, contents).
 pub fn generate(cli: pages::Cli) -> Result<Vec<(String, String)>, String> {
+    let on_terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let say = |what: &str| {
+        if on_terminal {
+            eprint!("\rdocs: {what:40}");
+        }
+    };
+    say("figures (the model runs behind them)");
     let figures = figures::all().map_err(|e| format!("figures: {e}"))?;
+    say("pages (the claims registry, the guide's commands)");
     let mut files = pages::pages(&figures, cli)?;
+    say("");
+    if on_terminal {
+        eprint!("\r");
+    }
     for f in figures {
         files.push((format!("figures/{}", f.file), f.svg));
     }

@@ -92,7 +92,7 @@ fn claims_page(
             "| {} | {} | {} | {} |",
             c.id,
             links.join(", "),
-            c.statement.replace('|', "/"),
+            c.statement.replace('|', "\\|"),
             verdict(c.id).map(|v| v.as_str()).unwrap_or("-")
         );
     }
@@ -142,12 +142,12 @@ fn claims_page(
                 e.id,
                 e.verdict.as_str(),
                 e.case,
-                e.what.replace('|', "/"),
+                e.what.replace('|', "\\|"),
                 num(e.closed_form),
                 num(e.numeric),
                 num(e.rel_err),
-                e.rule.replace('|', "/"),
-                e.route.replace('|', "/")
+                e.rule.replace('|', "\\|"),
+                e.route.replace('|', "\\|")
             );
         }
         let _ = writeln!(s);
@@ -361,13 +361,18 @@ fn labels_page(registry: &[claims::Claim], report: &claims::Report) -> String {
         for c in registry.iter().filter(|c| labels_of(c.labels).contains(&l)) {
             let _ = writeln!(s, "- claim {}: {}", c.id, c.statement);
         }
-        let mut ids: Vec<&str> = report
+        let mut ids: Vec<&str> = Vec::new();
+        for e in report
             .claims
             .iter()
+            .chain(&report.beyond_the_paper)
+            .chain(&report.diagnostics)
             .filter(|e| labels_of(&e.label).contains(&l))
-            .map(|e| e.id.as_str())
-            .collect();
-        ids.dedup();
+        {
+            if !ids.contains(&e.id.as_str()) {
+                ids.push(e.id.as_str());
+            }
+        }
         if !ids.is_empty() {
             let _ = writeln!(s, "- checks: {}", ids.join(", "));
         }

@@ -249,6 +249,17 @@ pub fn simulate(
     v0: InitialVolume,
     options: Options,
 ) -> Result<(Summary, Vec<Sample>), Error> {
+    simulate_with_progress(m, v0, options, &mut |_, _| {})
+}
+
+/// [`simulate`], calling `progress(t, bound)` after every accepted step (`bound` is the stop
+/// time, or for the events the bounded time within which they must occur).
+pub fn simulate_with_progress(
+    m: &ModalMatrices,
+    v0: InitialVolume,
+    options: Options,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<(Summary, Vec<Sample>), Error> {
     let delta = v0.delta();
     let mut model = ModalSystem::new(m, delta)?;
     let n = model.sheet_modes();
@@ -307,6 +318,7 @@ pub fn simulate(
             }
         }
         solver.step(&mut model, t_end)?;
+        progress(solver.x(), t_end);
         let end = solver.y().to_vec();
         // Drifts, before projection.
         let e = model.energies(&end[..n], &end[n..]).total;
