@@ -55,7 +55,7 @@ pub fn pages(figures: &[Figure], cli: Cli) -> Result<Vec<(String, String)>, Stri
         ("guide.md".into(), guide_page(cli)?),
         ("convergence.md".into(), format!("{HEADER}# Convergence in N and the fluid-sum cut\n\nOutput of `fluttering convergence --format md`.\n\n{}", cli(&["convergence", "--format", "md"])?)),
         ("SUMMARY.md".into(), "# Summary\n\n- [Guide](guide.md)\n- [Claims](claims.md)\n- [Equation labels](labels.md)\n- [Figures](figures.md)\n- [Matrices](matrices.md)\n- [Convergence](convergence.md)\n- [Derivations](derivations.md)\n".into()),
-        ("book.toml".into(), "[book]\ntitle = \"fluttering\"\nsrc = \".\"\n\n[build]\nbuild-dir = \"../target/book\"\n\n[output.html]\nmathjax-support = true\n".into()),
+        ("book.toml".into(), include_str!("templates/book.toml").into()),
     ])
 }
 
