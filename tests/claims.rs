@@ -185,3 +185,22 @@ fn every_check_fails_under_its_own_mutation() {
         g.uncited.join("\n")
     );
 }
+
+/// The registry runs its (claim, case) jobs on rayon's threads; every result is computed by
+/// one thread and assembled in order, so the report is bit-identical to a one-thread run.
+#[test]
+fn parallel_verdicts_are_bit_identical_to_one_thread() {
+    let cases = claims::default_cases();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| claims::run(&cases, None));
+    let many = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .unwrap()
+        .install(|| claims::run(&cases, None));
+    let text = |r: &claims::Report| serde_json::to_string(r).unwrap();
+    assert_eq!(text(&one), text(&many));
+}

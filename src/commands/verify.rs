@@ -127,7 +127,7 @@ fn progress_run(cases: &[Case], only: Option<&str>) -> Report {
         )
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let report = claims::run_with_progress(cases, only, &mut |done, total| {
+    let report = claims::run_with_progress(cases, only, &|done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     });

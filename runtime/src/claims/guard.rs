@@ -87,56 +87,79 @@ pub fn guard(cases: &[Case], only: Option<&str>) -> GuardReport {
 
 /// Run the guard over `claims` (the registry's, or a downstream crate's own) on `cases`.
 pub fn guard_claims(claims: &[Claim], cases: &[Case]) -> GuardReport {
+    use rayon::prelude::*;
+    // One job per (claim, case), each on one thread: the mutation is thread-local and set
+    // inside the job, so jobs run in parallel without seeing each other's perturbations.
+    let jobs: Vec<(&Claim, Case)> = claims
+        .iter()
+        .flat_map(|c| {
+            super::cases_of(c, cases)
+                .into_iter()
+                .map(move |case| (c, case))
+        })
+        .collect();
+    let parts: Vec<GuardReport> = jobs
+        .par_iter()
+        .with_max_len(1)
+        .map(|(claim, case)| guard_one(claim, case))
+        .collect();
     let mut out = GuardReport::default();
-    for claim in claims {
-        for case in super::cases_of(claim, cases) {
-            let Ok(entries) = run_one(claim, &case) else {
-                continue;
+    for p in parts {
+        out.caught.extend(p.caught);
+        out.survived.extend(p.survived);
+        out.uncited.extend(p.uncited);
+        out.statements.extend(p.statements);
+    }
+    out
+}
+
+/// The guard on one claim and case.
+fn guard_one(claim: &Claim, case: &Case) -> GuardReport {
+    let mut out = GuardReport::default();
+    let Ok(entries) = run_one(claim, case) else {
+        return out;
+    };
+    // One re-run per (closed form, factor) of this claim and case.
+    let mut runs: Vec<(&'static str, f64, Option<Vec<Entry>>)> = Vec::new();
+    for (i, e) in entries.iter().enumerate() {
+        // Counted checks, and the project's own closed forms checked beyond the paper.
+        let guarded = e.kind == Kind::Check || (e.kind == Kind::Beyond && !e.cites.is_empty());
+        if !guarded || e.verdict == Verdict::Fails {
+            continue;
+        }
+        if e.cites.is_empty() {
+            if e.statement {
+                out.statements.push(key(e));
+            } else {
+                out.uncited.push(key(e));
+            }
+            continue;
+        }
+        let Some(f) = factor(e) else {
+            out.statements.push(key(e));
+            continue;
+        };
+        for &id in &e.cites {
+            if !runs.iter().any(|(k, g, _)| *k == id && *g == f) {
+                let mutated = with_mutation(id, f, || run_one(claim, case)).ok();
+                runs.push((id, f, mutated));
+            }
+            let after = runs
+                .iter()
+                .find(|(k, g, _)| *k == id && *g == f)
+                .and_then(|(_, _, m)| m.as_ref())
+                .and_then(|m| m.get(i).filter(|m| m.id == e.id).map(|m| m.verdict));
+            let mutant = Mutant {
+                check: key(e),
+                closed_form: id,
+                factor: f,
+                before: e.verdict,
+                after,
             };
-            // One re-run per (closed form, factor) of this claim and case.
-            let mut runs: Vec<(&'static str, f64, Option<Vec<Entry>>)> = Vec::new();
-            for (i, e) in entries.iter().enumerate() {
-                // Counted checks, and the project's own closed forms checked beyond the paper.
-                let guarded =
-                    e.kind == Kind::Check || (e.kind == Kind::Beyond && !e.cites.is_empty());
-                if !guarded || e.verdict == Verdict::Fails {
-                    continue;
-                }
-                if e.cites.is_empty() {
-                    if e.statement {
-                        out.statements.push(key(e));
-                    } else {
-                        out.uncited.push(key(e));
-                    }
-                    continue;
-                }
-                let Some(f) = factor(e) else {
-                    out.statements.push(key(e));
-                    continue;
-                };
-                for &id in &e.cites {
-                    if !runs.iter().any(|(k, g, _)| *k == id && *g == f) {
-                        let mutated = with_mutation(id, f, || run_one(claim, &case)).ok();
-                        runs.push((id, f, mutated));
-                    }
-                    let after = runs
-                        .iter()
-                        .find(|(k, g, _)| *k == id && *g == f)
-                        .and_then(|(_, _, m)| m.as_ref())
-                        .and_then(|m| m.get(i).filter(|m| m.id == e.id).map(|m| m.verdict));
-                    let mutant = Mutant {
-                        check: key(e),
-                        closed_form: id,
-                        factor: f,
-                        before: e.verdict,
-                        after,
-                    };
-                    if after == Some(e.verdict) {
-                        out.survived.push(mutant);
-                    } else {
-                        out.caught.push(mutant);
-                    }
-                }
+            if after == Some(e.verdict) {
+                out.survived.push(mutant);
+            } else {
+                out.caught.push(mutant);
             }
         }
     }

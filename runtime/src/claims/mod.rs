@@ -604,14 +604,15 @@ fn severity(e: &Entry) -> f64 {
 
 /// Run the registry (or the claims whose id starts with `only`) on `cases`.
 pub fn run(cases: &[Case], only: Option<&str>) -> Report {
-    run_with_progress(cases, only, &mut |_, _| {})
+    run_with_progress(cases, only, &|_, _| {})
 }
 
-/// [`run`], calling `progress(done, total)` after each (claim, case).
+/// [`run`], calling `progress(done, total)` after each (claim, case) (from whichever thread
+/// finished it).
 pub fn run_with_progress(
     cases: &[Case],
     only: Option<&str>,
-    progress: &mut dyn FnMut(usize, usize),
+    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Report {
     let registry: Vec<Claim> = registry()
         .into_iter()
@@ -622,16 +623,42 @@ pub fn run_with_progress(
 
 /// Run `claims` (your own, [`custom`], or a selection of the registry's) on `cases`.
 pub fn run_claims(claims: &[Claim], cases: &[Case]) -> Report {
-    run_claims_with_progress(claims, cases, &mut |_, _| {})
+    run_claims_with_progress(claims, cases, &|_, _| {})
 }
 
 /// [`run_claims`] with progress.
+///
+/// The (claim, case) runs are independent and go to rayon's threads; each is computed whole
+/// by one thread and the results are assembled in registry order, so the report is
+/// bit-identical to a one-thread run (`RAYON_NUM_THREADS=1`; tested).
 pub fn run_claims_with_progress(
     registry: &[Claim],
     cases: &[Case],
-    progress: &mut dyn FnMut(usize, usize),
+    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Report {
+    use rayon::prelude::*;
     let total: usize = registry.iter().map(|c| cases_of(c, cases).len()).sum();
+    let jobs: Vec<(usize, Case)> = registry
+        .iter()
+        .enumerate()
+        .flat_map(|(i, c)| cases_of(c, cases).into_iter().map(move |case| (i, case)))
+        .collect();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    // One job per leaf: a few jobs (the nonlinear runs of FIN-3..5) take most of the time, and
+    // rayon's default splitting left them on one thread (3.4 s instead of 1.8 s).
+    let mut results: Vec<Result<Vec<Entry>, Error>> = jobs
+        .par_iter()
+        .with_max_len(1)
+        .map(|(i, case)| {
+            let r = run_one(&registry[*i], case);
+            progress(
+                done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
+                total,
+            );
+            r
+        })
+        .collect();
+    let mut results = results.drain(..);
     let mut report = Report {
         claims: Vec::new(),
         summary: Vec::new(),
@@ -639,11 +666,11 @@ pub fn run_claims_with_progress(
         beyond_the_paper: Vec::new(),
         errors: Vec::new(),
     };
-    let mut done = 0;
     for claim in registry {
         let mut counted: Vec<Entry> = Vec::new();
         for case in cases_of(claim, cases) {
-            match run_one(claim, &case) {
+            let result = results.next().expect("one result per job");
+            match result {
                 Ok(entries) => {
                     for e in entries {
                         match e.kind {
@@ -657,8 +684,6 @@ pub fn run_claims_with_progress(
                     .errors
                     .push((claim.id.to_string(), case.label(), e.to_string())),
             }
-            done += 1;
-            progress(done, total);
         }
         if let Some(verdict) = counted.iter().map(|e| e.verdict).max() {
             let worst = counted
