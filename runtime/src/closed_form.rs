@@ -102,6 +102,9 @@ pub mod ids {
     pub const EXACT_PEAK_CONSTANT: &str = "scaling-sigma-tp: exact N = 2 constant (derived)";
     /// The constant the printed integral eq. sigma-tp-analytic gives, 1.8912 (derived here).
     pub const INTEGRAL_PEAK_CONSTANT: &str = "sigma-tp-analytic: its constant (derived)";
+    /// The colour-bar ranges of figure flow-pressures-2nd-mode: speed [0.98, 2.94], pressure
+    /// [-78, 78].
+    pub const PRINTED_COLOUR_BARS: &str = "printed: flow-pressures-2nd-mode colour bars";
     /// $v_{du}^{cr}$ (sec. recap-static).
     pub const V_CRITICAL: &str = "recap-static: v_cr";
     /// $\sqrt{2\Delta/3}$ (sec. recap-static).

@@ -26,6 +26,7 @@ pub(super) fn claims() -> Vec<Claim> {
         Claim { id: "DYN-7", labels: "maximum-ave-pud", statement: "pbar_ud(t_p) = -432 pi^5 L_y Delta^(1/2)/(9 pi^3 lambda + 128 tanh(pi L_y/2)); figure values ~ -200 and ~ -1; limits", scope: Scope::PerCase, run: std::sync::Arc::new(dyn7) },
         Claim { id: "DYN-8", labels: "pud-vs-vdu-moderate", statement: "fluid-dominated: the dynamic pbar-v relation follows the static one except near the transition", scope: Scope::Global, run: std::sync::Arc::new(dyn8) },
         Claim { id: "DYN-9", labels: "ysh-half-two-lambda", statement: "the two-mode solution and N = 3 agree up to the first maximum of y(1/2, t)", scope: Scope::Global, run: std::sync::Arc::new(dyn9) },
+        Claim { id: "DYN-10", labels: "pud-vs-vdu-moderate", statement: "pbar_ud starts positive (negative feedback), vanishes once, and is negative at t_p (positive feedback)", scope: Scope::Global, run: std::sync::Arc::new(dyn10) },
     ]
 }
 
@@ -468,4 +469,77 @@ pub(super) fn first_maxima(
         .route(format!("both runs integrated ({versus}), the time of the first maximum located on each run's interpolant"))
         .statement(),
     ])
+}
+
+/// The sign history of $\bar p_{ud}(t)$ up to $t_p$ on the dense output (N = 2, $\Delta = 0.01$,
+/// $L_y = 2$, $v_{du}(0) = 0.01v_{du}^{cr}$), in both regions.
+fn dyn10(_: &Case) -> Result<Vec<Entry>, Error> {
+    let mut out = Vec::new();
+    for lambda in [0.01, 100.0] {
+        let m = ModalMatrices::new(Truncation::new(2)?, Chamber::new(lambda, 2.0)?);
+        let (s, samples) = simulate(
+            &m,
+            InitialVolume::from_ratio(Excess::new(0.01)?, 0.01)?,
+            Options {
+                record: true,
+                sample_dt: Some(1e-3 / stability::growth_rate_n2(lambda, 2.0)),
+                ..Options::default()
+            },
+        )?;
+        let tp = need(s.t_peak, "t_p")?;
+        let p: Vec<f64> = samples
+            .iter()
+            .filter(|x| x.t > 0.0 && x.t <= tp)
+            .map(|x| x.p_bar)
+            .collect();
+        let changes = p
+            .windows(2)
+            .filter(|w| w[0] > 0.0 && w[1] <= 0.0 || w[0] < 0.0 && w[1] >= 0.0)
+            .count();
+        let label = format!(
+            "lambda={lambda}, L_y=2, Delta=0.01, N=2, {} dense samples to t_p",
+            p.len()
+        );
+        let route = "DOP853 integration of eq. eom-An (N = 2) sampled every 1e-3/sigma on its dense output up to t_p";
+        out.push(
+            entry(
+                "DYN-10a",
+                "pud-vs-vdu-moderate",
+                &label,
+                "starts positive: -pbar_ud at the first sample <= 0",
+                Rule::Bound,
+                0.0,
+                -p[0],
+            )
+            .route(route)
+            .statement(),
+        );
+        out.push(
+            entry(
+                "DYN-10b",
+                "pud-vs-vdu-moderate",
+                &label,
+                "one sign change before t_p: |changes - 1| <= 0",
+                Rule::Bound,
+                0.0,
+                (changes as f64 - 1.0).abs(),
+            )
+            .route(route)
+            .statement(),
+        );
+        out.push(
+            entry(
+                "DYN-10c",
+                "pud-vs-vdu-moderate",
+                &label,
+                "negative at t_p: pbar_ud(t_p) <= 0",
+                Rule::Bound,
+                0.0,
+                need(s.p_bar_peak, "t_p")?,
+            )
+            .route(route)
+            .statement(),
+        );
+    }
+    Ok(out)
 }

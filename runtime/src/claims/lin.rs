@@ -27,6 +27,9 @@ pub(super) fn claims() -> Vec<Claim> {
         Claim { id: "LIN-8", labels: "omega-1st-mode-N2", statement: "omega = 2 sqrt(3) pi^2/sqrt(1 + 128 tanh(pi L_y/2)/(9 pi^3 lambda)); N = 8 'almost does not alter' it; its limits", scope: Scope::PerCase, run: std::sync::Arc::new(lin8) },
         Claim { id: "LIN-9", labels: "LS-2nd-mode (footnote)", statement: "for L_y >> 1 the N = 2 frequency branch is preempted by another branch", scope: Scope::Global, run: std::sync::Arc::new(lin9) },
         Claim { id: "LIN-10", labels: "flow-pressure-1st-mode", statement: "the mean pressure difference vanishes for the lowest first-mode oscillation while it is even", scope: Scope::Global, run: std::sync::Arc::new(lin10) },
+        Claim { id: "LIN-11", labels: "flow-pressures-2nd-mode", statement: "the maximum velocity of the fluid is obtained at the sheet's center (lambda = 0.1, N >= 3)", scope: Scope::Global, run: std::sync::Arc::new(lin11) },
+        Claim { id: "LIN-12", labels: "flow-pressures-2nd-mode", statement: "the sheet moves upwards towards the higher pressure field", scope: Scope::Global, run: std::sync::Arc::new(lin12) },
+        Claim { id: "LIN-13", labels: "flow-pressures-2nd-mode", statement: "colour bars at Delta = 0.01, lambda = 0.1, L_y = 2: speed [0.98, 2.94], pressure [-78, 78]", scope: Scope::Global, run: std::sync::Arc::new(lin13) },
     ]
 }
 
@@ -653,4 +656,148 @@ fn lin10(_: &Case) -> Result<Vec<Entry>, Error> {
         );
     }
     Ok(out)
+}
+
+/// The unstable eigenmode's flow at N = 8 (lambda = 0.1, L_y = 2), normalized y_hat(1/2) = 1:
+/// the potentials of the velocity sigma A and of the acceleration sigma^2 A.
+fn eigenmode_flow(n: usize) -> Result<(fields::Flow, fields::Flow, f64), Error> {
+    let tr = Truncation::new(n)?;
+    let m = ModalMatrices::new(tr, Chamber::new(0.1, 2.0)?);
+    let p = principal(&m, About::Second)?;
+    let sigma = p.sigma.re;
+    let c = Coefficients::new(tr);
+    let v: Vec<f64> = p.amplitudes.iter().map(|a| sigma * a).collect();
+    let acc: Vec<f64> = p.amplitudes.iter().map(|a| sigma * sigma * a).collect();
+    Ok((
+        fields::Flow::new(&c, 2.0, &v),
+        fields::Flow::new(&c, 2.0, &acc),
+        sigma,
+    ))
+}
+
+fn lin11(_: &Case) -> Result<Vec<Entry>, Error> {
+    let mut out = Vec::new();
+    for n in [3, 8] {
+        let (flow, _, _) = eigenmode_flow(n)?;
+        let (mut best, mut at) = (0.0f64, (0.0, 0.0));
+        for i in 0..=200 {
+            for j in 0..=200 {
+                let (x, y) = (i as f64 / 200.0, -1.0 + j as f64 / 100.0);
+                let side = if y >= 0.0 {
+                    fields::Side::Upper
+                } else {
+                    fields::Side::Lower
+                };
+                let [u, v] = flow.velocity(x, y, side);
+                if u.hypot(v) > best {
+                    best = u.hypot(v);
+                    at = (x, y);
+                }
+            }
+        }
+        let distance = (at.0 - 0.5).hypot(at.1);
+        out.push(
+            entry("LIN-11", "flow-pressures-2nd-mode", &format!("lambda=0.1, L_y=2, N={n}, 201 x 201 grid"), &format!("distance of the fastest point ({:.3}, {:.3}) from the sheet's center (1/2, 0), at most one grid step", at.0, at.1), Rule::Bound, 0.01, distance)
+                .route("the eigenmode's potentials of eq. phi-i-after-min (velocity sigma y_hat) sampled on the whole chamber")
+                .statement(),
+        );
+    }
+    Ok(out)
+}
+
+fn lin12(_: &Case) -> Result<Vec<Entry>, Error> {
+    let (_, accel, _) = eigenmode_flow(8)?;
+    // p_i = -phi_i,t/lambda; the sheet's y_hat(1/2) = 1 > 0 grows: it moves up.
+    let p = |side| -accel.potential(0.5, 0.0, side) / 0.1;
+    let (up, down) = (p(fields::Side::Upper), p(fields::Side::Lower));
+    Ok(vec![entry("LIN-12", "flow-pressures-2nd-mode", "lambda=0.1, L_y=2, N=8, x = 1/2", &format!("the rising sheet's center has the higher pressure above it: -(p_u - p_d) <= 0 (p_u = {up:.2}, p_d = {down:.2})"), Rule::Bound, 0.0, -(up - down))
+        .route("the eigenmode's pressures -phi_t/lambda on both faces of the sheet at x = 1/2")
+        .statement()])
+}
+
+/// The colour-bar ranges of figure flow-pressures-2nd-mode, from the finite-Delta linear
+/// stability (the caption's model) at Delta = 0.01: speed and pressure of the principal
+/// eigenmode (y_hat(1/2) = 1) on a 99 x 101 grid of the chamber, off the sheet by 0.04 (the
+/// boundary integral's field is not resolved closer).
+fn lin13(_: &Case) -> Result<Vec<Entry>, Error> {
+    use crate::finite::stability::{FiniteProblem, Kinematics, Resolution};
+    let d = Excess::new(0.01)?;
+    let problem = FiniteProblem::new(
+        d,
+        2.0,
+        About::Second,
+        Resolution::STABILITY,
+        Kinematics::Consistent,
+    )?;
+    let s = problem.at(0.1)?;
+    let lx = 1.0 - d.get();
+    let mut pts = Vec::new();
+    for i in 1..100 {
+        for j in 0..=100 {
+            let (x, y) = (lx * i as f64 / 100.0, -1.0 + j as f64 / 50.0);
+            let base = d.get().sqrt() / PI * (2.0 * PI * x / lx).sin();
+            if (y - base).abs() > 0.04 {
+                pts.push((x, y));
+            }
+        }
+    }
+    let f = problem.fields(&s, 0.1, &pts);
+    let speed = |q: &crate::small::fields::FieldPoint| s.rate * q.u.hypot(q.v);
+    let (lo, hi) = f.iter().fold((f64::INFINITY, 0.0f64), |(a, b), q| {
+        (a.min(speed(q)), b.max(speed(q)))
+    });
+    let (plo, phi) = f
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+            (a.min(q.p), b.max(q.p))
+        });
+    let label = "Delta=0.01, lambda=0.1, L_y=2, finite-Delta Rayleigh-Ritz (32 modes, 160 panels), 9999-point grid off the sheet by 0.04";
+    let route = "finite-Delta linear stability (elastica base state, boundary-integral fluid), the principal eigenmode's flow sigma grad phi and pressure -(sigma^2/lambda)(phi - phi_ref) on a grid";
+    let printed = |v: f64| claimed(ids::PRINTED_COLOUR_BARS, v);
+    Ok(vec![
+        entry(
+            "LIN-13a",
+            "flow-pressures-2nd-mode",
+            label,
+            "speed colour bar, Low: the paper's 0.98 vs the slowest point",
+            Rule::Decimal { unit: 0.01 },
+            printed(0.98),
+            lo,
+        )
+        .route(route)
+        .cites(&[ids::PRINTED_COLOUR_BARS]),
+        entry(
+            "LIN-13b",
+            "flow-pressures-2nd-mode",
+            label,
+            "speed colour bar, High: the paper's 2.94 vs the fastest point (off the sheet by 0.04)",
+            Rule::Decimal { unit: 0.01 },
+            printed(2.94),
+            hi,
+        )
+        .route(route)
+        .cites(&[ids::PRINTED_COLOUR_BARS]),
+        entry(
+            "LIN-13c",
+            "flow-pressures-2nd-mode",
+            label,
+            "pressure colour bar, High: the paper's 78 vs the largest pressure",
+            Rule::Decimal { unit: 1.0 },
+            printed(78.0),
+            phi,
+        )
+        .route(route)
+        .cites(&[ids::PRINTED_COLOUR_BARS]),
+        entry(
+            "LIN-13d",
+            "flow-pressures-2nd-mode",
+            label,
+            "pressure colour bar, Low: the paper's -78 vs the smallest pressure",
+            Rule::Decimal { unit: 1.0 },
+            printed(-78.0),
+            plo,
+        )
+        .route(route)
+        .cites(&[ids::PRINTED_COLOUR_BARS]),
+    ])
 }
