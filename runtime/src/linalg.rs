@@ -34,40 +34,54 @@ pub struct PencilEigen {
 
 /// $K x = \mu M x$ for symmetric $K$ and symmetric positive definite $M$: Cholesky
 /// $M = LL^T$, the symmetric $L^{-1}KL^{-T}$ by two triangular solves (no explicit inverse),
-/// its eigen-decomposition (at most [`MAX_SWEEPS`] sweeps), and $x = L^{-T}y$ by one more.
-/// `what` names the caller in the typed errors: [`Error::NotPositiveDefinite`] when $M$ is not
-/// definite, [`Error::NotConverged`] when the eigen-solve runs out of sweeps.
+/// its eigen-decomposition, and $x = L^{-T}y$ by one more. The dense steps are faer's (its
+/// Cholesky, triangular solves and self-adjoint eigen-solver run at LAPACK's speed in pure Rust;
+/// the divide-and-conquer eigen-solver converges by construction, so no sweep bound is needed
+/// there). `what` names the caller in the typed errors: [`Error::NotPositiveDefinite`] when $M$
+/// is not definite, [`Error::NotConverged`] when the eigen-solve fails.
 pub fn symmetric_pencil(
     k: &DMatrix<f64>,
     mass: &DMatrix<f64>,
     what: &'static str,
 ) -> Result<PencilEigen, Error> {
-    let l = mass
-        .clone()
-        .cholesky()
-        .ok_or(Error::NotPositiveDefinite { what })?
-        .l();
-    let singular = || Error::NotPositiveDefinite { what };
-    let linv_k = l.solve_lower_triangular(k).ok_or_else(singular)?;
-    let a = l
-        .solve_lower_triangular(&linv_k.transpose())
-        .ok_or_else(singular)?;
-    let eig =
-        nalgebra::SymmetricEigen::try_new((&a + a.transpose()) * 0.5, f64::EPSILON, MAX_SWEEPS)
-            .ok_or(Error::NotConverged {
-                what,
-                iterations: MAX_SWEEPS,
-            })?;
-    let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
-    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
-    let y = eig.eigenvectors.select_columns(&order);
-    let vectors = l
-        .transpose()
-        .solve_upper_triangular(&y)
-        .ok_or_else(singular)?;
+    use faer::linalg::triangular_solve::{
+        solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+    };
+    use faer::{Mat, Par, Side};
+    let n = k.nrows();
+    if mass.iter().chain(k.iter()).any(|v| !v.is_finite()) {
+        return Err(Error::NotPositiveDefinite { what });
+    }
+    let to_faer = |m: &DMatrix<f64>| Mat::<f64>::from_fn(n, n, |i, j| m[(i, j)]);
+    let llt = to_faer(mass)
+        .llt(Side::Lower)
+        .map_err(|_| Error::NotPositiveDefinite { what })?;
+    let l = llt.L();
+    // A = L^-1 K L^-T: solve L Y = K, then L A = Y^T.
+    let mut y = to_faer(k);
+    solve_lower_triangular_in_place(l, y.as_mut(), Par::Seq);
+    let mut a = y.transpose().to_owned();
+    solve_lower_triangular_in_place(l, a.as_mut(), Par::Seq);
+    let a = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
+    let eig = a
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|_| Error::NotConverged {
+            what,
+            iterations: MAX_SWEEPS,
+        })?;
+    // x = L^-T y, eigenvalues already ascending.
+    let mut x = eig.U().to_owned();
+    solve_upper_triangular_in_place(l.transpose(), x.as_mut(), Par::Seq);
+    let values = DVector::from_iterator(n, (0..n).map(|i| eig.S()[i]));
+    if values.iter().any(|v| !v.is_finite()) {
+        return Err(Error::NotConverged {
+            what,
+            iterations: MAX_SWEEPS,
+        });
+    }
     Ok(PencilEigen {
-        values: DVector::from_iterator(order.len(), order.iter().map(|&i| eig.eigenvalues[i])),
-        vectors,
+        values,
+        vectors: DMatrix::from_fn(n, n, |i, j| x[(i, j)]),
     })
 }
 

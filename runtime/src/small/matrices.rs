@@ -80,22 +80,16 @@ impl AddedMass {
     fn assemble(coefficients: Coefficients, ly: f64) -> AddedMass {
         let t = coefficients.truncation();
         let (n, m_max) = (t.sheet_modes(), t.fluid_modes());
-        let mut g = DMatrix::zeros(n, n);
-        for m in 0..=m_max {
-            let weight = fluid_piece_weight(&coefficients, m, ly);
-            // W(n, m) != 0 only for n + m odd, i.e. index n - 1 of the parity of m.
-            let parity = if m % 2 == 0 {
-                Parity::Odd
-            } else {
-                Parity::Even
-            };
-            for i in parity.indices(n) {
-                let wi = weight * coefficients.w(i + 1, m);
-                for k in (i..n).step_by(2) {
-                    g[(i, k)] += wi * coefficients.w(k + 1, m);
-                }
-            }
-        }
+        // G = W diag(weight) W^T with W(n, m) the modal weights: one matrix product (faer's,
+        // at BLAS speed) instead of M + 1 rank-one updates. W(n, m) = 0 exactly for n + m even,
+        // so the odd-even entries come out exact zeros.
+        let w = faer::Mat::<f64>::from_fn(n, m_max + 1, |i, m| coefficients.w(i + 1, m));
+        let weights: Vec<f64> = (0..=m_max)
+            .map(|m| fluid_piece_weight(&coefficients, m, ly))
+            .collect();
+        let wc = faer::Mat::<f64>::from_fn(n, m_max + 1, |i, m| w[(i, m)] * weights[m]);
+        let product = &wc * w.transpose();
+        let mut g = DMatrix::from_fn(n, n, |i, k| product[(i, k)]);
         // Exactly symmetric: the lower triangle is the upper one.
         g.fill_lower_triangle_with_upper_triangle();
         AddedMass {
