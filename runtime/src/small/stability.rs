@@ -112,12 +112,13 @@ fn solve_block(
     let kr = z.transpose() * DMatrix::from_diagonal(k) * &z;
     let tr = z.transpose() * t * &z;
     let eig = symmetric_pencil(&kr, &tr, "linear stability")?;
-    Ok(eig
-        .vectors
-        .column_iter()
-        .map(|x_r| {
-            let mu = x_r.dot(&(&kr * x_r)) / x_r.dot(&(&tr * x_r));
-            (mu, &z * x_r)
+    // All Rayleigh quotients and the lift to full coordinates by three matrix products.
+    let (kx, tx, x) = (&kr * &eig.vectors, &tr * &eig.vectors, &z * &eig.vectors);
+    Ok((0..eig.vectors.ncols())
+        .map(|j| {
+            let v = eig.vectors.column(j);
+            let mu = v.dot(&kx.column(j)) / v.dot(&tx.column(j));
+            (mu, x.column(j).into_owned())
         })
         .collect())
 }
@@ -138,6 +139,8 @@ impl Spectrum {
         let c_full: Vec<f64> = (0..n).map(|i| m.c()[i] * a0[i]).collect();
         let k_full: Vec<f64> = (0..n).map(|i| m.v()[i] - about.fx() * m.c()[i]).collect();
         let mut modes = Vec::with_capacity(n);
+        let cc: f64 = c_full.iter().map(|c| c * c).sum();
+        let tc = m.t() * DVector::from_column_slice(&c_full);
         for (parity, idx) in blocks(&c_full) {
             let t = m.t().select_rows(&idx).select_columns(&idx);
             let k = DVector::from_iterator(idx.len(), idx.iter().map(|&i| k_full[i]));
@@ -174,12 +177,11 @@ impl Spectrum {
                 for a in amplitudes.iter_mut() {
                     *a /= scale;
                 }
-                // F_bar from the component along c: c^T (K - mu T) x / c^T c.
-                let cc: f64 = c_full.iter().map(|c| c * c).sum();
-                let x = DVector::from_column_slice(&amplitudes);
-                let r = DVector::from_iterator(n, (0..n).map(|i| k_full[i] * amplitudes[i]))
-                    - m.t() * &x * mu;
-                let fx_bar = c_full.iter().zip(r.iter()).map(|(c, r)| c * r).sum::<f64>() / cc;
+                // F_bar from the component along c: c^T (K - mu T) x / c^T c, with T c formed
+                // once (T is symmetric), so each mode costs O(N).
+                let kx: f64 = (0..n).map(|i| c_full[i] * k_full[i] * amplitudes[i]).sum();
+                let tcx: f64 = (0..n).map(|i| tc[i] * amplitudes[i]).sum();
+                let fx_bar = (kx - mu * tcx) / cc;
                 modes.push(Eigenmode {
                     mu,
                     sigma: Complex64::new(-mu, 0.0).sqrt(),
