@@ -51,3 +51,37 @@ fn every_formula_is_math_and_matrices_keep_their_rows() {
     assert!(matrices > 10, "only {matrices} matrices found");
     assert!(formulas > 100, "only {formulas} formulas found");
 }
+
+/// The labels page's list of the paper's labels is the paper's: every `\label` once, and no
+/// label without a check has no reason (checked when the paper is beside the repository, as in
+/// CI and the developers' checkouts).
+#[test]
+fn the_label_list_is_the_papers() {
+    let paper = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/paper/fluttering-induced-flow.tex"
+    );
+    let Ok(tex) = std::fs::read_to_string(paper) else {
+        eprintln!("the paper is not beside the repository: skipped");
+        return;
+    };
+    let mut in_paper: Vec<&str> = tex
+        .split("\\label{")
+        .skip(1)
+        .filter_map(|rest| rest.split('}').next())
+        .collect();
+    in_paper.sort();
+    in_paper.dedup();
+    let list = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/src/docs/templates/paper_labels.tsv"
+    ))
+    .unwrap();
+    let mut listed: Vec<&str> = list
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.is_empty())
+        .filter_map(|l| l.split('\t').next())
+        .collect();
+    listed.sort();
+    assert_eq!(listed, in_paper);
+}

@@ -346,35 +346,69 @@ fn finite_lin_section() -> Result<String, fluttering_runtime::Error> {
     Ok(s)
 }
 
+/// Every `\label` of the paper (`templates/paper_labels.tsv`, compared with the paper by a
+/// test): the claims and checks citing it, or why it has none.
 fn labels_page(registry: &[claims::Claim], report: &claims::Report) -> String {
     let mut s = String::from(HEADER);
-    let _ = writeln!(s, "# Equation labels\n\nThe paper's `\\label{{}}` names, with the claims and checks that cite them.\n");
-    let mut labels: Vec<String> = registry
+    let _ = writeln!(s, "# Equation labels\n\nEvery `\\label{{}}` of the paper, with the claims and checks that cite it, or the reason it has none.\n");
+    let paper: Vec<(&str, &str, &str)> = include_str!("templates/paper_labels.tsv")
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.is_empty())
+        .filter_map(|l| {
+            let mut f = l.split('\t');
+            Some((f.next()?, f.next().unwrap_or(""), f.next().unwrap_or("")))
+        })
+        .collect();
+    let entries: Vec<&claims::Entry> = report
+        .claims
+        .iter()
+        .chain(&report.beyond_the_paper)
+        .chain(&report.diagnostics)
+        .collect();
+    // Labels the registry cites that the paper's list does not hold (sub-labels written by the
+    // registry, e.g. lin-eqn-app-epsilon0-1) follow the paper's.
+    let mut extra: Vec<String> = registry
         .iter()
         .flat_map(|c| labels_of(c.labels))
-        .chain(report.claims.iter().flat_map(|e| labels_of(&e.label)))
+        .chain(entries.iter().flat_map(|e| labels_of(&e.label)))
+        .filter(|l| !paper.iter().any(|(p, _, _)| p == l))
         .collect();
-    labels.sort();
-    labels.dedup();
-    for l in labels {
-        let _ = writeln!(s, "<a id=\"{}\"></a>\n\n## {l}\n", slug(&l));
-        for c in registry.iter().filter(|c| labels_of(c.labels).contains(&l)) {
+    extra.sort();
+    extra.dedup();
+    let all: Vec<(String, String, String)> = paper
+        .iter()
+        .map(|(l, k, r)| (l.to_string(), k.to_string(), r.to_string()))
+        .chain(
+            extra
+                .into_iter()
+                .map(|l| (l, "cited by the registry".into(), String::new())),
+        )
+        .collect();
+    for (l, kind, reason) in all {
+        let _ = writeln!(s, "<a id=\"{}\"></a>\n\n## {l}\n\n({kind})\n", slug(&l));
+        let claims: Vec<&claims::Claim> = registry
+            .iter()
+            .filter(|c| labels_of(c.labels).contains(&l))
+            .collect();
+        for c in &claims {
             let _ = writeln!(s, "- claim {}: {}", c.id, c.statement);
         }
         let mut ids: Vec<&str> = Vec::new();
-        for e in report
-            .claims
-            .iter()
-            .chain(&report.beyond_the_paper)
-            .chain(&report.diagnostics)
-            .filter(|e| labels_of(&e.label).contains(&l))
-        {
+        for e in entries.iter().filter(|e| labels_of(&e.label).contains(&l)) {
             if !ids.contains(&e.id.as_str()) {
                 ids.push(e.id.as_str());
             }
         }
         if !ids.is_empty() {
             let _ = writeln!(s, "- checks: {}", ids.join(", "));
+        }
+        if claims.is_empty() && ids.is_empty() {
+            let why = if reason.is_empty() {
+                "no check yet"
+            } else {
+                reason.as_str()
+            };
+            let _ = writeln!(s, "- not checked: {why}");
         }
         let _ = writeln!(s);
     }
