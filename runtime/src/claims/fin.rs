@@ -23,6 +23,7 @@ pub(super) fn claims() -> Vec<Claim> {
         Claim { id: "FIN-4", labels: "ysh-half-two-lambda", statement: "the two-mode solution tracks the nonlinear model up to the first maximum", scope: Scope::Global, run: std::sync::Arc::new(fin4) },
         Claim { id: "FIN-5", labels: "energies-Ek-Ef, maximum-ave-pud", statement: "nonlinear energies and pbar at t_p agree with the closed forms", scope: Scope::Global, run: std::sync::Arc::new(fin5) },
         Claim { id: "FIN-6", labels: "bc-fluid-chamber1", statement: "the appendix's linearized kinematic condition (sigma y_hat + phi_x y_x = phi_y) is consistent", scope: Scope::Global, run: std::sync::Arc::new(fin6) },
+        Claim { id: "FIN-7", labels: "energy-der-1, energy-der-4", statement: "the fluid's energy changes at the rate int (p_u - p_d) x_t . n_d ds, and the sheet's at minus that rate", scope: Scope::Global, run: std::sync::Arc::new(fin7) },
     ]
 }
 
@@ -312,5 +313,63 @@ fn fin6(_: &Case) -> Result<Vec<Entry>, Error> {
         entry("FIN-6b", "bc-fluid-chamber1", "lambda=0.01, L_y=2, Delta in [0.001, 0.1]", &format!("with the printed condition omega must still fall with Delta (paper's figure sigma-1st-mode): it rises {:.4} -> {:.4}", printed[0], printed[3]), Rule::Bound, 0.0, -min_increment(&printed.iter().map(|x| -x).collect::<Vec<_>>()))
             .route("finite-Delta Rayleigh-Ritz with the printed kinematic condition at four Delta")
             .statement(),
+    ])
+}
+
+/// Eqs. energy-der-4 and energy-der-1 in the nonlinear model, at the recorded step nearest the
+/// middle of a run to t_p (lambda = 0.1, where the fluid takes most of the energy): the energy
+/// rates by central differences of the run's energies over the neighbouring RK4 steps, against
+/// the power of the pointwise Bernoulli pressure jump, q_dot . Q(p_u - p_d).
+fn fin7(_: &Case) -> Result<Vec<Entry>, Error> {
+    let lambda = 0.1;
+    let run = nonlinear_run(lambda, 0.01, Until::Peak, true)?;
+    let k = run.samples.len() / 2;
+    let (a, b, c) = (&run.samples[k - 1], &run.samples[k], &run.samples[k + 1]);
+    let dt = c.t - a.t;
+    let fluid_rate = (c.energies.fluid - a.energies.fluid) / dt;
+    let sheet = |s: &crate::run::Sample| s.energies.sheet_kinetic + s.energies.sheet_potential;
+    let sheet_rate = (sheet(c) - sheet(a)) / dt;
+    let model = dynamics::Model::new(
+        Excess::new(NONLINEAR_DELTA)?,
+        Chamber::new(lambda, 2.0)?,
+        dynamics::Resolution::COARSE,
+    )?;
+    let q = crate::nalgebra::DVector::from_column_slice(&b.a);
+    let qd = crate::nalgebra::DVector::from_column_slice(&b.da);
+    let ev = model.evaluate(&q, &qd)?;
+    let power = qd.dot(&model.pressure_force(&q, &ev.pressure_jump));
+    let label = format!(
+        "lambda={lambda}, L_y=2, Delta=0.01, nonlinear (8/48/48), t = {:.4} of t_p = {:.4}",
+        b.t,
+        run.summary.t_peak.unwrap_or(f64::NAN)
+    );
+    let route = "central differences of the nonlinear run's energies over two RK4 steps, against the power of the Bernoulli pressure jump at the middle step";
+    let rule = Rule::Identity {
+        rtol: 1e-3,
+        why: "central differences over two steps: O(dt^2) with dt = 1/omega_max",
+    };
+    Ok(vec![
+        entry(
+            "FIN-7a",
+            "energy-der-4",
+            &label,
+            "dE_f/dt vs int (p_u - p_d) x_t . n_d ds",
+            rule,
+            power,
+            fluid_rate,
+        )
+        .route(route)
+        .statement(),
+        entry(
+            "FIN-7b",
+            "energy-der-1",
+            &label,
+            "d(E_sh^k + E_sh^p)/dt vs -int (p_u - p_d) x_t . n_d ds",
+            rule,
+            -power,
+            sheet_rate,
+        )
+        .route(route)
+        .statement(),
     ])
 }
