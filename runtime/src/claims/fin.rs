@@ -316,14 +316,16 @@ fn fin6(_: &Case) -> Result<Vec<Entry>, Error> {
     ])
 }
 
-/// Eqs. energy-der-4 and energy-der-1 in the nonlinear model, at the recorded step nearest the
-/// middle of a run to t_p (lambda = 0.1, where the fluid takes most of the energy): the energy
+/// Eqs. energy-der-4 and energy-der-1 in the nonlinear model, at the recorded step before the
+/// end of a run to t = 0.65, about half of t_p (lambda = 0.1, where the fluid takes most of the
+/// energy): the energy
 /// rates by central differences of the run's energies over the neighbouring RK4 steps, against
 /// the power of the pointwise Bernoulli pressure jump, q_dot . Q(p_u - p_d).
 fn fin7(_: &Case) -> Result<Vec<Entry>, Error> {
     let lambda = 0.1;
-    let run = nonlinear_run(lambda, 0.01, Until::Peak, true)?;
-    let k = run.samples.len() / 2;
+    let run = nonlinear_run(lambda, 0.01, Until::Time(0.65), true)?;
+    // Three steps of the full size (the last step is cut to end at t = 0.65).
+    let k = run.samples.len() - 3;
     let (a, b, c) = (&run.samples[k - 1], &run.samples[k], &run.samples[k + 1]);
     let dt = c.t - a.t;
     let fluid_rate = (c.energies.fluid - a.energies.fluid) / dt;
@@ -339,9 +341,8 @@ fn fin7(_: &Case) -> Result<Vec<Entry>, Error> {
     let ev = model.evaluate(&q, &qd)?;
     let power = qd.dot(&model.pressure_force(&q, &ev.pressure_jump));
     let label = format!(
-        "lambda={lambda}, L_y=2, Delta=0.01, nonlinear (8/48/48), t = {:.4} of t_p = {:.4}",
-        b.t,
-        run.summary.t_peak.unwrap_or(f64::NAN)
+        "lambda={lambda}, L_y=2, Delta=0.01, nonlinear (8/48/48), t = {:.4} (t_p = 1.31)",
+        b.t
     );
     let route = "central differences of the nonlinear run's energies over two RK4 steps, against the power of the Bernoulli pressure jump at the middle step";
     let rule = Rule::Identity {
