@@ -274,8 +274,11 @@ impl FiniteProblem {
         let (phi_ref, _) = self
             .op
             .field(mu_jump.as_slice(), &self.normals, self.reference);
+        // Each point is independent: evaluated on rayon's threads, collected in order (the
+        // same values as one thread).
+        use rayon::prelude::*;
         points
-            .iter()
+            .par_iter()
             .map(|&(x, y)| {
                 let (phi, [u, v]) = self.op.field(mu_jump.as_slice(), &self.normals, (x, y));
                 crate::small::fields::FieldPoint {
