@@ -274,6 +274,17 @@ pub fn short(x: f64) -> String {
     }
 }
 
+/// `values` for people: those below the round-off of their scale (1e-13 of the largest) shown
+/// as 0, as an amplitude that vanishes by symmetry comes out ~1e-18 (tables only; JSON and CSV
+/// keep every digit).
+pub fn chop(values: &[f64]) -> Vec<f64> {
+    let scale = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    values
+        .iter()
+        .map(|&v| if v.abs() <= 1e-13 * scale { 0.0 } else { v })
+        .collect()
+}
+
 /// A number as printed in tables: shortest round-trip form.
 pub fn num(x: f64) -> String {
     if x == 0.0 {

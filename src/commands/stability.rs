@@ -139,8 +139,9 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         t.push(vec!["relative difference".into(), num(d)]);
     }
     let mut sh = Table::new("eigenfunction y_hat(s)", &["s", "y_hat"]);
-    for (a, b) in s.shape.iter().step_by(4) {
-        sh.push(vec![num(*a), num(*b)]);
+    let y_hat: Vec<f64> = s.shape.iter().map(|&(_, y)| y).collect();
+    for (i, y) in crate::output::chop(&y_hat).iter().enumerate().step_by(4) {
+        sh.push(vec![num(s.shape[i].0), num(*y)]);
     }
     let meta = [
         out.about.to_string(),
@@ -264,7 +265,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
             .map(num)
             .unwrap_or_else(|| "null (pbar_ud = 0)".into()),
     ]);
-    for (i, a) in out.amplitudes.iter().enumerate() {
+    for (i, a) in crate::output::chop(&out.amplitudes).iter().enumerate() {
         t.push(vec![format!("A_{}", i + 1), num(*a)]);
     }
     let mut e = Table::new(

@@ -170,7 +170,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     ] {
         t.push(vec![k.into(), num(v)]);
     }
-    for (i, a) in out.amplitudes.iter().enumerate() {
+    for (i, a) in crate::output::chop(&out.amplitudes).iter().enumerate() {
         t.push(vec![format!("A_{}", i + 1), num(*a)]);
     }
     let branch = format!("{:?}", out.branch).to_lowercase();
