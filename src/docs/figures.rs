@@ -847,7 +847,7 @@ fn peak_time(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
     let b = fig(
         "tp-vs-lambda-b.svg",
         "tp-vs-lambda",
-        format!("sigma t_p against v_du(0)/v_cr at lambda = 100: N = 2 simulations (circles) and the nonlinear model (triangles; FIN-3 fits its c) against eq. scaling-sigma-tp with the paper's c = 2.9, the Discussion's c = 2 and the c = {:.4} derived from eq. sigma-tp-analytic (DYN-4). {NONLINEAR_NOTE}", moderate::derived_peak_constant()),
+        format!("sigma t_p against v_du(0)/v_cr at lambda = 100: N = 2 simulations (circles) and the nonlinear model (triangles; FIN-3 fits its c) against eq. scaling-sigma-tp with the exact constant of the N = 2 dynamics c(100, 2) = {:.4} (derived here, DYN-4b; the simulations sit on it), the paper's c = 2.9, the Discussion's c = 2 and the c = {:.4} of the printed integral eq. sigma-tp-analytic (DYN-4). {NONLINEAR_NOTE}", moderate::peak_constant(100.0, LY), moderate::derived_peak_constant()),
         Chart {
             title: "peak-time law (lambda = 100)".into(),
             x_label: "v_du(0)/v_cr".into(),
@@ -859,7 +859,8 @@ fn peak_time(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
                 Series::new("nonlinear", fin, Style::Triangles, BLUE_),
                 Series::new("c = 2.9 (paper)", law(moderate::PAPER_PEAK_CONSTANT), Style::Dashed, RED_),
                 Series::new("c = 2 (eq. exp-sigma-tp-2)", law(2.0), Style::Dashed, GREEN_),
-                Series::new("c = 1.891 (derived)", law(moderate::derived_peak_constant()), Style::Solid, PURPLE_),
+                Series::new("c = 1.891 (printed integral)", law(moderate::derived_peak_constant()), Style::Dashed, PURPLE_),
+                Series::new("c exact (N = 2 dynamics)", law(moderate::peak_constant(100.0, LY)), Style::Solid, BLACK_),
             ],
             legend: Legend::UpperRight,
         },
