@@ -6,10 +6,16 @@ Tasks (same as benches/model.rs):
   sweep8   sigma about the second mode for 1000 log-spaced lambdas in [1e-3, 1e3], N = 8, L_y = 2
   sweep64  the same at N = 64
   sims     200 simulations to t_p at N = 2 (rtol 1e-10, events), lambdas log-spaced in [1e-3, 1e3]
-  big      one stability solve about the second mode at N = 512
+  big      the whole stability solve about the second mode at N = 512 (null_space, every
+           eigenpair of the projected pencil, the eigenvector's volume), BLAS on one thread
 """
 import json
+import os
 import time
+
+# BLAS on one thread, as the Rust side uses one core per task (set before numpy loads BLAS).
+for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(var, "1")
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -28,12 +34,12 @@ def w_matrix(n, m):
 
 
 def mass_matrix(n, lam, ly):
+    """T = I/4 + W diag(coef) W^T: one matrix product, as a NumPy user writes it."""
     m = n - 1
     w = w_matrix(n, m)
-    t = 0.25 * np.eye(n) + ly / (2 * lam) * np.outer(w[:, 0], w[:, 0])
-    for k in range(1, m + 1):
-        t += 2 / (PI * k * lam) * np.tanh(PI * k * ly / 2) * np.outer(w[:, k], w[:, k])
-    return t
+    k = np.arange(1, m + 1)
+    coef = np.concatenate(([ly / 2], 2 / (PI * k) * np.tanh(PI * k * ly / 2))) / lam
+    return 0.25 * np.eye(n) + (w * coef) @ w.T
 
 
 def growth_rate(n, lam, ly):
@@ -91,8 +97,29 @@ def sims(count=200):
     return [simulate(lam) for lam in np.logspace(-3, 3, count)]
 
 
+def full_stability(n, lam, ly, delta=0.01):
+    """The whole linear stability about the second mode as a researcher writes it with SciPy:
+    the constraint's tangent space by null_space, every eigenpair of the projected pencil by
+    eigh, the growth rate, the eigenvector and its volume and mean pressure (beta)."""
+    from scipy.linalg import null_space
+
+    nn = np.arange(1, n + 1)
+    v = PI**4 / 4 * nn**4
+    c = PI**2 / 4 * nn**2
+    a0 = np.zeros(n)
+    a0[1] = delta**0.5 / PI
+    kdiag = v - 4 * PI**2 * c
+    z = null_space((c * a0)[None, :])
+    t = mass_matrix(n, lam, ly)
+    mu, y = eigh(z.T @ (kdiag[:, None] * z), z.T @ t @ z)
+    x = z @ y[:, 0]
+    sigma = np.sqrt(-mu[0])
+    volume = 2 * np.sum(x * (1 - (-1.0) ** nn) / (PI * nn))
+    return sigma, volume
+
+
 def big():
-    return growth_rate(512, 0.1, 2.0)
+    return full_stability(512, 0.1, 2.0)
 
 
 def kernel_lu(n=64, lx=0.99, ly=2.0, terms=12):
