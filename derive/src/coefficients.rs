@@ -90,6 +90,20 @@ pub fn w(n: usize, m: usize) -> Exact {
     exact(rational.num(), rational.den(), -1)
 }
 
+/// [`w`]`(n, m).to_f64()` without the exact arithmetic (the tables at N = 512 hold 262 144
+/// entries): $W = 2n/(\pi(n^2 - m^2))$ for $n + m$ odd, else 0, evaluated as
+/// $(2n/(n^2 - m^2))/\pi$. Both integers are exact in f64 (below $2^{53}$ for every allowed N),
+/// so the quotient is the correctly rounded value of the exact rational, as `to_f64` gives it,
+/// and the division by $\pi$ is the same one: bit-identical (tested against [`w`]).
+pub fn w_f64(n: usize, m: usize) -> f64 {
+    if (n + m) % 2 == 0 {
+        return 0.0;
+    }
+    let (n, m) = (n as i128, m as i128);
+    let q = (2 * n) as f64 / (n * n - m * m) as f64;
+    q / std::f64::consts::PI
+}
+
 /// The sheet's own mass in T: $\frac14$ on the diagonal (eq. TVC-matrices-1).
 pub fn sheet_mass() -> Exact {
     exact(1, 4, 0)
@@ -160,7 +174,7 @@ impl Coefficients {
     pub fn new(truncation: Truncation) -> Coefficients {
         let (n, m) = (truncation.sheet_modes(), truncation.fluid_modes());
         let w = (1..=n)
-            .flat_map(|i| (0..=m).map(move |j| w(i, j).to_f64()))
+            .flat_map(|i| (0..=m).map(move |j| w_f64(i, j)))
             .collect();
         Coefficients {
             truncation,
@@ -208,6 +222,27 @@ impl Coefficients {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn the_fast_w_is_bit_identical_to_the_exact_one() {
+        for n in 1..=200 {
+            for m in 0..=200 {
+                assert_eq!(
+                    w_f64(n, m).to_bits(),
+                    w(n, m).to_f64().to_bits(),
+                    "W({n},{m})"
+                );
+            }
+        }
+        for (n, m) in [(4096, 4095), (4095, 0), (4096, 1), (3001, 2998)] {
+            assert_eq!(
+                w_f64(n, m).to_bits(),
+                w(n, m).to_f64().to_bits(),
+                "W({n},{m})"
+            );
+        }
+    }
+
     use super::*;
 
     #[test]
