@@ -315,9 +315,11 @@ impl EventDetector {
     }
 }
 
-/// Sort the located events of one step by time (ties: $t_p$ first).
-pub fn in_time_order(events: &mut [(f64, Event)]) {
+/// Sort the located events of one step by time (ties: $t_p$ first); `key` gives each item's
+/// time and event (the steppers carry different payloads with them).
+pub fn in_time_order<T>(events: &mut [T], key: impl Fn(&T) -> (f64, Event)) {
     events.sort_by(|a, b| {
+        let (a, b) = (key(a), key(b));
         a.0.total_cmp(&b.0)
             .then_with(|| (a.1 == Event::FirstMax).cmp(&(b.1 == Event::FirstMax)))
     });
@@ -363,7 +365,7 @@ mod tests {
             (1.0, Event::Peak),
             (0.5, Event::FirstMax),
         ];
-        in_time_order(&mut e);
+        in_time_order(&mut e, |x| *x);
         assert_eq!(
             e,
             vec![

@@ -26,11 +26,7 @@ fn dim1(_: &Case) -> Result<Vec<Entry>, Error> {
     let label = "PET in water";
     let m2 = ModalMatrices::new(Truncation::new(2)?, Chamber::new(s.lambda, s.ly)?);
     let spectrum = |about| -> Result<f64, Error> {
-        let e = stability::Spectrum::new(&m2, about, crate::Excess::new(s.delta)?)?;
-        let mode = e.principal().ok_or(Error::Numerical {
-            what: "DIM-1",
-            why: "no principal mode".into(),
-        })?;
+        let mode = super::lin::principal(&m2, about)?;
         Ok(mode.sigma.re.max(mode.sigma.im))
     };
     let first_mode = crate::About::First.base_amplitudes(1, s.delta);

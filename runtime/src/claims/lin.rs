@@ -40,7 +40,7 @@ fn matrices(n: usize, lambda: f64, ly: f64) -> Result<ModalMatrices, Error> {
     ))
 }
 
-fn principal(m: &ModalMatrices, about: About) -> Result<stability::Eigenmode, Error> {
+pub(super) fn principal(m: &ModalMatrices, about: About) -> Result<stability::Eigenmode, Error> {
     Spectrum::new(m, about, Excess::new(0.01)?)?
         .principal()
         .cloned()

@@ -338,10 +338,14 @@ pub fn simulate_with_progress(
                 events.push((t, event));
             }
         }
-        run::in_time_order(&mut events);
+        run::in_time_order(&mut events, |e| *e);
         // Dense samples at k sample_dt up to `upto` (inclusive), from the step's interpolant.
         let mut flush = |model: &mut ModalSystem, upto: f64, samples: &mut Vec<Sample>| {
-            if let (true, Some(dt)) = (options.record, options.sample_dt) {
+            let Some(dt) = options.sample_dt.filter(|_| options.record) else {
+                return;
+            };
+            if (next_sample as f64) * dt <= upto {
+                // Allocated only in the steps that hold a sample.
                 let mut b = vec![0.0; 2 * n];
                 while (next_sample as f64) * dt <= upto {
                     let t = next_sample as f64 * dt;

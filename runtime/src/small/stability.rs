@@ -53,6 +53,19 @@ impl About {
     }
 }
 
+/// The error for a truncation with fewer than the two sheet modes linear stability needs (the
+/// constraint leaves N - 1).
+fn too_few_modes(n: usize) -> Error {
+    Error::out_of_range(
+        "N",
+        n as f64,
+        format!(
+            "in 2..={} for linear stability (the constraint leaves N - 1 modes)",
+            fluttering_derive::MAX_SHEET_MODES
+        ),
+    )
+}
+
 /// One eigenmode of the linearized problem.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Eigenmode {
@@ -129,11 +142,7 @@ impl Spectrum {
     pub fn new(m: &ModalMatrices, about: About, delta: Excess) -> Result<Spectrum, Error> {
         let n = m.truncation().sheet_modes();
         if n < 2 {
-            return Err(Error::out_of_range(
-                "N",
-                n as f64,
-                "in 2..=4096 for linear stability (the constraint leaves N - 1 modes)",
-            ));
+            return Err(too_few_modes(n));
         }
         let a0 = about.base_amplitudes(n, delta.get());
         let c_full: Vec<f64> = (0..n).map(|i| m.c()[i] * a0[i]).collect();
@@ -417,11 +426,7 @@ impl GrowthRates {
     ) -> Result<GrowthRates, Error> {
         let n = v.len();
         if n < 2 {
-            return Err(Error::out_of_range(
-                "N",
-                n as f64,
-                "in 2..=4096 for linear stability (the constraint leaves N - 1 modes)",
-            ));
+            return Err(too_few_modes(n));
         }
         let about = About::Second;
         let a0 = about.base_amplitudes(n, 1.0);

@@ -70,7 +70,7 @@ use stepper::{hermite, locate, rk4, sample, Point};
 
 use super::statics::Elastica;
 use crate::error::Event;
-use crate::run::{stop_time, EventDetector, Rates, Sample, Summary};
+use crate::run::{self, stop_time, EventDetector, Rates, Sample, Summary};
 pub use crate::run::{Options, Until};
 use crate::{Chamber, Error, InitialVolume};
 use nalgebra::DVector;
@@ -192,10 +192,7 @@ pub fn simulate_with_progress(
                 events.push((t, event, q, qd));
             }
         }
-        events.sort_by(|a, b| {
-            a.0.total_cmp(&b.0)
-                .then_with(|| (a.1 == Event::FirstMax).cmp(&(b.1 == Event::FirstMax)))
-        });
+        run::in_time_order(&mut events, |e| (e.0, e.1));
         let mut stop = None;
         for (t, event, q, qd) in events {
             let stops = options.until.stops_at(&summary, event);
