@@ -56,6 +56,12 @@ pub mod ids {
     pub const W: &str = "TVC-matrices: W(n,m)";
     /// The modal Lagrangian of eq. lag11.
     pub const LAG11: &str = "lag11";
+    /// The reduced Lagrangian of eq. lag-app2, $TA'A' - VAA + F_x CAA - \Delta F_x$.
+    pub const LAG_APP2: &str = "lag-app2";
+    /// The first variation of the action, eq. var-L (the sum of its lines).
+    pub const VAR_L: &str = "var-L";
+    /// The variation reduced to the sheet-fluid interfaces, eq. var-L1.
+    pub const VAR_L1: &str = "var-L1";
     /// The mass matrix $T$ of eq. TVC-matrices-1 (its quadratic form).
     pub const T_MATRIX: &str = "TVC-matrices-1: T";
     /// The minimizing fluid coefficients $a_0$, $a_m = -c_m$ of eq. am-sol.

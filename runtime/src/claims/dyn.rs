@@ -18,7 +18,9 @@ const EXACT: Rule = Rule::Identity {
 pub(super) fn claims() -> Vec<Claim> {
     vec![
         Claim { id: "DYN-1", labels: "two-modes-approx", statement: "the N = 2 energy expression", scope: Scope::PerCase, run: std::sync::Arc::new(dyn1) },
-        Claim { id: "DYN-2", labels: "energies-Ek-Ef-1, energies-Ek-Ef-2", statement: "E_sh^k(t_p), E_f(t_p) as fractions of 3 pi^2 Delta; the limits delta_1, delta_2", scope: Scope::PerCase, run: std::sync::Arc::new(dyn2) },
+        Claim { id: "DYN-2", labels: "energies-Ek-Ef-1, energies-Ek-Ef-2", statement: "E_sh^k(t_p), E_f(t_p) as fractions of 3 pi^2 Delta", scope: Scope::PerCase, run: std::sync::Arc::new(dyn2) },
+        Claim { id: "DYN-12", labels: "energies-Ek-Ef", statement: "the mean fluid speed at t_p is independent of lambda for lambda >> 1 and ~ lambda^(1/2) for lambda << 1, so it is smaller in the fluid-dominated region", scope: Scope::Global, run: std::sync::Arc::new(dyn12) },
+        Claim { id: "DYN-11", labels: "energies-Ek-Ef", statement: "E_f(t_p) ~ delta_1 as lambda -> inf and E_sh^k(t_p) ~ delta_2 as lambda -> 0", scope: Scope::Global, run: std::sync::Arc::new(dyn11) },
         Claim { id: "DYN-3", labels: "sigma-tp-analytic", statement: "the integral for sigma t_p against the simulated first minimum of the sheet's potential energy", scope: Scope::PerCase, run: std::sync::Arc::new(dyn3) },
         Claim { id: "DYN-4", labels: "scaling-sigma-tp, exp-sigma-tp-2", statement: "sigma t_p ~ ln(c Delta^(1/2)/v_du(0)) with c ~ 2.9 from the N = 2 model, solid-dominated", scope: Scope::Global, run: std::sync::Arc::new(dyn4) },
         Claim { id: "DYN-5", labels: "tp-vs-lambda", statement: "sigma t_p changes by less than 5% over lambda in [1e-3, 1e3]; sigma spans [0.4, sqrt(3) pi^2]", scope: Scope::Global, run: std::sync::Arc::new(dyn5) },
@@ -100,7 +102,7 @@ fn dyn2(case: &Case) -> Result<Vec<Entry>, Error> {
     let label = case.label();
     let s = peak(case)?;
     let scale = 3.0 * PI * PI * case.delta;
-    let mut out = vec![
+    Ok(vec![
         entry(
             "DYN-2a",
             "energies-Ek-Ef-1",
@@ -123,19 +125,99 @@ fn dyn2(case: &Case) -> Result<Vec<Entry>, Error> {
         )
             .route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
             .cites(&[ids::PEAK_FLUID]),
-    ];
-    let (d1, d2) = closed::peak_energy_limits(case.delta, case.lambda, case.ly);
-    if case.lambda >= 100.0 {
-        out.push(entry("DYN-2c", "energies-Ek-Ef", &label, "solid-dominated: E_f(t_p) ~ delta_1 = 128 Delta tanh(pi L_y/2)/(3 pi lambda) vs simulation", Rule::Qualitative, d1, need(s.e_fluid_peak, "t_p")?)
-            .route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
-            .cites(&[ids::DELTA_1]));
-    }
-    if case.lambda <= 0.01 {
-        out.push(entry("DYN-2d", "energies-Ek-Ef", &label, "fluid-dominated: E_sh^k(t_p) ~ delta_2 = 27 pi^5 Delta lambda/(128 tanh(pi L_y/2)) vs simulation", Rule::Qualitative, d2, need(s.e_sheet_kinetic_peak, "t_p")?)
-            .route("DOP853 integration of eq. eom-An (N = 2, rtol 1e-12) to t_p, located on the dense output")
-            .cites(&[ids::DELTA_2]));
-    }
+    ])
+}
+
+/// DYN-11: the limits $\delta_1$ and $\delta_2$ of eq. energies-Ek-Ef, each along a sequence of
+/// $\lambda$ approaching its limit (issue 12: an asymptotic claim is tested in its limit, at
+/// the N = 2 the formula is written for, with the paper's L_y = 2 and Delta = 0.01). The
+/// runs start at v_du(0) = 10^-3 v_cr so that the O(v_du(0)^2) departure of the
+/// simulation from the t_p approximations (10^-4 at 10^-2 v_cr, see DYN-2) stays below the
+/// O(lambda^-+1) terms being measured.
+fn dyn11(_: &Case) -> Result<Vec<Entry>, Error> {
+    let (ly, delta, ratio) = (2.0, 0.01, 1e-3);
+    let run = |lambda: f64| -> Result<Summary, Error> {
+        Ok(sim(2, lambda, ly, delta, ratio, Until::Peak, false)?.0)
+    };
+    let route = "DOP853 integration of eq. eom-An (N = 2, rtol 1e-12, v_du(0) = 1e-3 v_cr) to t_p, located on the dense output";
+    let mut out = super::in_the_limit(
+        "L_y = 2, Delta = 0.01, N = 2",
+        "DYN-11a",
+        "DYN-11c",
+        "energies-Ek-Ef",
+        "solid-dominated: E_f(t_p) ~ delta_1 = 128 Delta tanh(pi L_y/2)/(3 pi lambda), x = lambda -> inf",
+        ids::DELTA_1,
+        route,
+        &[1e2, 1e3, 1e4],
+        |x| closed::peak_energy_limits(delta, x, ly).0,
+        |x| need(run(x)?.e_fluid_peak, "t_p"),
+    )?;
+    out.extend(super::in_the_limit(
+        "L_y = 2, Delta = 0.01, N = 2",
+        "DYN-11b",
+        "DYN-11d",
+        "energies-Ek-Ef",
+        "fluid-dominated: E_sh^k(t_p) ~ delta_2 = 27 pi^5 Delta lambda/(128 tanh(pi L_y/2)), x = lambda -> 0",
+        ids::DELTA_2,
+        route,
+        &[1e-2, 1e-3, 1e-4],
+        |x| closed::peak_energy_limits(delta, x, ly).1,
+        |x| need(run(x)?.e_sheet_kinetic_peak, "t_p"),
+    )?);
     Ok(out)
+}
+
+/// The mean fluid speed over the chamber, $\frac{1}{L_y}\iint|\nabla\phi|\,dx\,dy$, at the
+/// peak time of the N = 2 run (L_y = 2, Delta = 0.01, v_du(0) = 0.01 v_cr): Gauss-Legendre
+/// quadrature (48 x 48 per half) of the pointwise velocity of eq. phi-i-after-min.
+fn mean_speed_at_peak(lambda: f64) -> Result<f64, Error> {
+    let ly = 2.0;
+    let (summary, samples) = sim(2, lambda, ly, 0.01, 0.01, Until::Peak, true)?;
+    let t_p = need(summary.t_peak, "t_p")?;
+    let at = samples
+        .iter()
+        .rev()
+        .find(|s| s.t == t_p)
+        .ok_or_else(|| Error::Numerical {
+            what: "simulation",
+            why: "no sample at t_p".into(),
+        })?;
+    let flow = fields::Flow::new(&Coefficients::new(Truncation::new(2)?), ly, &at.da);
+    let rule = fields::unit_rule(48);
+    let mut total = 0.0;
+    for (side, sign) in [(fields::Side::Upper, 1.0), (fields::Side::Lower, -1.0)] {
+        for &(x, wx) in &rule {
+            for &(s, wy) in &rule {
+                let [u, v] = flow.velocity(x, sign * s * ly / 2.0, side);
+                total += wx * wy * (ly / 2.0) * u.hypot(v);
+            }
+        }
+    }
+    Ok(total / ly)
+}
+
+/// DYN-12: the paper's scaling of the mean fluid speed at t_p (sec. moderate-time, after eq.
+/// energies-Ek-Ef): "v(t_p) ~ (Delta/l)^(1/2)" (no lambda) for lambda >> 1, "~ (lambda
+/// Delta/l)^(1/2)" for lambda << 1, and so v(lambda << 1) << v(lambda >> 1). The mean speed is
+/// computed from the flow itself, not from E_f (the paper's estimate).
+fn dyn12(_: &Case) -> Result<Vec<Entry>, Error> {
+    let v = |l| mean_speed_at_peak(l);
+    let (s3, s4) = (v(1e3)?, v(1e4)?);
+    let (f3, f4) = (v(1e-3)?, v(1e-4)?);
+    let exponent = (f3 / f4).ln() / 10f64.ln();
+    let label = "L_y=2, Delta=0.01, v0/vcr=0.01, N=2";
+    let route = "DOP853 integration of eq. eom-An to t_p; Gauss-Legendre quadrature of |grad phi| over the chamber at t_p";
+    Ok(vec![
+        entry("DYN-12a", "energies-Ek-Ef", &format!("lambda = 1e3, 1e4, {label}"), &format!("solid-dominated: mean speed independent of lambda: v(1e4)/v(1e3) (v = {s3:.5}, {s4:.5})"), Rule::Qualitative, 1.0, s4 / s3)
+            .route(route)
+            .statement(),
+        entry("DYN-12b", "energies-Ek-Ef", &format!("lambda = 1e-4, 1e-3, {label}"), &format!("fluid-dominated: mean speed ~ lambda^p, p from lambda = 1e-4 to 1e-3 (v = {f4:.5}, {f3:.5})"), Rule::Qualitative, 0.5, exponent)
+            .route(route)
+            .statement(),
+        entry("DYN-12c", "energies-Ek-Ef", label, "v(lambda = 1e-3)/v(lambda = 1e3) <= 1 ('the opposite relationship')", Rule::Bound, 1.0, f3 / s3)
+            .route(route)
+            .statement(),
+    ])
 }
 
 fn dyn3(case: &Case) -> Result<Vec<Entry>, Error> {

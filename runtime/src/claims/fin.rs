@@ -352,7 +352,7 @@ fn fin7(_: &Case) -> Result<Vec<Entry>, Error> {
     Ok(vec![
         entry(
             "FIN-7a",
-            "energy-der-4",
+            "energy-der-3, energy-der-4",
             &label,
             "dE_f/dt vs int (p_u - p_d) x_t . n_d ds",
             rule,

@@ -29,6 +29,8 @@ pub(super) fn claims() -> Vec<Claim> {
         Claim { id: "LIN-10", labels: "flow-pressure-1st-mode", statement: "the mean pressure difference vanishes for the lowest first-mode oscillation while it is even", scope: Scope::Global, run: std::sync::Arc::new(lin10) },
         Claim { id: "LIN-11", labels: "flow-pressures-2nd-mode", statement: "the maximum velocity of the fluid is obtained at the sheet's center (lambda = 0.1, N >= 3)", scope: Scope::Global, run: std::sync::Arc::new(lin11) },
         Claim { id: "LIN-12", labels: "flow-pressures-2nd-mode", statement: "the sheet moves upwards towards the higher pressure field", scope: Scope::Global, run: std::sync::Arc::new(lin12) },
+        Claim { id: "LIN-14", labels: "flow-pressure-1st-mode", statement: "first mode: the flow's magnitude decreases monotonically towards the far walls, and is largest close to x = 1/2", scope: Scope::Global, run: std::sync::Arc::new(lin14) },
+        Claim { id: "LIN-15", labels: "sigma-1st-mode", statement: "omega becomes independent of L_y as the chamber's height increases", scope: Scope::Global, run: std::sync::Arc::new(lin15) },
         Claim { id: "LIN-13", labels: "flow-pressures-2nd-mode", statement: "colour bars at Delta = 0.01, lambda = 0.1, L_y = 2: speed [0.98, 2.94], pressure [-78, 78]", scope: Scope::Global, run: std::sync::Arc::new(lin13) },
     ]
 }
@@ -165,67 +167,12 @@ fn lin3(_: &Case) -> Result<Vec<Entry>, Error> {
     ])
 }
 
-/// An asymptotic statement tested in its limit: `numeric(x)` against `limit(x)` along `xs`
-/// (approaching the limit), the counted check at the last point, and the observed order
-/// $p$ of the relative error, $e \propto x^{\pm p}$ from the last two points, reported beyond
-/// the paper against the order of the expansion (1 for every limit here).
-#[allow(clippy::too_many_arguments)]
-fn in_the_limit(
-    id: &str,
-    order_id: &str,
-    label: &str,
-    what: &str,
-    cite: &'static str,
-    route: &str,
-    xs: &[f64],
-    limit: impl Fn(f64) -> f64,
-    numeric: impl Fn(f64) -> Result<f64, Error>,
-) -> Result<Vec<Entry>, Error> {
-    let mut errors = Vec::new();
-    let (mut c, mut v) = (f64::NAN, f64::NAN);
-    for &x in xs {
-        (c, v) = (limit(x), numeric(x)?);
-        errors.push(((v - c) / c).abs());
-    }
-    let k = xs.len() - 1;
-    let order = ((errors[k] / errors[k - 1]).ln() / (xs[k] / xs[k - 1]).ln()).abs();
-    let seq: Vec<String> = xs
-        .iter()
-        .zip(&errors)
-        .map(|(x, e)| format!("{x:e}: {e:.2e}"))
-        .collect();
-    Ok(vec![
-        entry(
-            id,
-            label,
-            &format!("x = {:e}, N = 2", xs[k]),
-            &format!("{what}; relative error along x = {}", seq.join(", ")),
-            Rule::Qualitative,
-            c,
-            v,
-        )
-        .route(route)
-        .cites(&[cite]),
-        entry(
-            order_id,
-            label,
-            &format!("x = {:e} .. {:e}, N = 2", xs[0], xs[k]),
-            &format!("{what}: observed order of the relative error in x"),
-            Rule::Qualitative,
-            1.0,
-            order,
-        )
-        .route(format!("{route}, along the sequence"))
-        .statement()
-        .beyond_the_paper(),
-    ])
-}
-
 fn lin4(_: &Case) -> Result<Vec<Entry>, Error> {
     let ly = 2.0;
     let eig = "eigen-solve of the constraint-projected N = 2 pencil (general-N code)";
     let sigma = |x: f64| stability::growth_rate(&matrices(2, x * ly, ly)?);
-    let mut out = in_the_limit(
+    let mut out = super::in_the_limit(
+        "N = 2",
         "LIN-4a",
         "LIN-4d",
         "growth-rate-2nd-app",
@@ -236,7 +183,8 @@ fn lin4(_: &Case) -> Result<Vec<Entry>, Error> {
         |x| stability::growth_rate_limits(x * ly, ly).0,
         sigma,
     )?;
-    out.extend(in_the_limit(
+    out.extend(super::in_the_limit(
+        "N = 2",
         "LIN-4b",
         "LIN-4e",
         "growth-rate-2nd-app",
@@ -268,20 +216,33 @@ fn ratio_beyond_first(m: &ModalMatrices) -> Result<(f64, f64), Error> {
 
 fn lin5(_: &Case) -> Result<Vec<Entry>, Error> {
     let ly = 2.0;
-    let (r100, _) = ratio_beyond_first(&matrices(8, 100.0, ly)?)?;
-    let (r1000, _) = ratio_beyond_first(&matrices(8, 1000.0, ly)?)?;
+    // "Up to O(1/lambda)": the largest |A_n/A_1| beyond the first mode falls like
+    // lambda^-p with p -> 1, measured along lambda = 1e2 .. 1e5 (the slope of the last pair);
+    // the sequence of lambda |A_n/A_1| is printed so its approach to a constant shows.
+    let lambdas = [1e2, 1e3, 1e4, 1e5];
+    let mut ratios = Vec::new();
+    for &lambda in &lambdas {
+        ratios.push(ratio_beyond_first(&matrices(8, lambda, ly)?)?.0);
+    }
+    let k = lambdas.len() - 1;
+    let order = -(ratios[k] / ratios[k - 1]).ln() / (lambdas[k] / lambdas[k - 1]).ln();
+    let seq: Vec<String> = lambdas
+        .iter()
+        .zip(&ratios)
+        .map(|(l, r)| format!("{l:e}: {:.4}", l * r))
+        .collect();
     let (r01, min01) = ratio_beyond_first(&matrices(8, 0.1, ly)?)?;
     Ok(vec![
         entry(
-            "LIN-5a",
+            "LIN-5d",
             "eigenfunctions-2nd-mode",
-            "lambda=100 and 1000, N=8",
-            "O(1/lambda): max_n>=3 |A_n/A_1| falls 10x from lambda = 100 to 1000",
+            "lambda = 1e4 .. 1e5, L_y = 2, N = 8",
+            &format!("O(1/lambda): order p of max_n>=3 |A_n/A_1| ~ lambda^-p; lambda max|A_n/A_1| along lambda = {}", seq.join(", ")),
             Rule::Qualitative,
-            10.0,
-            r100 / r1000,
+            1.0,
+            order,
         )
-            .route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient): amplitude ratios at lambda = 100 and 1000")
+            .route("eigen-solve of the constraint-projected pencil (general-N code, Cholesky and symmetric eigen-solve, Rayleigh quotient): amplitude ratios along lambda = 1e2 .. 1e5")
             .statement(),
         entry(
             "LIN-5b",
@@ -384,7 +345,8 @@ fn lin7(case: &Case) -> Result<Vec<Entry>, Error> {
             })
         };
         let fields = "the N = 2 eigenmode's fields: 2 int y_hat and the mean pressure jump by Gauss-Legendre";
-        out.extend(in_the_limit(
+        out.extend(super::in_the_limit(
+            "N = 2",
             "LIN-7c",
             "LIN-7i",
             "compressibility-N2",
@@ -395,7 +357,8 @@ fn lin7(case: &Case) -> Result<Vec<Entry>, Error> {
             |x| stability::compressibility_limits(x, 2.0).0,
             beta2,
         )?);
-        out.extend(in_the_limit(
+        out.extend(super::in_the_limit(
+            "N = 2",
             "LIN-7d",
             "LIN-7j",
             "compressibility-N2",
@@ -526,7 +489,8 @@ fn lin8(case: &Case) -> Result<Vec<Entry>, Error> {
                 .im)
         };
         let eig = "eigen-solve of the constraint-projected N = 2 pencil about the first mode";
-        out.extend(in_the_limit(
+        out.extend(super::in_the_limit(
+            "N = 2",
             "LIN-8c",
             "LIN-8e",
             "omega-1st-mode-N2",
@@ -537,7 +501,8 @@ fn lin8(case: &Case) -> Result<Vec<Entry>, Error> {
             |x| stability::frequency_limits(x, 2.0).0,
             omega2,
         )?);
-        out.extend(in_the_limit(
+        out.extend(super::in_the_limit(
+        "N = 2",
             "LIN-8d",
             "LIN-8f",
             "omega-1st-mode-N2",
@@ -703,6 +668,85 @@ fn lin11(_: &Case) -> Result<Vec<Entry>, Error> {
         );
     }
     Ok(out)
+}
+
+/// LIN-14: the first-mode oscillation's flow (figure flow-pressure-1st-mode: Delta = 0.01,
+/// lambda = 0.1, L_y = 2; N = 8), sampled on a 201 x 201 grid of the chamber: the largest
+/// speed over x at each height must fall as |y| grows towards the walls, on both sides, and
+/// the fastest point must lie "close to the centre point x = 1/2" (read as within 0.1 of it
+/// in x: the paper says close to, not at).
+fn lin14(_: &Case) -> Result<Vec<Entry>, Error> {
+    let m = matrices(8, 0.1, 2.0)?;
+    let p = principal(&m, About::First)?;
+    let flow = fields::Flow::new(&Coefficients::new(Truncation::new(8)?), 2.0, &p.amplitudes);
+    let speed = |x: f64, y: f64| {
+        let side = if y >= 0.0 {
+            fields::Side::Upper
+        } else {
+            fields::Side::Lower
+        };
+        let [u, v] = flow.velocity(x, y, side);
+        u.hypot(v)
+    };
+    let xs: Vec<f64> = (0..=200).map(|i| i as f64 / 200.0).collect();
+    let (mut rise, mut best, mut at) = (f64::NEG_INFINITY, 0.0f64, 0.5);
+    for sign in [1.0, -1.0] {
+        let mut last = f64::INFINITY;
+        for j in 0..=100 {
+            let y = sign * j as f64 / 100.0;
+            let (mut top, mut where_) = (0.0f64, 0.5);
+            for &x in &xs {
+                if speed(x, y) > top {
+                    (top, where_) = (speed(x, y), x);
+                }
+            }
+            if top > best {
+                (best, at) = (top, where_);
+            }
+            // Relative rise of the row maximum from one row to the next towards the wall.
+            rise = rise.max((top - last) / best.max(1e-300));
+            last = top;
+        }
+    }
+    let label = "Delta=0.01, lambda=0.1, L_y=2, N=8, 201 x 201 grid";
+    let route =
+        "the first-mode eigenmode's potentials of eq. phi-i-after-min sampled on the whole chamber";
+    Ok(vec![
+        entry("LIN-14a", "flow-pressure-1st-mode", label, "decreases monotonically towards the walls: the largest rise of max_x |u| from one row to the next towards y = +-L_y/2, relative to the fastest speed, <= 0", Rule::Bound, 0.0, rise)
+            .route(route)
+            .statement(),
+        entry("LIN-14b", "flow-pressure-1st-mode", label, &format!("the fastest point (x = {at:.3}) is close to x = 1/2: |x - 1/2| <= 0.1"), Rule::Bound, 0.1, (at - 0.5).abs())
+            .route(route)
+            .statement(),
+    ])
+}
+
+/// LIN-15: omega at N = 8 along L_y = 1, 2, 4, 8 (lambda = 0.1, where the fluid matters):
+/// the relative change from one doubling of L_y to the next must fall, and be below 1% at the
+/// last doubling ("becomes independent"; the N = 2 closed form's tanh(pi L_y/2) predicts
+/// 4e-6 there, but the claim is about the solution, not the formula).
+fn lin15(_: &Case) -> Result<Vec<Entry>, Error> {
+    let mut omegas = Vec::new();
+    for ly in [1.0, 2.0, 4.0, 8.0] {
+        omegas.push(principal(&matrices(8, 0.1, ly)?, About::First)?.sigma.im);
+    }
+    let changes: Vec<f64> = omegas
+        .windows(2)
+        .map(|w| (w[1] / w[0] - 1.0).abs())
+        .collect();
+    let shrinks = changes.windows(2).all(|w| w[1] < w[0]);
+    let seq: Vec<String> = changes.iter().map(|c| format!("{c:.2e}")).collect();
+    Ok(vec![entry(
+        "LIN-15",
+        "sigma-1st-mode",
+        "lambda=0.1, L_y = 1, 2, 4, 8, N=8",
+        &format!("relative change of omega per doubling of L_y ({}; shrinking: {shrinks}), the last <= 1%", seq.join(", ")),
+        Rule::Bound,
+        0.01,
+        if shrinks { changes[2] } else { f64::INFINITY },
+    )
+    .route("eigen-solve of the constraint-projected pencil about the first mode (general-N code) at four chamber heights")
+    .statement()])
 }
 
 fn lin12(_: &Case) -> Result<Vec<Entry>, Error> {

@@ -17,9 +17,10 @@ pub(super) fn claims() -> Vec<Claim> {
     vec![
         Claim { id: "MAT-1", labels: "TVC-matrices", statement: "W(n,m) equals the integral of sin(pi n x) cos(pi m x) over [0,1]", scope: Scope::Global, run: std::sync::Arc::new(mat1) },
         Claim { id: "MAT-2", labels: "lag11", statement: "the Lagrangian of the modal fields, integrated over the chamber, equals the modal expression", scope: Scope::PerCase, run: std::sync::Arc::new(mat2) },
-        Claim { id: "MAT-3", labels: "am-sol, TVC-matrices-1", statement: "a_0, a_m = -c_m make the Lagrangian stationary ('minimize'); substituting them gives T", scope: Scope::Global, run: std::sync::Arc::new(mat3) },
+        Claim { id: "MAT-3", labels: "am-sol, TVC-matrices-1, lag-app2", statement: "a_0, a_m = -c_m make the Lagrangian stationary ('minimize'); substituting them gives eq. lag-app2", scope: Scope::Global, run: std::sync::Arc::new(mat3) },
         Claim { id: "MAT-4", labels: "phi-i-after-min", statement: "the minimizing potentials vanish on y = +-L_y/2 and have no x-velocity there", scope: Scope::Global, run: std::sync::Arc::new(mat4) },
         Claim { id: "MAT-5", labels: "TVC-matrices-1", statement: "T is symmetric positive definite and couples only modes of equal parity", scope: Scope::PerCase, run: std::sync::Arc::new(mat5) },
+        Claim { id: "MAT-7", labels: "var-L, var-L1", statement: "the first variation of the action is eq. var-L; with harmonic potentials and the wall conditions it reduces to eq. var-L1", scope: Scope::Global, run: std::sync::Arc::new(|_| super::action::mat7()) },
         Claim { id: "MAT-6", labels: "eom-An", statement: "E = A'TA' + AVA is conserved and C A A = Delta preserved along solutions", scope: Scope::PerCase, run: std::sync::Arc::new(mat6) },
     ]
 }
@@ -225,6 +226,7 @@ fn mat3(_: &Case) -> Result<Vec<Entry>, Error> {
     let a0 = claimed(ids::AM_SOL, flow.a0());
     let am: Vec<f64> = (1..=m).map(|j| claimed(ids::AM_SOL, flow.a(j))).collect();
     let cm: Vec<f64> = am.iter().map(|x| -x).collect();
+    let l_full = lagrangian_by_quadrature;
     let l = |a0: f64, am: &[f64], cm: &[f64]| {
         lagrangian_by_quadrature(&case, n, m, 0.0, &zero, &adot, a0, am, cm)
     };
@@ -259,7 +261,18 @@ fn mat3(_: &Case) -> Result<Vec<Entry>, Error> {
     let mm = ModalMatrices::new(tr, case.chamber()?);
     let q = crate::nalgebra::DVector::from_column_slice(&adot);
     let tqq = claimed(ids::T_MATRIX, (q.transpose() * mm.t() * &q)[(0, 0)]);
-    let _ = (a, dmin);
+    let _ = dmin;
+    // Eq. lag-app2: the quadrature Lagrangian at the stationary coefficients, with the sheet
+    // displaced and compressed (arbitrary A, F_x), against T A'A' - V A A + F_x C A A - Delta F_x.
+    let fx = 30.0;
+    let reduced = l_full(&case, n, m, fx, &a, &adot, a0, &am, &cm);
+    let p = crate::nalgebra::DVector::from_column_slice(&a);
+    let quad_form = |d: &crate::nalgebra::DVector<f64>| p.dot(&d.component_mul(&p));
+    let lag_app2 = claimed(
+        ids::LAG_APP2,
+        (q.transpose() * mm.t() * &q)[(0, 0)] - quad_form(mm.v()) + fx * quad_form(mm.c())
+            - case.delta * fx,
+    );
     Ok(vec![
         entry("MAT-3a", "am-sol", &label, "gradient of the quadrature Lagrangian in (a_0, a_m, c_m) at eq. am-sol (central differences, scaled)", Rule::Zero { atol: 1e-8 * base.abs(), why: "central differences of a quadratic: round-off eps |L| / h" }, 0.0, grad)
             .route("central differences of the 2-D quadrature Lagrangian in each of the 2M + 1 fluid coefficients")
@@ -273,6 +286,9 @@ fn mat3(_: &Case) -> Result<Vec<Entry>, Error> {
         entry("MAT-3d", "TVC-matrices-1", &label, "the stationary value (A = 0, F_x = 0) equals T A'A'", QUAD, tqq, base)
             .route("the 2-D quadrature Lagrangian at the stationary coefficients, A = 0, F_x = 0")
             .cites(&[ids::T_MATRIX]),
+        entry("MAT-3e", "lag-app2", &label, "the stationary value with A != 0, F_x = 30: eq. lag-app2, T A'A' - V A A + F_x C A A - Delta F_x", QUAD, lag_app2, reduced)
+            .route("the 2-D quadrature Lagrangian of eq. lagrangian at the stationary coefficients, sheet displaced and compressed")
+            .cites(&[ids::LAG_APP2]),
     ])
 }
 

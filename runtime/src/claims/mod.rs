@@ -24,6 +24,7 @@
 //! assert!(report.claims.iter().all(|e| e.verdict == Verdict::Holds));
 //! ```
 
+mod action;
 mod dim;
 #[path = "dyn.rs"]
 mod dyn_claims;
@@ -392,6 +393,63 @@ impl Entry {
         self.kind = Kind::Beyond;
         self
     }
+}
+
+/// An asymptotic statement tested in its limit: `numeric(x)` against `limit(x)` along `xs`
+/// (approaching the limit), the counted check at the last point, and the observed order
+/// $p$ of the relative error, $e \propto x^{\pm p}$ from the last two points, reported beyond
+/// the paper against the order of the expansion (1 for every limit here).
+#[allow(clippy::too_many_arguments)]
+fn in_the_limit(
+    setting: &str,
+    id: &str,
+    order_id: &str,
+    label: &str,
+    what: &str,
+    cite: &'static str,
+    route: &str,
+    xs: &[f64],
+    limit: impl Fn(f64) -> f64,
+    numeric: impl Fn(f64) -> Result<f64, Error>,
+) -> Result<Vec<Entry>, Error> {
+    let mut errors = Vec::new();
+    let (mut c, mut v) = (f64::NAN, f64::NAN);
+    for &x in xs {
+        (c, v) = (limit(x), numeric(x)?);
+        errors.push(((v - c) / c).abs());
+    }
+    let k = xs.len() - 1;
+    let order = ((errors[k] / errors[k - 1]).ln() / (xs[k] / xs[k - 1]).ln()).abs();
+    let seq: Vec<String> = xs
+        .iter()
+        .zip(&errors)
+        .map(|(x, e)| format!("{x:e}: {e:.2e}"))
+        .collect();
+    Ok(vec![
+        entry(
+            id,
+            label,
+            &format!("x = {:e}, {setting}", xs[k]),
+            &format!("{what}; relative error along x = {}", seq.join(", ")),
+            Rule::Qualitative,
+            c,
+            v,
+        )
+        .route(route)
+        .cites(&[cite]),
+        entry(
+            order_id,
+            label,
+            &format!("x = {:e} .. {:e}, {setting}", xs[0], xs[k]),
+            &format!("{what}: observed order of the relative error in x"),
+            Rule::Qualitative,
+            1.0,
+            order,
+        )
+        .route(format!("{route}, along the sequence"))
+        .statement()
+        .beyond_the_paper(),
+    ])
 }
 
 /// Build an entry and judge it (add its route with [`Entry::route`] and the closed forms it
