@@ -62,6 +62,14 @@ pub mod ids {
     pub const VAR_L: &str = "var-L";
     /// The variation reduced to the sheet-fluid interfaces, eq. var-L1.
     pub const VAR_L1: &str = "var-L1";
+    /// Extension A (a connecting channel): the N = 2 growth rate of eq. (A.5).
+    pub const CHANNEL_GROWTH_N2: &str = "ext-A5: sigma(lambda, L_y, iota, r), N = 2";
+    /// Extension A: the overdamped limit 3 pi^6/(8 r) of eq. (A.5).
+    pub const CHANNEL_OVERDAMPED: &str = "ext-A5: sigma -> 3 pi^6/(8 r)";
+    /// Extension A: pbar_ud(t_p) with a channel, eq. (A.6).
+    pub const CHANNEL_PEAK_PRESSURE: &str = "ext-A6: pbar_ud(t_p; iota, w_d)";
+    /// Extension A: Delta p_ch/pbar_ud at t_p = iota/(L_y + iota) (method A5.3).
+    pub const CHANNEL_PRESSURE_RATIO: &str = "ext-A5.3: R = iota/(L_y + iota)";
     /// The mass matrix $T$ of eq. TVC-matrices-1 (its quadratic form).
     pub const T_MATRIX: &str = "TVC-matrices-1: T";
     /// The minimizing fluid coefficients $a_0$, $a_m = -c_m$ of eq. am-sol.

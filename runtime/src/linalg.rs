@@ -85,6 +85,94 @@ pub fn symmetric_pencil(
     })
 }
 
+/// The finite eigenpairs of the matrix polynomial $P(\mu) = \sum_{k=0}^{d}\mu^k A_k$, $d \ge 1$,
+/// with $A_d$ symmetric positive definite (so every eigenvalue is finite): $d\,n$ pairs
+/// $(\mu, z)$ with $P(\mu)z = 0$, $z$ of unit largest entry.
+///
+/// The block companion linearization $\mu\,[z; \mu z; \dots] = L\,[z; \mu z; \dots]$ with
+/// the last block row $-A_d^{-1}[A_0, \dots, A_{d-1}]$ (Cholesky solves, no inverse), solved by
+/// faer's real non-symmetric eigen-decomposition (Hessenberg QR), $z$ the first block of the
+/// eigenvector. This is the one solver of the damped linear stabilities (a quadratic pencil
+/// for a channel's resistance, a quartic in $s^{1/2}$ for Stokes layers); the undamped problem
+/// keeps the symmetric [`symmetric_pencil`].
+pub fn polynomial_eigen(
+    coefficients: &[DMatrix<f64>],
+    what: &'static str,
+) -> Result<
+    Vec<(
+        num_complex::Complex64,
+        nalgebra::DVector<num_complex::Complex64>,
+    )>,
+    Error,
+> {
+    let d = coefficients.len().saturating_sub(1);
+    let Some(lead) = coefficients.last().filter(|_| d >= 1) else {
+        return Err(Error::Numerical {
+            what,
+            why: "a matrix polynomial needs degree >= 1".into(),
+        });
+    };
+    let n = lead.nrows();
+    if coefficients
+        .iter()
+        .flat_map(|a| a.iter())
+        .any(|v| !v.is_finite())
+    {
+        return Err(Error::NotPositiveDefinite { what });
+    }
+    let chol = lead
+        .clone()
+        .cholesky()
+        .ok_or(Error::NotPositiveDefinite { what })?;
+    let size = d * n;
+    let mut l = faer::Mat::<f64>::zeros(size, size);
+    for b in 0..d - 1 {
+        for i in 0..n {
+            l[(b * n + i, (b + 1) * n + i)] = 1.0;
+        }
+    }
+    for (k, a) in coefficients[..d].iter().enumerate() {
+        let block = chol.solve(a);
+        for i in 0..n {
+            for j in 0..n {
+                l[((d - 1) * n + i, k * n + j)] = -block[(i, j)];
+            }
+        }
+    }
+    let eig = l.eigen().map_err(|_| Error::NotConverged {
+        what,
+        iterations: MAX_SWEEPS,
+    })?;
+    let (u, values) = (eig.U(), eig.S());
+    let mut out = Vec::with_capacity(size);
+    for j in 0..size {
+        let v = values[j];
+        let mu = num_complex::Complex64::new(v.re, v.im);
+        let mut z = nalgebra::DVector::from_fn(n, |i, _| {
+            let c = u[(i, j)];
+            num_complex::Complex64::new(c.re, c.im)
+        });
+        let big = z
+            .iter()
+            .fold(num_complex::Complex64::new(0.0, 0.0), |b, c| {
+                if c.norm() > b.norm() {
+                    *c
+                } else {
+                    b
+                }
+            });
+        if !(mu.re.is_finite() && mu.im.is_finite()) || big.norm() == 0.0 {
+            return Err(Error::NotConverged {
+                what,
+                iterations: MAX_SWEEPS,
+            });
+        }
+        z /= big;
+        out.push((mu, z));
+    }
+    Ok(out)
+}
+
 /// An orthonormal basis $Z$ of the orthogonal complement of the span of the columns of `g`
 /// ($n\times r$, independent columns): the tangent space $g^T x = 0$ of a linear constraint.
 /// Computed by the Householder QR of `g` applied to the identity, $Z$ = the last $n - r$
@@ -130,6 +218,29 @@ mod tests {
         }
         let g = p.vectors.transpose() * &mass * &p.vectors;
         assert!((g - DMatrix::identity(n, n)).amax() < tol);
+    }
+
+    /// A quadratic with known roots: diagonal A_2 = diag(1, 2), A_1 = diag(3, 0), A_0 =
+    /// diag(2, -8) has mu^2 + 3 mu + 2 = 0 (-1, -2) and 2 mu^2 - 8 = 0 (+-2), each with a
+    /// unit vector; every residual |P(mu) z| at round-off.
+    #[test]
+    fn recovers_a_known_quadratic() {
+        let diag = |a: f64, b: f64| DMatrix::from_diagonal(&DVector::from_vec(vec![a, b]));
+        let coefficients = [diag(2.0, -8.0), diag(3.0, 0.0), diag(1.0, 2.0)];
+        let pairs = polynomial_eigen(&coefficients, "test").unwrap();
+        let mut roots: Vec<f64> = pairs.iter().map(|(m, _)| m.re).collect();
+        roots.sort_by(f64::total_cmp);
+        for (r, want) in roots.iter().zip([-2.0, -2.0, -1.0, 2.0]) {
+            assert!((r - want).abs() < 1e-14, "{roots:?}");
+        }
+        for (mu, z) in &pairs {
+            assert!(mu.im.abs() < 1e-14);
+            let p = |a: &DMatrix<f64>| a.map(|v| num_complex::Complex64::new(v, 0.0));
+            let res =
+                (p(&coefficients[0]) + p(&coefficients[1]) * *mu + p(&coefficients[2]) * *mu * *mu)
+                    * z;
+            assert!(res.camax() < 1e-13, "residual {}", res.camax());
+        }
     }
 
     #[test]

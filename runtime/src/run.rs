@@ -173,6 +173,14 @@ pub struct Summary {
     pub steps: usize,
     /// Right-hand-side evaluations.
     pub evaluations: usize,
+    /// The channel's pressure drop $\Delta p_{ch}(t_p)$ (extension A; absent without a
+    /// channel).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub channel_pressure_drop_peak: Option<f64>,
+    /// The energy dissipated by $t_p$ over the released $3\pi^2\Delta$ (absent in the
+    /// paper's loss-free model).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dissipated_fraction: Option<f64>,
 }
 
 impl Summary {
@@ -193,6 +201,8 @@ impl Summary {
             t_end: 0.0,
             steps: 0,
             evaluations: 0,
+            channel_pressure_drop_peak: None,
+            dissipated_fraction: None,
         }
     }
 

@@ -8,6 +8,13 @@
 //! block matrix-vector products, without allocation. The same [`ModalMatrices`] feed this and
 //! the eigen-solve of [`crate::small::stability`].
 //!
+//! With a connecting channel ([`Channel`], extension A) $T$ is $T_\iota$ and the force
+//! $g\,w_0$, $g = \frac12(rQ + kQ|Q|)$, $Q = w_0\cdot\dot A$, joins the equation:
+//! $F_x = [(CA)^TT^{-1}(VA + g w_0) - \dot A^TC\dot A]/(CA)^TT^{-1}CA$ and
+//! $\ddot A = -T^{-1}[(V - F_xC)A + g w_0]$; the dissipated works $W_r = \int rQ^2$,
+//! $W_k = \int k|Q|^3$ are two more states, and the energy drift reported is that of the
+//! budget $E + W_r + W_k = E(0)$. Without a channel the system is the paper's, bit for bit.
+//!
 //! After every accepted step the state is projected back onto the constraint manifold
 //! ($A \to A\sqrt{\Delta/CA\cdot A}$, then $\dot A$ projected in the $T$-metric onto
 //! $(CA)^T\dot A = 0$); the drifts reported are measured before each projection.
@@ -32,6 +39,7 @@ use crate::error::Event;
 use crate::integrator::{Dop853, System};
 use crate::run::{self, stop_time, EventDetector, Rates};
 pub use crate::run::{Energies, Options, Sample, Summary, Until};
+use crate::small::channel::{flux_weights, Channel};
 use crate::small::matrices::{ModalMatrices, Parity};
 use crate::small::statics::StaticState;
 use crate::small::{fields, stability};
@@ -61,11 +69,26 @@ pub struct ModalSystem {
     coefficients: Coefficients,
     u: Vec<f64>,
     w: Vec<f64>,
+    channel: Channel,
+    /// $w_0$ and $T^{-1}w_0$ (used only with a dissipating channel).
+    flux: Vec<f64>,
+    tinv_flux: Vec<f64>,
 }
 
 impl ModalSystem {
     /// Build from the modal matrices and the excess length.
     pub fn new(m: &ModalMatrices, delta: Excess) -> Result<ModalSystem, Error> {
+        ModalSystem::with_channel(m, delta, Channel::none())
+    }
+
+    /// Build from the chamber's modal matrices (without the channel's inertance: it is added
+    /// here), the excess length and a connecting channel.
+    pub fn with_channel(
+        chamber: &ModalMatrices,
+        delta: Excess,
+        channel: Channel,
+    ) -> Result<ModalSystem, Error> {
+        let m = &channel.matrices(chamber);
         let n = m.truncation().sheet_modes();
         let mut blocks = Vec::new();
         for parity in [Parity::Odd, Parity::Even] {
@@ -94,6 +117,18 @@ impl ModalSystem {
                 idx,
             });
         }
+        let flux: Vec<f64> = flux_weights(m).iter().copied().collect();
+        let tinv_flux = if channel.dissipates() {
+            let x = m
+                .t()
+                .clone()
+                .cholesky()
+                .ok_or(Error::NotPositiveDefinite { what: "dynamics" })?
+                .solve(&nalgebra::DVector::from_column_slice(&flux));
+            x.iter().copied().collect()
+        } else {
+            vec![0.0; n]
+        };
         Ok(ModalSystem {
             n,
             delta: delta.get(),
@@ -106,7 +141,34 @@ impl ModalSystem {
             coefficients: Coefficients::new(m.truncation()),
             u: vec![0.0; n],
             w: vec![0.0; n],
+            channel,
+            flux,
+            tinv_flux,
         })
+    }
+
+    /// The length of the ODE state: $(A, \dot A)$, and $(W_r, W_k)$ with a dissipating channel.
+    pub fn state_len(&self) -> usize {
+        2 * self.n + if self.channel.dissipates() { 2 } else { 0 }
+    }
+
+    /// The net flux through the sheet, $Q = w_0\cdot\dot A$.
+    pub fn flux(&self, adot: &[f64]) -> f64 {
+        self.flux.iter().zip(adot).map(|(w, q)| w * q).sum()
+    }
+
+    /// The channel.
+    pub fn channel(&self) -> Channel {
+        self.channel
+    }
+
+    /// The channel's force amplitude $g$ for a state (0 without dissipation).
+    fn damping(&self, adot: &[f64]) -> f64 {
+        if self.channel.dissipates() {
+            self.channel.damping_amplitude(self.flux(adot))
+        } else {
+            0.0
+        }
     }
 
     /// N.
@@ -143,15 +205,28 @@ impl ModalSystem {
             num += ca * self.u[i] - self.c[i] * adot[i] * adot[i];
             den += ca * self.w[i];
         }
+        if self.channel.dissipates() {
+            let g = self.damping(adot);
+            num += g
+                * (0..self.n)
+                    .map(|i| self.c[i] * a[i] * self.tinv_flux[i])
+                    .sum::<f64>();
+        }
         num / den
     }
 
-    /// $\ddot A = -T^{-1}(V - F_x C)A$.
+    /// $\ddot A = -T^{-1}[(V - F_x C)A + g w_0]$ into `out`; returns $F_x$.
     pub fn acceleration(&mut self, a: &[f64], adot: &[f64], out: &mut [f64]) -> f64 {
         self.products(a);
         let f = self.fx_from_products(a, adot);
         for ((o, u), w) in out.iter_mut().zip(&self.u).zip(&self.w) {
             *o = -(u - f * w);
+        }
+        if self.channel.dissipates() {
+            let g = self.damping(adot);
+            for (o, t) in out.iter_mut().zip(&self.tinv_flux) {
+                *o -= g * t;
+            }
         }
         f
     }
@@ -194,17 +269,29 @@ impl ModalSystem {
         2.0 * (0..self.n).map(|i| self.v[i] * a[i] * adot[i]).sum::<f64>()
     }
 
-    /// $\bar p_{ud}$ and $v_{du}$ of a state, from the fields.
+    /// $\bar p_{ud}$ and $v_{du}$ of a state, from the fields; with a channel $\bar p_{ud}$
+    /// includes its uniform jump $\Delta p_{ch}$ (eq. A.2).
     pub fn pressure_and_volume(&mut self, a: &[f64], adot: &[f64]) -> (f64, f64) {
         let mut acc = vec![0.0; self.n];
         self.acceleration(a, adot, &mut acc);
-        let p = fields::mean_pressure_difference(&self.coefficients, self.ly, self.lambda, &acc);
+        let mut p =
+            fields::mean_pressure_difference(&self.coefficients, self.ly, self.lambda, &acc);
+        if !self.channel.is_none() {
+            p += self.channel_pressure_drop(adot, &acc);
+        }
         (p, fields::volume_difference(a))
+    }
+
+    /// $\Delta p_{ch} = (\iota/\lambda)\dot Q + rQ + kQ|Q|$ (eq. A.0) for the rates and
+    /// accelerations of a state.
+    pub fn channel_pressure_drop(&self, adot: &[f64], acc: &[f64]) -> f64 {
+        self.channel
+            .pressure_drop(self.lambda, self.flux(adot), self.flux(acc))
     }
 
     /// Put a state back on the constraint manifold (see the module docs).
     fn project(&mut self, y: &mut [f64]) {
-        let (a, adot) = y.split_at_mut(self.n);
+        let (a, adot) = y[..2 * self.n].split_at_mut(self.n);
         let s = (self.delta / self.constraint(a)).sqrt();
         a.iter_mut().for_each(|x| *x *= s);
         self.products(a);
@@ -225,11 +312,22 @@ impl System for ModalSystem {
     fn rhs(&mut self, y: &[f64], dy: &mut [f64]) {
         let n = self.n;
         let (a, adot) = y.split_at(n);
+        let adot = &adot[..n];
         dy[..n].copy_from_slice(adot);
         self.products(a);
         let f = self.fx_from_products(a, adot);
         for i in 0..n {
             dy[n + i] = -(self.u[i] - f * self.w[i]);
+        }
+        if self.channel.dissipates() {
+            let q = self.flux(adot);
+            let g = self.channel.damping_amplitude(q);
+            for i in 0..n {
+                dy[n + i] -= g * self.tinv_flux[i];
+            }
+            let (wr, wk) = self.channel.dissipation(q);
+            dy[2 * n] = wr;
+            dy[2 * n + 1] = wk;
         }
     }
 }
@@ -260,22 +358,72 @@ pub fn simulate_with_progress(
     options: Options,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<(Summary, Vec<Sample>), Error> {
+    simulate_with_channel(m, Channel::none(), v0, options, progress)
+}
+
+/// The growth rate about the second mode with a channel: the symmetric pencil of
+/// [`stability::growth_rate`] on $T_\iota$, or the quadratic eigenproblem of
+/// [`crate::small::damped`] when the channel dissipates.
+pub fn growth_rate_with_channel(m: &ModalMatrices, channel: Channel) -> Result<f64, Error> {
+    let mi = channel.matrices(m);
+    if channel.dissipates() {
+        let delta = Excess::new(0.01)?;
+        Ok(crate::small::damped::DampedSpectrum::new(
+            &mi,
+            &channel.rayleigh(&mi),
+            crate::About::Second,
+            delta,
+        )?
+        .growth_rate())
+    } else {
+        stability::growth_rate(&mi)
+    }
+}
+
+/// [`simulate_with_progress`] with a connecting channel (extension A): `m` are the chamber's
+/// matrices, the channel's inertance is added here. The summary adds
+/// `channel_pressure_drop_peak` and `dissipated_fraction` ($(W_r + W_k)(t_p)/(3\pi^2\Delta)$),
+/// and `energy_drift` is that of the budget $E + W_r + W_k = E(0)$. With
+/// [`Channel::none`] this is the paper's model, bit for bit.
+pub fn simulate_with_channel(
+    m: &ModalMatrices,
+    channel: Channel,
+    v0: InitialVolume,
+    options: Options,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<(Summary, Vec<Sample>), Error> {
     let delta = v0.delta();
-    let mut model = ModalSystem::new(m, delta)?;
+    let mut model = ModalSystem::with_channel(m, delta, channel)?;
     let n = model.sheet_modes();
-    let sigma = stability::growth_rate(m)?;
+    let sigma = if channel.is_none() {
+        stability::growth_rate(m)?
+    } else {
+        growth_rate_with_channel(m, channel)?
+    };
+    if sigma.is_nan() || sigma <= 0.0 {
+        return Err(Error::Numerical {
+            what: "simulation",
+            why: format!("the second mode is not unstable with this channel (sigma = {sigma:e})"),
+        });
+    }
     let t_end = stop_time(options.until, v0, sigma)?;
     let a0 = StaticState::solve(v0)?.amplitudes(m.truncation())?;
-    let mut y = vec![0.0; 2 * n];
+    let len = model.state_len();
+    let mut y = vec![0.0; len];
     y[..n].copy_from_slice(&a0);
-    let e0 = model.energies(&y[..n], &y[n..]).total;
+    let e0 = model.energies(&y[..n], &y[n..2 * n]).total;
+    // The budget: E + W_r + W_k (the works are the last two states, with dissipation).
+    let budget = |model: &ModalSystem, y: &[f64]| {
+        let e = model.energies(&y[..n], &y[n..2 * n]).total;
+        e + y[2 * n..].iter().sum::<f64>()
+    };
     let detector = EventDetector::new(e0, model.midpoint(&y[..n]), delta.get());
     let atol = options.atol_scale * delta.get().sqrt();
     let mut solver = Dop853::new(&mut model, 0.0, &y, options.rtol, atol, options.max_steps)?;
 
     let mut samples = Vec::new();
     let record = |model: &mut ModalSystem, t: f64, y: &[f64], out: &mut Vec<Sample>| {
-        let (a, da) = y.split_at(n);
+        let (a, da) = y[..2 * n].split_at(n);
         let fx = model.fx(a, da);
         let (p_bar, v_du) = model.pressure_and_volume(a, da);
         out.push(Sample {
@@ -293,8 +441,8 @@ pub fn simulate_with_progress(
         record(&mut model, 0.0, &y, &mut samples);
     }
     let rates = |model: &ModalSystem, s: &[f64]| Rates {
-        potential: model.potential_rate(&s[..n], &s[n..]),
-        midpoint: model.midpoint_rate(&s[n..]),
+        potential: model.potential_rate(&s[..n], &s[n..2 * n]),
+        midpoint: model.midpoint_rate(&s[n..2 * n]),
     };
     let mut summary = Summary::new(sigma);
     if let Some(dt) = options.sample_dt {
@@ -308,7 +456,7 @@ pub fn simulate_with_progress(
     }
     let mut next_sample: u64 = 1;
     let mut start = y.clone();
-    let mut buf = vec![0.0; 2 * n];
+    let mut buf = vec![0.0; len];
     let mut done = false;
     while !done {
         if solver.x() >= t_end {
@@ -321,19 +469,19 @@ pub fn simulate_with_progress(
         progress(solver.x(), t_end);
         let end = solver.y().to_vec();
         // Drifts, before projection.
-        let e = model.energies(&end[..n], &end[n..]).total;
+        let e = budget(&model, &end);
         summary.energy_drift = summary.energy_drift.max(((e - e0) / e0).abs());
         let cd = ((model.constraint(&end[..n]) - delta.get()) / delta.get()).abs();
         summary.constraint_drift = summary.constraint_drift.max(cd);
 
         let mut events: Vec<(f64, Event)> = Vec::new();
         for event in detector.bracketed(&summary, rates(&model, &start), rates(&model, &end)) {
-            let t = locate_in_step(&solver, 2 * n, |s| match event {
-                Event::Peak => model.potential_rate(&s[..n], &s[n..]),
-                Event::FirstMax => model.midpoint_rate(&s[n..]),
+            let t = locate_in_step(&solver, len, |s| match event {
+                Event::Peak => model.potential_rate(&s[..n], &s[n..2 * n]),
+                Event::FirstMax => model.midpoint_rate(&s[n..2 * n]),
             })?;
             solver.dense(t, &mut buf);
-            let potential = model.energies(&buf[..n], &buf[n..]).sheet_potential;
+            let potential = model.energies(&buf[..n], &buf[n..2 * n]).sheet_potential;
             if detector.counts(event, potential, model.midpoint(&buf[..n])) {
                 events.push((t, event));
             }
@@ -346,7 +494,7 @@ pub fn simulate_with_progress(
             };
             if (next_sample as f64) * dt <= upto {
                 // Allocated only in the steps that hold a sample.
-                let mut b = vec![0.0; 2 * n];
+                let mut b = vec![0.0; len];
                 while (next_sample as f64) * dt <= upto {
                     let t = next_sample as f64 * dt;
                     solver.dense(t, &mut b);
@@ -358,12 +506,21 @@ pub fn simulate_with_progress(
         for (t, event) in events {
             flush(&mut model, t * (1.0 - 4.0 * f64::EPSILON), &mut samples);
             solver.dense(t, &mut buf);
-            let (a, da) = buf.split_at(n);
+            let (a, da) = buf[..2 * n].split_at(n);
             match event {
                 Event::Peak => {
                     let en = model.energies(a, da);
                     let (p, _) = model.pressure_and_volume(a, da);
                     summary.record_peak(t, en, p);
+                    if !channel.is_none() {
+                        let mut acc = vec![0.0; n];
+                        model.acceleration(a, da, &mut acc);
+                        summary.channel_pressure_drop_peak =
+                            Some(model.channel_pressure_drop(da, &acc));
+                        let lost: f64 = buf[2 * n..].iter().sum();
+                        summary.dissipated_fraction =
+                            Some(lost / (3.0 * std::f64::consts::PI.powi(2) * delta.get()));
+                    }
                 }
                 Event::FirstMax => summary.record_max(t, model.midpoint(a)),
             }
@@ -410,22 +567,27 @@ mod tests {
         simulate(&m, InitialVolume::from_ratio(d, ratio).unwrap(), options).unwrap()
     }
 
+    /// The energy (or budget) drift below `energy`, the constraint's at round-off.
+    fn assert_drifts(s: &Summary, energy: f64, what: &str) {
+        assert!(
+            s.energy_drift < energy,
+            "{what}: energy drift {:e}",
+            s.energy_drift
+        );
+        assert!(
+            s.constraint_drift < 1e-12,
+            "{what}: constraint drift {:e}",
+            s.constraint_drift
+        );
+    }
+
     #[test]
     fn peaks_conserve_energy_and_constraint() {
         for (n, lambda) in [(2, 100.0), (2, 0.1), (3, 0.1), (8, 1.0)] {
             let (s, _) = run(n, lambda, 0.01, Options::default());
             let tp = s.t_peak.unwrap();
             assert!(tp > 0.0);
-            assert!(
-                s.energy_drift < 1e-10,
-                "N={n} lambda={lambda}: energy drift {:e}",
-                s.energy_drift
-            );
-            assert!(
-                s.constraint_drift < 1e-12,
-                "constraint drift {:e}",
-                s.constraint_drift
-            );
+            assert_drifts(&s, 1e-10, &format!("N={n} lambda={lambda}"));
             // At t_p most of 3 pi^2 Delta has left the sheet's potential energy.
             let ep = s.e_sheet_potential_peak.unwrap();
             assert!(ep < 1.5 * PI * PI * 0.01, "E_p(t_p) = {ep}");
@@ -454,5 +616,136 @@ mod tests {
         let d = Excess::new(0.01).unwrap();
         let e = simulate(&m, InitialVolume::new(d, 0.0).unwrap(), Options::default()).unwrap_err();
         assert!(e.to_string().contains("never peaks"), "{e}");
+    }
+
+    fn recorded() -> Options {
+        Options {
+            record: true,
+            ..Options::default()
+        }
+    }
+
+    fn run_channel(
+        n: usize,
+        lambda: f64,
+        ratio: f64,
+        channel: Channel,
+        options: Options,
+    ) -> (Summary, Vec<Sample>) {
+        let m = ModalMatrices::new(
+            Truncation::new(n).unwrap(),
+            Chamber::new(lambda, 2.0).unwrap(),
+        );
+        let d = Excess::new(0.01).unwrap();
+        let v0 = InitialVolume::from_ratio(d, ratio).unwrap();
+        simulate_with_channel(&m, channel, v0, options, &mut |_, _| {}).unwrap()
+    }
+
+    /// Method A8.1: without a channel the run is the paper's, bit for bit; a vanishing channel
+    /// (1e-12) moves t_p, E and pbar only at round-off.
+    #[test]
+    fn no_channel_is_the_paper_bit_for_bit() {
+        let (paper, _) = run(3, 0.1, 0.01, Options::default());
+        let (none, _) = run_channel(3, 0.1, 0.01, Channel::none(), Options::default());
+        assert_eq!(paper, none);
+        let tiny = Channel::new(1e-12, 1e-12, 1e-12).unwrap();
+        let (t, _) = run_channel(3, 0.1, 0.01, tiny, Options::default());
+        let rel = |a: Option<f64>, b: Option<f64>| (a.unwrap() / b.unwrap() - 1.0).abs();
+        assert!(rel(t.t_peak, paper.t_peak) < 1e-9);
+        assert!(rel(t.p_bar_peak, paper.p_bar_peak) < 1e-9);
+        assert!(t.dissipated_fraction.unwrap() < 1e-11);
+    }
+
+    /// Method A8.6: the energy budget E + W_r + W_k = E(0) closes at the integrator's
+    /// tolerance and the constraint at round-off, N = 2 and N = 8, every kind of channel.
+    #[test]
+    fn channel_energy_budget_closes() {
+        for (n, ch) in [
+            (2, (1.0, 2.0, 3.0)),
+            (8, (0.5, 4.0, 10.0)),
+            (8, (0.0, 0.0, 30.0)),
+        ] {
+            let channel = Channel::new(ch.0, ch.1, ch.2).unwrap();
+            let (s, _) = run_channel(n, 0.1, 0.01, channel, Options::default());
+            assert_drifts(&s, 1e-9, &format!("N={n} {ch:?}"));
+            let w = s.dissipated_fraction.unwrap();
+            assert!(w > 1e-3 && w < 1.0, "N={n} {ch:?}: dissipated fraction {w}");
+        }
+    }
+
+    /// Method A8.7: at N = 2, Q(t_p) = 0 and E_p(t_p) = pi^2 Delta, the pressure-drop ratio at
+    /// t_p is iota/(L_y + iota) whatever r and k, and pbar(t_p) is eq. (A.6) with the run's
+    /// w_d: all to O(v0^2) (1e-4 at v0 = 0.01 v_cr).
+    #[test]
+    fn n2_peak_statements_with_a_channel() {
+        use crate::small::channel::{peak_pressure_n2, pressure_drop_ratio};
+        let delta = 0.01;
+        for (iota, r, k) in [(1.5, 0.0, 0.0), (1.5, 3.0, 0.0), (0.7, 2.0, 20.0)] {
+            let ch = Channel::new(iota, r, k).unwrap();
+            let (s, samples) = run_channel(2, 0.1, 0.01, ch, recorded());
+            let at = samples.last().unwrap();
+            assert_eq!(Some(at.t), s.t_peak);
+            let q = at.da[0] * 2.0 / PI;
+            let scale = at.da.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            assert!(q.abs() < 1e-4 * scale, "{ch:?}: Q(t_p) = {q:e}");
+            let ep = s.e_sheet_potential_peak.unwrap();
+            assert!(
+                (ep / (PI * PI * delta) - 1.0).abs() < 1e-4,
+                "{ch:?}: E_p = {ep}"
+            );
+            let ratio = s.channel_pressure_drop_peak.unwrap() / s.p_bar_peak.unwrap();
+            assert!(
+                (ratio / pressure_drop_ratio(2.0, ch) - 1.0).abs() < 1e-4,
+                "{ch:?}: R = {ratio}"
+            );
+            let closed = peak_pressure_n2(0.1, 2.0, delta, ch, s.dissipated_fraction.unwrap());
+            assert!(
+                (s.p_bar_peak.unwrap() / closed - 1.0).abs() < 3e-4,
+                "{ch:?}: {} vs {closed}",
+                s.p_bar_peak.unwrap()
+            );
+        }
+    }
+
+    /// Method A8.8: with a pure inertance, sigma_iota t_p - ln(Delta^(1/2)/v0) -> ln c(lambda,
+    /// L_y, iota) as v0 -> 0, the residual falling like v0^2.
+    #[test]
+    fn peak_time_constant_with_inertance() {
+        let (lambda, iota) = (0.1, 2.5);
+        let c = crate::small::moderate::peak_constant_with_inertance(lambda, 2.0, iota);
+        let mut last = f64::INFINITY;
+        for ratio in [1e-2, 1e-3] {
+            let ch = Channel::new(iota, 0.0, 0.0).unwrap();
+            let (s, _) = run_channel(2, lambda, ratio, ch, Options::default());
+            let v0 = ratio * crate::small::statics::v_critical(0.01);
+            let lhs = s.sigma_t_peak.unwrap() - (0.1 / v0).ln();
+            let e = (lhs - c.ln()).abs();
+            assert!(e < 2.0 * ratio * ratio, "v0/vcr = {ratio}: {e:e}");
+            assert!(e < last);
+            last = e;
+        }
+    }
+
+    /// Method A8.9: at N = 8 a pure inertance carries Delta p_ch/pbar = iota/(L_y + iota) at all
+    /// times (the channel's column is accelerated with the chamber's uniform flow).
+    #[test]
+    fn pure_inertance_ratio_at_all_times() {
+        let iota = 3.0;
+        let ch = Channel::new(iota, 0.0, 0.0).unwrap();
+        let m = ModalMatrices::new(Truncation::new(8).unwrap(), Chamber::new(0.1, 2.0).unwrap());
+        let mut model = ModalSystem::with_channel(&m, Excess::new(0.01).unwrap(), ch).unwrap();
+        let (_, samples) = run_channel(8, 0.1, 0.01, ch, recorded());
+        let want = iota / (2.0 + iota);
+        for s in samples.iter().skip(1) {
+            let mut acc = vec![0.0; 8];
+            model.acceleration(&s.a, &s.da, &mut acc);
+            let drop = model.channel_pressure_drop(&s.da, &acc);
+            assert!(
+                (drop / s.p_bar - want).abs() < 1e-10,
+                "t = {}: {}",
+                s.t,
+                drop / s.p_bar
+            );
+        }
     }
 }

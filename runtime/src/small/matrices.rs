@@ -154,6 +154,16 @@ impl ModalMatrices {
         }
     }
 
+    /// The same chamber with `extra` added to T (an inertia of the extensions, e.g. a
+    /// channel's [`crate::small::channel::Channel::matrices`]); `extra` must be symmetric
+    /// positive semi-definite and N x N.
+    pub fn with_added_mass(&self, extra: &DMatrix<f64>) -> ModalMatrices {
+        ModalMatrices {
+            t: &self.t + extra,
+            ..self.clone()
+        }
+    }
+
     /// The truncation.
     pub fn truncation(&self) -> Truncation {
         self.truncation

@@ -11,7 +11,9 @@
 //! # Ok::<(), fluttering_runtime::Error>(())
 //! ```
 
+pub mod channel;
 pub mod convergence;
+pub mod damped;
 pub mod dynamics;
 pub mod fields;
 pub mod matrices;

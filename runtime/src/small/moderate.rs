@@ -245,7 +245,15 @@ pub fn derived_peak_constant() -> f64 {
 /// in general, used by Gauss-Legendre for $r \ge 1$. Solid-dominated ($r = 1/4$):
 /// $c = \frac{3+\pi^2}{2}(2-\sqrt3)^{\sqrt3/2} = 2.05690$.
 pub fn peak_constant(lambda: f64, ly: f64) -> f64 {
-    let g1 = 8.0 * ly / (PI * PI * lambda);
+    peak_constant_with_inertance(lambda, ly, 0.0)
+}
+
+/// [`peak_constant`] with a channel's inertance $\iota$ (extension A, method A5.4): the
+/// uniform-flow inertia $g_1 = 8(L_y + \iota)/(\pi^2\lambda)$, the $\tanh$ term keeps $L_y$;
+/// then $\sigma_\iota t_p = \ln(c\,\Delta^{1/2}/v_{du}(0)) + O(v_{du}(0)^2)$ with
+/// $\sigma_\iota$ the growth rate with the inertance. $\iota = 0$ is [`peak_constant`].
+pub fn peak_constant_with_inertance(lambda: f64, ly: f64, iota: f64) -> f64 {
+    let g1 = 8.0 * (ly + iota) / (PI * PI * lambda);
     let g2 = added_mass_2(lambda, ly);
     let r = (1.0 + g2) / (4.0 * (1.0 + g1));
     let j = if r < 1.0 {

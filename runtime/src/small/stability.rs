@@ -55,7 +55,7 @@ impl About {
 
 /// The error for a truncation with fewer than the two sheet modes linear stability needs (the
 /// constraint leaves N - 1).
-fn too_few_modes(n: usize) -> Error {
+pub(crate) fn too_few_modes(n: usize) -> Error {
     Error::out_of_range(
         "N",
         n as f64,
