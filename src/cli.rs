@@ -304,6 +304,13 @@ const FLAGS: &[(&str, &str)] = &[
     ("sheet_density", "--sheet-density"),
     ("fluid_density", "--fluid-density"),
     ("viscosity", "--viscosity"),
+    ("channel_inertance", "--channel-inertance"),
+    ("channel_resistance", "--channel-resistance"),
+    ("channel_loss", "--channel-loss"),
+    ("channel_length", "--channel-length"),
+    ("channel_gap", "--channel-gap"),
+    ("channel_width", "--channel-width"),
+    ("channel_loss_coefficient", "--channel-loss-coefficient"),
 ];
 
 /// The error in one line, led by the flag it concerns.
@@ -341,7 +348,7 @@ mod tests {
                     stack.push(path);
                 } else if path.extension().is_some_and(|e| e == "rs") {
                     let text = std::fs::read_to_string(&path).unwrap();
-                    for key in ["out_of_range(", "positive(", "within("] {
+                    for key in ["out_of_range(", "positive(", "within(", "non_negative("] {
                         for part in text.split(key).skip(1) {
                             let part = part.trim_start();
                             if let Some(rest) = part.strip_prefix('"') {

@@ -525,3 +525,82 @@ fn every_csv_is_one_tidy_table() {
         assert!(rows > 0, "{args:?}: no rows");
     }
 }
+
+/// Extension A on the command line: the default output has no channel keys (the paper's model
+/// is unchanged), a channel adds them, the quadratic eigenproblem agrees with the N = 2 closed
+/// form (A.5) on the same line, and a bad or finite-model channel is an input error.
+#[test]
+fn channel_flags_on_stability_and_simulate() {
+    let plain = json(&["simulate", "--lambda", "0.1", "--n", "2"]);
+    assert!(plain.get("channel").is_none() && plain.get("dissipated_fraction").is_none());
+    let s = json(&[
+        "stability",
+        "--about",
+        "2",
+        "--lambda",
+        "0.1",
+        "--n",
+        "2",
+        "--channel-inertance",
+        "1.5",
+        "--channel-resistance",
+        "4",
+    ]);
+    let (sigma, closed) = (
+        s["sigma"].as_f64().unwrap(),
+        s["sigma_n2_closed_form"].as_f64().unwrap(),
+    );
+    assert!(
+        (sigma - closed).abs() < 1e-12 * closed,
+        "{sigma} vs {closed}"
+    );
+    assert!(sigma < plain["sigma"].as_f64().unwrap());
+    assert_eq!(s["channel"]["resistance"].as_f64(), Some(4.0));
+    let one = json(&[
+        "stability",
+        "--about",
+        "1",
+        "--lambda",
+        "0.1",
+        "--channel-resistance",
+        "4",
+    ]);
+    assert_eq!(one["class"], "even");
+    assert!(one["quality_factor"].is_null(), "the even mode is undamped");
+    let sim = json(&[
+        "simulate",
+        "--lambda",
+        "0.1",
+        "--n",
+        "2",
+        "--channel-inertance",
+        "1",
+        "--channel-loss",
+        "5",
+    ]);
+    let (drop, p) = (
+        sim["channel_pressure_drop_peak"].as_f64().unwrap(),
+        sim["p_bar_peak"].as_f64().unwrap(),
+    );
+    // Method A5.3: R = iota/(L_y + iota) = 1/3 at N = 2, whatever k.
+    assert!((drop / p - 1.0 / 3.0).abs() < 1e-4, "R = {}", drop / p);
+    let w = sim["dissipated_fraction"].as_f64().unwrap();
+    assert!(w > 0.0 && w < 1.0, "{w}");
+    one_line_error(
+        &["simulate", "--lambda", "0.1", "--channel-resistance", "-2"],
+        "channel_resistance",
+    );
+    one_line_error(
+        &[
+            "stability",
+            "--about",
+            "2",
+            "--lambda",
+            "0.1",
+            "--finite",
+            "--channel-inertance",
+            "1",
+        ],
+        "channel_inertance",
+    );
+}

@@ -46,6 +46,31 @@ pub struct Args {
     /// Sheet modes N of the model.
     #[arg(long, default_value_t = 8)]
     pub n: usize,
+    /// A connecting channel (extension A, docs/extensions.md): its length (m); with
+    /// --channel-gap, --channel-width and --viscosity.
+    #[arg(long, requires_all = ["channel_gap", "channel_width", "viscosity"])]
+    pub channel_length: Option<f64>,
+    /// The channel's gap h_c (m) (a slit of gap h_c and width W_c).
+    #[arg(long, requires = "channel_length")]
+    pub channel_gap: Option<f64>,
+    /// The channel's width W_c (m).
+    #[arg(long, requires = "channel_length")]
+    pub channel_width: Option<f64>,
+    /// The channel's loss coefficient K on its mean velocity (entry + exit + bends).
+    #[arg(long, default_value_t = 0.0, requires = "channel_length")]
+    pub channel_loss_coefficient: f64,
+}
+
+/// The channel's nondimensional parameters and its effect, in SI units.
+#[derive(Serialize)]
+struct ChannelOutput {
+    #[serde(flatten)]
+    parameters: fluttering_runtime::small::channel::ChannelParameters,
+    sigma_si: f64,
+    t_peak_si: f64,
+    p_bar_peak_si: f64,
+    pressure_drop_peak_si: f64,
+    dissipated_fraction: f64,
 }
 
 #[derive(Serialize)]
@@ -62,6 +87,8 @@ struct Output {
     t_peak_si: f64,
     p_bar_peak_si: f64,
     reynolds: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    channel: Option<ChannelOutput>,
     warnings: Vec<String>,
 }
 
@@ -94,7 +121,54 @@ pub fn run(a: &Args, format: Format) -> Result<String, Error> {
         what: "simulation",
         why: "t_p not reached".into(),
     };
+    let channel = match (
+        a.channel_length,
+        a.channel_gap,
+        a.channel_width,
+        a.viscosity,
+    ) {
+        (Some(length), Some(gap), Some(width), Some(mu)) => {
+            use fluttering_runtime::dynamics::{growth_rate_with_channel, simulate_with_channel};
+            use fluttering_runtime::small::channel::{Channel, SlitChannel};
+            let slit = SlitChannel {
+                length,
+                gap,
+                width,
+                loss_coefficient: a.channel_loss_coefficient,
+            };
+            // SlitChannel::parameters checks the viscosity (finite, > 0).
+            let nu = mu / p.fluid_density;
+            // The Womersley number at the paper's growth rate (the rate of the flow the
+            // channel must pass).
+            let cp = slit.parameters(
+                p.sheet_length,
+                p.chamber_width,
+                s.t_star,
+                s.lambda,
+                nu,
+                sigma,
+            )?;
+            let ch = Channel::new(cp.inertance, cp.resistance, cp.loss)?;
+            let (run, _) = simulate_with_channel(
+                &m,
+                ch,
+                InitialVolume::from_ratio(delta, a.v0_ratio)?,
+                Options::default(),
+                &mut |_, _| {},
+            )?;
+            Some(ChannelOutput {
+                parameters: cp,
+                sigma_si: growth_rate_with_channel(&m, ch)? / s.t_star,
+                t_peak_si: run.t_peak.ok_or_else(missing)? * s.t_star,
+                p_bar_peak_si: run.p_bar_peak.ok_or_else(missing)? * s.pressure,
+                pressure_drop_peak_si: run.channel_pressure_drop_peak.unwrap_or(0.0) * s.pressure,
+                dissipated_fraction: run.dissipated_fraction.unwrap_or(0.0),
+            })
+        }
+        _ => None,
+    };
     let out = Output {
+        channel,
         n: a.n,
         v0_ratio: a.v0_ratio,
         lambda: s.lambda,
@@ -137,5 +211,43 @@ pub fn run(a: &Args, format: Format) -> Result<String, Error> {
             .unwrap_or_else(|| "null (no --viscosity)".into()),
         "".into(),
     ]);
-    Ok(render(format, &out, &[t]))
+    let mut tables = vec![t];
+    if let Some(c) = &out.channel {
+        let mut ct = Table::new(
+            "with the connecting channel (extension A)",
+            &["quantity", "value", "unit"],
+        );
+        for (k, v, u) in [
+            ("iota", c.parameters.inertance, ""),
+            ("r", c.parameters.resistance, ""),
+            ("k", c.parameters.loss, ""),
+            ("Womersley number", c.parameters.womersley, ""),
+            ("sigma", c.sigma_si, "1/s"),
+            ("t_peak", c.t_peak_si, "s"),
+            ("pbar_ud(t_peak)", c.p_bar_peak_si, "Pa"),
+            (
+                "channel pressure drop at t_peak",
+                c.pressure_drop_peak_si,
+                "Pa",
+            ),
+            (
+                "dissipated by t_peak / (3 pi^2 Delta)",
+                c.dissipated_fraction,
+                "",
+            ),
+        ] {
+            ct.push(vec![k.into(), num(v), u.into()]);
+        }
+        ct.push(vec![
+            "resistance".into(),
+            if c.parameters.quasi_steady {
+                "quasi-steady (Womersley <= 1)".into()
+            } else {
+                "Womersley > 1: the slit impedance (A.8) applies, r is an underestimate".into()
+            },
+            "".into(),
+        ]);
+        tables.push(ct);
+    }
+    Ok(render(format, &out, &tables))
 }

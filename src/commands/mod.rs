@@ -38,6 +38,49 @@ impl ModelFlags {
     }
 }
 
+/// The connecting channel of extension A (docs/extensions.md), shared by `stability` and
+/// `simulate`; all zero (the default) is the paper's model, bit for bit.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct ChannelFlags {
+    /// The channel's inertance iota (the paper: 0): the uniform flow's column grows from L_y
+    /// to L_y + iota.
+    #[arg(long, default_value_t = 0.0)]
+    pub channel_inertance: f64,
+    /// The channel's linear resistance r: pressure drop r Q for the flux Q.
+    #[arg(long, default_value_t = 0.0)]
+    pub channel_resistance: f64,
+    /// The channel's quadratic loss k: pressure drop k Q|Q| (enters the dynamics only).
+    #[arg(long, default_value_t = 0.0)]
+    pub channel_loss: f64,
+}
+
+impl ChannelFlags {
+    pub fn channel(&self) -> Result<fluttering_runtime::small::channel::Channel, Error> {
+        fluttering_runtime::small::channel::Channel::new(
+            self.channel_inertance,
+            self.channel_resistance,
+            self.channel_loss,
+        )
+    }
+
+    /// The channel, refusing one with the finite model (extension A is of the small-amplitude
+    /// model).
+    pub fn small_only(
+        &self,
+        finite: bool,
+    ) -> Result<fluttering_runtime::small::channel::Channel, Error> {
+        let c = self.channel()?;
+        if finite && !c.is_none() {
+            return Err(Error::OutOfRange {
+                name: "channel_inertance",
+                value: c.inertance(),
+                range: "0 with --finite (the channel extension is of the small-amplitude model; see docs/extensions.md)".into(),
+            });
+        }
+        Ok(c)
+    }
+}
+
 /// `--delta` with `--v0` or `--v0-ratio`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct Volume {

@@ -3,7 +3,7 @@
 
 use super::{ModelFlags, Volume};
 use crate::output::{num, render, Format, Table};
-use fluttering_runtime::dynamics::{simulate_with_progress, Options, Sample, Summary, Until};
+use fluttering_runtime::dynamics::{simulate_with_channel, Options, Sample, Summary, Until};
 use fluttering_runtime::finite::dynamics as finite;
 use fluttering_runtime::matrices::ModalMatrices;
 use fluttering_runtime::Error;
@@ -18,6 +18,8 @@ pub struct Args {
     pub model: ModelFlags,
     #[command(flatten)]
     pub volume: Volume,
+    #[command(flatten)]
+    pub channel: super::ChannelFlags,
     /// Stop at the peak time t_p (`peak`), at the first maximum of y(1/2, t) (`first-max`), or
     /// at a time T.
     #[arg(long, default_value = "peak", value_parser = parse_until)]
@@ -84,6 +86,7 @@ fn to_peak(until: &str, summary: &Summary, mut samples: Vec<Sample>) -> Vec<Samp
 }
 
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
+    let channel = args.channel.small_only(args.finite)?;
     if args.finite {
         return run_finite(args, format);
     }
@@ -124,7 +127,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
             last = std::time::Instant::now();
         }
     };
-    let result = simulate_with_progress(&m, v0, options, &mut progress);
+    let result = simulate_with_channel(&m, channel, v0, options, &mut progress);
     if on_terminal {
         eprint!("\r{:60}\r", "");
     }
@@ -145,6 +148,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         v0: v0.get(),
         until: &args.until,
         rtol: Some(args.rtol),
+        channel: (!channel.is_none()).then_some(channel),
         warnings: warnings
             .into_iter()
             .chain(crate::output::warnings(v0.delta().warning()))
@@ -202,6 +206,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         v0: v0.get(),
         until: &args.until,
         rtol: None,
+        channel: None,
         warnings: Vec::new(),
     };
     let title = format!(
@@ -234,6 +239,8 @@ struct Setup<'a> {
     until: &'a str,
     #[serde(skip_serializing_if = "Option::is_none")]
     rtol: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    channel: Option<fluttering_runtime::small::channel::Channel>,
     warnings: Vec<String>,
 }
 
@@ -306,9 +313,18 @@ fn report(
         ("first max of y(1/2,t) at t", opt(summary.midpoint_max_t)),
         ("first max of y(1/2,t)", opt(summary.midpoint_max)),
         ("energy drift", num(summary.energy_drift)),
+    ];
+    let mut rows = rows;
+    if let Some(d) = summary.channel_pressure_drop_peak {
+        rows.push(("channel pressure drop at t_p", num(d)));
+    }
+    if let Some(w) = summary.dissipated_fraction {
+        rows.push(("dissipated by t_p / (3 pi^2 Delta)", num(w)));
+    }
+    rows.extend([
         ("constraint drift", num(summary.constraint_drift)),
         ("steps", summary.steps.to_string()),
-    ];
+    ]);
     for (k, v) in rows {
         t.push(vec![k.into(), v]);
     }

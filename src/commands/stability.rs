@@ -51,6 +51,8 @@ pub struct Args {
     #[arg(long)]
     pub delta: Option<f64>,
     #[command(flatten)]
+    pub channel: super::ChannelFlags,
+    #[command(flatten)]
     pub out: crate::output::OutDir,
     /// Also solve the finite model in strong form (Chebyshev collocation of degree 2 x basis)
     /// and report its rate and the relative difference: the two discretizations' agreement.
@@ -208,8 +210,12 @@ struct Output {
 }
 
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
+    let channel = args.channel.small_only(args.finite)?;
     if args.finite {
         return run_finite(args, format);
+    }
+    if !channel.is_none() {
+        return run_channel(args, format, channel);
     }
     let warnings = crate::output::warnings(args.delta.map(|d| {
         format!("--delta {d} is ignored without --finite: the small-amplitude eigenvalues do not depend on Delta")
@@ -331,6 +337,168 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     summary.push(("class", format!("{:?}", principal.class).to_lowercase()));
     summary.push(("beta", out.beta.map(num).unwrap_or_default()));
     let summary = Table::one_row("summary", "summary", &summary);
+    crate::output::emit(format, &out, &[t, e], &[eig, amp, summary], &args.out)
+}
+
+#[derive(Serialize)]
+struct ChannelOutput {
+    about: u8,
+    n: usize,
+    fluid_modes: usize,
+    lambda: f64,
+    ly: f64,
+    channel: fluttering_runtime::small::channel::Channel,
+    sigma: Option<f64>,
+    sigma_n2_closed_form: Option<f64>,
+    omega: Option<f64>,
+    decay_rate: Option<f64>,
+    quality_factor: Option<f64>,
+    eigenvalues: Vec<Growth>,
+    class: Option<Parity>,
+    amplitudes: Vec<f64>,
+    amplitudes_imag: Vec<f64>,
+    warnings: Vec<String>,
+}
+
+/// Linear stability with a connecting channel (extension A): the quadratic eigenproblem
+/// $(s^2T_\iota + sR + K)x = b\bar F$ on the constraint's tangent space. About the second
+/// mode: `sigma` (largest real root) beside the N = 2 closed form (A.5); about the first: the
+/// lowest damped oscillation $s = -\gamma + i\omega$ with `decay_rate` $\gamma$ and
+/// `quality_factor` $\omega/(2\gamma)$ (null when undamped).
+fn run_channel(
+    args: &Args,
+    format: Format,
+    channel: fluttering_runtime::small::channel::Channel,
+) -> Result<String, Error> {
+    use fluttering_runtime::small::damped::DampedSpectrum;
+    let warnings = crate::output::warnings(args.delta.map(|d| {
+        format!("--delta {d} is ignored without --finite: the small-amplitude eigenvalues do not depend on Delta")
+    }));
+    let tr = args.model.truncation()?;
+    let m = channel.matrices(&ModalMatrices::new(tr, args.model.chamber(args.lambda)?));
+    let about = args.about.about();
+    let spectrum = DampedSpectrum::new(&m, &channel.rayleigh(&m), about, Excess::new(0.01)?)?;
+    let p = spectrum.principal().ok_or_else(|| Error::Numerical {
+        what: "linear stability",
+        why: "no eigenmode of the requested kind".into(),
+    })?;
+    let second = about == About::Second;
+    let gamma = -p.s.re;
+    let out = ChannelOutput {
+        about: about.mode() as u8,
+        n: tr.sheet_modes(),
+        fluid_modes: tr.fluid_modes(),
+        lambda: args.lambda,
+        ly: args.model.ly,
+        channel,
+        sigma: second.then_some(spectrum.growth_rate()),
+        sigma_n2_closed_form: second.then(|| {
+            fluttering_runtime::small::channel::growth_rate_n2(args.lambda, args.model.ly, channel)
+        }),
+        omega: (!second).then_some(p.s.im),
+        decay_rate: (!second).then_some(gamma),
+        // An even mode carries no flux and is undamped: its decay is round-off (~1e-12 omega),
+        // and its quality factor is reported as null, not as 1e12.
+        quality_factor: (!second && gamma > 1e-9 * p.s.im).then(|| p.s.im / (2.0 * gamma)),
+        eigenvalues: spectrum
+            .modes()
+            .iter()
+            .map(|e| Growth {
+                re: e.s.re,
+                im: e.s.im,
+            })
+            .collect(),
+        class: Some(p.class),
+        amplitudes: p.amplitudes.iter().map(|a| a.re).collect(),
+        amplitudes_imag: p.amplitudes.iter().map(|a| a.im).collect(),
+        warnings,
+    };
+    let title = format!(
+        "linear stability with a channel (iota = {}, r = {}) about mode {}, N = {}, M = {}, lambda = {}, L_y = {}",
+        channel.inertance(), channel.resistance(), out.about, out.n, out.fluid_modes, out.lambda, out.ly
+    );
+    let mut t = Table::new(title, &["quantity", "value"]);
+    let opt = |x: Option<f64>| x.map(num);
+    for (k, v) in [
+        ("sigma", opt(out.sigma)),
+        (
+            "sigma, N = 2 closed form (A.5)",
+            opt(out.sigma_n2_closed_form),
+        ),
+        ("omega", opt(out.omega)),
+        ("decay rate", opt(out.decay_rate)),
+        ("quality factor", opt(out.quality_factor)),
+    ] {
+        if let Some(v) = v {
+            t.push(vec![k.into(), v]);
+        }
+    }
+    t.push(vec![
+        "class".into(),
+        format!("{:?}", p.class).to_lowercase(),
+    ]);
+    for (i, a) in crate::output::chop(&out.amplitudes).iter().enumerate() {
+        t.push(vec![format!("Re A_{}", i + 1), num(*a)]);
+    }
+    let mut e = Table::new("all roots s, largest real part first", &["re s", "im s"]);
+    for r in &out.eigenvalues {
+        e.push(vec![num(r.re), num(r.im)]);
+    }
+    let meta = [
+        out.about.to_string(),
+        num(out.lambda),
+        num(out.ly),
+        out.n.to_string(),
+        out.fluid_modes.to_string(),
+        num(channel.inertance()),
+        num(channel.resistance()),
+    ];
+    let cols = [
+        "about",
+        "lambda",
+        "ly",
+        "n",
+        "fluid_modes",
+        "channel_inertance",
+        "channel_resistance",
+    ];
+    let with = |extra: &[&'static str]| -> Vec<&'static str> {
+        cols.iter().chain(extra).copied().collect()
+    };
+    let mut eig = Table::new("eigenvalues", &with(&["s_re", "s_im"])).named("eigenvalues");
+    for r in &out.eigenvalues {
+        eig.push(meta.iter().cloned().chain([num(r.re), num(r.im)]).collect());
+    }
+    let mut amp = Table::new("eigenvector", &with(&["k", "amplitude_re", "amplitude_im"]))
+        .named("eigenvector");
+    for (i, (a, b)) in out.amplitudes.iter().zip(&out.amplitudes_imag).enumerate() {
+        amp.push(
+            meta.iter()
+                .cloned()
+                .chain([(i + 1).to_string(), num(*a), num(*b)])
+                .collect(),
+        );
+    }
+    let summary = Table::one_row(
+        "summary",
+        "summary",
+        &[
+            ("about", meta[0].clone()),
+            ("lambda", meta[1].clone()),
+            ("ly", meta[2].clone()),
+            ("n", meta[3].clone()),
+            ("fluid_modes", meta[4].clone()),
+            ("channel_inertance", meta[5].clone()),
+            ("channel_resistance", meta[6].clone()),
+            ("sigma", out.sigma.map(num).unwrap_or_default()),
+            ("omega", out.omega.map(num).unwrap_or_default()),
+            ("decay_rate", out.decay_rate.map(num).unwrap_or_default()),
+            (
+                "quality_factor",
+                out.quality_factor.map(num).unwrap_or_default(),
+            ),
+        ],
+    );
     crate::output::emit(format, &out, &[t, e], &[eig, amp, summary], &args.out)
 }
 

@@ -26,6 +26,7 @@
 
 mod action;
 mod dim;
+mod dis;
 #[path = "dyn.rs"]
 mod dyn_claims;
 pub use dyn_claims::{static_departure, NEAR_TRANSITION};
@@ -593,6 +594,7 @@ pub fn registry() -> Vec<Claim> {
     all.extend(dyn_claims::claims());
     all.extend(dim::claims());
     all.extend(fin::claims());
+    all.extend(dis::claims());
     all
 }
 
