@@ -986,3 +986,112 @@ fn sheet_pressure(runs: &NonlinearRuns) -> Result<Figure, Error> {
         },
     ))
 }
+
+/// The figures of docs/extensions.md (issue 17): not counterparts of the paper's figures, so
+/// [`all`] does not list them and the figures page leaves them out.
+pub fn extension_figures() -> Result<Vec<Figure>, Error> {
+    Ok(vec![channel_sigma()?, channel_peak()?])
+}
+
+/// sigma against lambda with a connecting channel, N = 8 (extension A).
+fn channel_sigma() -> Result<Figure, Error> {
+    use fluttering_runtime::dynamics::growth_rate_with_channel;
+    use fluttering_runtime::small::channel::Channel;
+    let lambdas = logspace(1e-3, 1e3, 49);
+    let cases = [
+        ("paper (no channel)", 0.0, 0.0, Style::Solid, BLACK_),
+        ("iota = 1", 1.0, 0.0, Style::Solid, BLUE_),
+        ("iota = 5", 5.0, 0.0, Style::Dashed, BLUE_),
+        ("r = 1", 0.0, 1.0, Style::Solid, RED_),
+        ("r = 10", 0.0, 10.0, Style::Dashed, RED_),
+        ("iota = 2, r = 2", 2.0, 2.0, Style::Solid, GREEN_),
+    ];
+    let mut series = Vec::new();
+    for (name, iota, r, style, color) in cases {
+        let ch = Channel::new(iota, r, 0.0)?;
+        let pts = lambdas
+            .iter()
+            .map(|&l| Ok((l, growth_rate_with_channel(&mm(8, 7, l, LY)?, ch)?)))
+            .collect::<Result<Vec<_>, Error>>()?;
+        series.push(Series::new(name, pts, style, color));
+    }
+    Ok(fig(
+        "ext-sigma-channel.svg",
+        "extension-A",
+        "Growth rate about the second mode against lambda with a connecting channel, N = 8, L_y = 2: an inertance iota lengthens the uniform flow's column (L_y -> L_y + iota), a resistance r damps the flux; both lower sigma, most in the fluid-dominated region (quadratic eigenproblem on the constraint's tangent space).".into(),
+        Chart {
+            title: "growth rate with a connecting channel (N = 8, L_y = 2)".into(),
+            x_label: "lambda".into(),
+            y_label: "sigma".into(),
+            log_x: true,
+            log_y: true,
+            series,
+            legend: Legend::LowerRight,
+        },
+    ))
+}
+
+/// t_p and |pbar(t_p)| against the inertance, relative to the paper's chamber (extension A).
+fn channel_peak() -> Result<Figure, Error> {
+    use fluttering_runtime::dynamics::simulate_with_channel;
+    use fluttering_runtime::small::channel::Channel;
+    let iotas: Vec<f64> = (0..=20).map(|i| i as f64 * 0.5).collect();
+    let mut series = Vec::new();
+    for (lambda, color) in [(0.1, BLUE_), (10.0, RED_)] {
+        let m = mm(8, 7, lambda, LY)?;
+        let v0 = InitialVolume::from_ratio(excess(), 0.01)?;
+        let mut tp = Vec::new();
+        let mut pb = Vec::new();
+        let mut base = (f64::NAN, f64::NAN);
+        for &iota in &iotas {
+            let (s, _) = simulate_with_channel(
+                &m,
+                Channel::new(iota, 0.0, 0.0)?,
+                v0,
+                Options::default(),
+                &mut |_, _| {},
+            )?;
+            let (t, p) = (
+                s.t_peak.unwrap_or(f64::NAN),
+                s.p_bar_peak.unwrap_or(f64::NAN),
+            );
+            if iota == 0.0 {
+                base = (t, p);
+            }
+            tp.push((iota, t / base.0));
+            pb.push((iota, p / base.1));
+        }
+        series.push(Series::new(
+            format!("t_p, lambda = {lambda}"),
+            tp,
+            Style::Solid,
+            color,
+        ));
+        series.push(Series::new(
+            format!("|pbar(t_p)|, lambda = {lambda}"),
+            pb,
+            Style::Dashed,
+            color,
+        ));
+    }
+    series.push(Series::new(
+        "(L_y + iota)/L_y (N = 2, exact for pbar)",
+        iotas.iter().map(|&i| (i, (LY + i) / LY)).collect(),
+        Style::Points,
+        GREY_,
+    ));
+    Ok(fig(
+        "ext-peak-channel.svg",
+        "extension-A",
+        "Peak time and the load on the sheet at t_p against the channel's inertance, relative to the paper's chamber, N = 8, L_y = 2, Delta = 0.01, v_du(0) = 0.01 v_cr: the column of fluid stopped at t_p grows with iota, and at N = 2 |pbar(t_p)| grows exactly as (L_y + iota)/L_y (grey). At N = 8 the solid-dominated load (lambda = 10) follows that line while t_p hardly moves; at lambda = 0.1 the load first grows and then falls again as iota lengthens t_p and spreads the release over more modes: the N = 2 exactness of the load does not carry over where the fluid dominates.".into(),
+        Chart {
+            title: "t_p and |pbar(t_p)| with a channel's inertance (N = 8)".into(),
+            x_label: "iota".into(),
+            y_label: "ratio to the paper's chamber".into(),
+            log_x: false,
+            log_y: false,
+            series,
+            legend: Legend::UpperLeft,
+        },
+    ))
+}

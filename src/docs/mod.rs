@@ -78,13 +78,14 @@ pub fn generate(cli: pages::Cli) -> Result<Vec<(String, String)>, String> {
     };
     say("figures (the model runs behind them)");
     let figures = figures::all().map_err(|e| format!("figures: {e}"))?;
+    let extensions = figures::extension_figures().map_err(|e| format!("figures: {e}"))?;
     say("pages (the claims registry, the guide's commands)");
-    let mut files = pages::pages(&figures, cli)?;
+    let mut files = pages::pages(&figures, &extensions, cli)?;
     say("");
     if on_terminal {
         eprint!("\r");
     }
-    for f in figures {
+    for f in figures.into_iter().chain(extensions) {
         files.push((format!("figures/{}", f.file), f.svg));
     }
     Ok(files)
