@@ -70,6 +70,12 @@ pub mod ids {
     pub const CHANNEL_PEAK_PRESSURE: &str = "ext-A6: pbar_ud(t_p; iota, w_d)";
     /// Extension A: Delta p_ch/pbar_ud at t_p = iota/(L_y + iota) (method A5.3).
     pub const CHANNEL_PRESSURE_RATIO: &str = "ext-A5.3: R = iota/(L_y + iota)";
+    /// Extension B (Stokes layers): the N = 2, M = 1 slip Gram matrix (method B3).
+    pub const SLIP_GRAM_N2: &str = "ext-B3: D at N = 2, M = 1";
+    /// Extension B: the N = 2 first-order growth-rate change (method B6).
+    pub const VISCOUS_GROWTH_N2: &str = "ext-B6: delta sigma/sigma, N = 2";
+    /// Extension B: the N = 2 first-order decay rate about mode 1 (method B6).
+    pub const VISCOUS_DECAY_N2: &str = "ext-B6: gamma, N = 2";
     /// The mass matrix $T$ of eq. TVC-matrices-1 (its quadratic form).
     pub const T_MATRIX: &str = "TVC-matrices-1: T";
     /// The minimizing fluid coefficients $a_0$, $a_m = -c_m$ of eq. am-sol.

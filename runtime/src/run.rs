@@ -181,6 +181,13 @@ pub struct Summary {
     /// paper's loss-free model).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dissipated_fraction: Option<f64>,
+    /// The work taken by the Stokes layers by $t_p$, $W_v(t_p)/(3\pi^2\Delta)$ (extension B).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub viscous_work_fraction: Option<f64>,
+    /// The part of it still stored in the layers' kinetic energy at $t_p$, $K(t_p)/(3\pi^2\Delta)$;
+    /// the heat is the difference (extension B, method B5).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub layer_energy_fraction: Option<f64>,
 }
 
 impl Summary {
@@ -203,6 +210,8 @@ impl Summary {
             evaluations: 0,
             channel_pressure_drop_peak: None,
             dissipated_fraction: None,
+            viscous_work_fraction: None,
+            layer_energy_fraction: None,
         }
     }
 

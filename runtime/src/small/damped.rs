@@ -1,5 +1,6 @@
 //! Linear stability with dissipation: the quadratic eigenproblem of a Rayleigh damping
-//! (a connecting channel's resistance, `shared/EXTENSIONS-METHOD.md` A4).
+//! (a connecting channel's resistance, `shared/EXTENSIONS-METHOD.md` A4) and the quartic one
+//! of Stokes layers (B6).
 //!
 //! About a base state $A_0$ ($F_0 = \pi^2$ or $4\pi^2$), $A = A_0 + xe^{st}$,
 //! $F_x = F_0 + \bar Fe^{st}$ gives $(s^2T + sR + K)x = b\bar F$, $b^Tx = 0$, with
@@ -8,6 +9,11 @@
 //! a polynomial eigenproblem with the definite leading $T_p$ ([`polynomial_eigen`]: all
 //! $2(N-1)$ roots finite). With $R = 0$ its roots are $\pm\sqrt{-\mu}$ of the symmetric pencil of
 //! [`crate::small::stability`] (a test), which stays the solver of the undamped model.
+//!
+//! With the Stokes layers' fractional term $c\,s^{3/2}D$ ($c = \varepsilon/(2\lambda)$) the
+//! problem is exact as a quartic in $\mu = s^{1/2}$ on the principal branch
+//! ($\mathrm{Re}\,\mu > 0$): $(\mu^4T_p + \mu^3cD_p + \mu^2R_p + K_p)z = 0$, $s = \mu^2$; the roots
+//! with $\mathrm{Re}\,\mu \le 0$ lie on the unphysical sheet and are dropped.
 //!
 //! ```
 //! use fluttering_runtime::small::{channel::Channel, damped::DampedSpectrum, matrices::ModalMatrices};
@@ -46,6 +52,70 @@ fn tangent_problem(
     Ok((q, k))
 }
 
+/// The losses of the extensions together: a connecting channel (part A) and Stokes layers
+/// (part B). [`Losses::default`] is the paper's loss-free model.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Losses {
+    /// The connecting channel.
+    pub channel: crate::small::channel::Channel,
+    /// The Stokes layers.
+    pub viscous: crate::small::stokes::Viscous,
+}
+
+impl Losses {
+    /// The paper's model.
+    pub fn none() -> Losses {
+        Losses::default()
+    }
+
+    /// True for the paper's model.
+    pub fn is_none(&self) -> bool {
+        self.channel.is_none() && self.viscous.is_none()
+    }
+
+    /// True when energy leaves the modes (a resistance, a loss, or Stokes layers).
+    pub fn dissipates(&self) -> bool {
+        self.channel.dissipates() || !self.viscous.is_none()
+    }
+
+    /// The spectrum about `about` with these losses, for the chamber's matrices `m` (the
+    /// channel's inertance is added here): the quadratic problem without Stokes layers, the
+    /// quartic in $s^{1/2}$ with them. Also returns the matrices with the inertance, the
+    /// Rayleigh matrix and $cD$ (zero without Stokes layers), for [`first_order_shift`].
+    pub fn spectrum(
+        &self,
+        m: &ModalMatrices,
+        about: About,
+        delta: Excess,
+    ) -> Result<(DampedSpectrum, ModalMatrices, DMatrix<f64>, DMatrix<f64>), Error> {
+        let mi = self.channel.matrices(m);
+        let rayleigh = self.channel.rayleigh(&mi);
+        let n = m.truncation().sheet_modes();
+        let cd = if self.viscous.is_none() {
+            DMatrix::zeros(n, n)
+        } else {
+            self.viscous.slip_gram(m)? * self.viscous.coefficient(m.chamber().lambda())
+        };
+        let fractional = (!self.viscous.is_none()).then_some(&cd);
+        let s = DampedSpectrum::with_stokes(&mi, &rayleigh, fractional, about, delta)?;
+        Ok((s, mi, rayleigh, cd))
+    }
+
+    /// The growth rate about the second mode: the symmetric pencil of
+    /// [`stability::growth_rate`] when nothing dissipates (on $T_\iota$), else the largest
+    /// real root of the damped problem.
+    pub fn growth_rate(&self, m: &ModalMatrices) -> Result<f64, Error> {
+        if self.dissipates() {
+            Ok(self
+                .spectrum(m, About::Second, Excess::new(0.01)?)?
+                .0
+                .growth_rate())
+        } else {
+            stability::growth_rate(&self.channel.matrices(m))
+        }
+    }
+}
+
 /// One root of the damped problem.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct DampedMode {
@@ -76,6 +146,18 @@ impl DampedSpectrum {
         about: About,
         delta: Excess,
     ) -> Result<DampedSpectrum, Error> {
+        DampedSpectrum::with_stokes(m, rayleigh, None, about, delta)
+    }
+
+    /// [`DampedSpectrum::new`] with the Stokes layers' term $c\,s^{3/2}D$ (`fractional` is the
+    /// N x N matrix $cD$; `None` is the quadratic problem).
+    pub fn with_stokes(
+        m: &ModalMatrices,
+        rayleigh: &DMatrix<f64>,
+        fractional: Option<&DMatrix<f64>>,
+        about: About,
+        delta: Excess,
+    ) -> Result<DampedSpectrum, Error> {
         let n = m.truncation().sheet_modes();
         let (q, k) = tangent_problem(m, about, delta)?;
         let project = |a: &DMatrix<f64>| {
@@ -83,10 +165,31 @@ impl DampedSpectrum {
             // Exactly symmetric.
             (&p + p.transpose()) * 0.5
         };
-        let pairs = polynomial_eigen(
-            &[project(&k), project(rayleigh), project(m.t())],
-            "damped linear stability",
-        )?;
+        let pairs = match fractional {
+            None => polynomial_eigen(
+                &[project(&k), project(rayleigh), project(m.t())],
+                "damped linear stability",
+            )?,
+            Some(cd) => {
+                let zero = DMatrix::zeros(n - 1, n - 1);
+                polynomial_eigen(
+                    &[
+                        project(&k),
+                        zero,
+                        project(rayleigh),
+                        project(cd),
+                        project(m.t()),
+                    ],
+                    "viscous linear stability",
+                )?
+                .into_iter()
+                // The principal branch of s^(1/2); a root on the imaginary axis of mu (a
+                // negative real s, no mode of this problem) is dropped with the rest.
+                .filter(|(mu, _)| mu.re > 0.0)
+                .map(|(mu, z)| (mu * mu, z))
+                .collect()
+            }
+        };
         let qc = q.map(|v| Complex64::new(v, 0.0));
         let mut modes: Vec<DampedMode> = pairs
             .into_iter()
@@ -164,6 +267,26 @@ impl DampedSpectrum {
     pub fn growth_rate(&self) -> f64 {
         self.modes.first().map_or(0.0, |m| m.s.re.max(0.0))
     }
+}
+
+/// The first-order change of a root by the Stokes layers (method B6): for a mode of the
+/// problem without them ($s_0$, $x$), $\delta s = -s_0^{3/2}\,x^T(cD)x\,/\,x^T(2s_0T + R)x$
+/// (symmetric matrices: the left eigenvector is $x$, unconjugated; $s_0^{3/2}$ on the principal
+/// branch). About the second mode $\delta s = \delta\sigma$; about the first, $s_0 = i\omega_0$ and
+/// $\delta s = -\gamma + i\,\delta\omega$.
+pub fn first_order_shift(
+    m: &ModalMatrices,
+    rayleigh: &DMatrix<f64>,
+    fractional: &DMatrix<f64>,
+    mode: &DampedMode,
+) -> Complex64 {
+    let x = DVector::from_column_slice(&mode.amplitudes);
+    let c = |a: &DMatrix<f64>| a.map(|v| Complex64::new(v, 0.0));
+    let quad = |a: &nalgebra::DMatrix<Complex64>| (x.transpose() * a * &x)[(0, 0)];
+    let s0 = mode.s;
+    let num = quad(&c(fractional));
+    let den = quad(&(c(m.t()) * (s0 * 2.0) + c(rayleigh)));
+    -(s0 * s0.sqrt()) * num / den
 }
 
 /// The creeping root of a rank-one damping $R = \frac12 r\,ww^T$ as $r \to \infty$, any N (derived
@@ -319,5 +442,160 @@ mod tests {
             );
             assert!(p.s.re.abs() < 1e-9 * omega, "N={n}: decay {}", p.s.re);
         }
+    }
+
+    fn stokes_parts(
+        n: usize,
+        m_fluid: Option<usize>,
+        lambda: f64,
+        eps: f64,
+    ) -> (ModalMatrices, DMatrix<f64>) {
+        use crate::small::stokes::slip_gram;
+        let tr = match m_fluid {
+            Some(m) => Truncation::with_fluid_modes(n, m).unwrap(),
+            None => Truncation::new(n).unwrap(),
+        };
+        let m = ModalMatrices::new(tr, Chamber::new(lambda, 2.0).unwrap());
+        let d = slip_gram(
+            n,
+            m_fluid.unwrap_or(crate::small::stokes::slip_modes(n)),
+            2.0,
+        )
+        .unwrap();
+        (m, d * (eps / (2.0 * lambda)))
+    }
+
+    /// Method B10.5: the exact root of the quartic against the first-order correction as
+    /// eps -> 0: their ratio tends to 1 linearly in eps (growth about mode 2; decay and
+    /// frequency shift about mode 1), N = 8.
+    #[test]
+    fn quartic_against_first_order() {
+        let d = Excess::new(0.01).unwrap();
+        for about in [About::Second, About::First] {
+            let mut last = f64::INFINITY;
+            for eps in [1e-3, 1e-4] {
+                let (m, cd) = stokes_parts(8, None, 0.1, eps);
+                let zero = DMatrix::zeros(8, 8);
+                let inviscid = DampedSpectrum::new(&m, &zero, about, d).unwrap();
+                let p0 = inviscid.principal().unwrap().clone();
+                let exact = DampedSpectrum::with_stokes(&m, &zero, Some(&cd), about, d).unwrap();
+                let p = exact.principal().unwrap();
+                let delta = p.s - p0.s;
+                let first = first_order_shift(&m, &zero, &cd, &p0);
+                let err = ((delta - first) / first).norm();
+                assert!(
+                    err < 50.0 * eps,
+                    "{about:?} eps={eps}: exact {delta}, first order {first}"
+                );
+                assert!(
+                    err < 0.2 * last,
+                    "{about:?}: not linear in eps ({err:e} after {last:e})"
+                );
+                last = err;
+                if about == About::First {
+                    // A damped oscillation: gamma > 0 and the frequency lowered.
+                    assert!(p.s.re < 0.0 && first.re < 0.0 && first.im < 0.0, "{first}");
+                }
+            }
+        }
+    }
+
+    /// Method B10.5: the N = 2 (M = 1) closed forms of the growth-rate change and of the decay
+    /// rate against the first-order correction of the general-N code at N = 2, M = 1; and the
+    /// exact root against the scalar quartic T11 mu^4 + c D11 mu^3 - 3 pi^4/4 = 0 by bisection.
+    #[test]
+    fn n2_viscous_closed_forms() {
+        use crate::small::stokes::{decay_rate_n2, growth_shift_n2, slip_gram_n2};
+        let d = Excess::new(0.01).unwrap();
+        let (lambda, eps) = (0.3, 1e-3);
+        let (m, cd) = stokes_parts(2, Some(1), lambda, eps);
+        let zero = DMatrix::zeros(2, 2);
+        let s2 = DampedSpectrum::new(&m, &zero, About::Second, d).unwrap();
+        let p2 = s2.principal().unwrap();
+        let sigma = p2.s.re;
+        let shift = first_order_shift(&m, &zero, &cd, p2).re / sigma;
+        let closed = growth_shift_n2(lambda, 2.0, 0.0, eps, sigma);
+        assert!((shift / closed - 1.0).abs() < 1e-12, "{shift} vs {closed}");
+        let s1 = DampedSpectrum::new(&m, &zero, About::First, d).unwrap();
+        let gamma = -first_order_shift(&m, &zero, &cd, s1.principal().unwrap()).re;
+        let closed = decay_rate_n2(lambda, 2.0, eps);
+        assert!((gamma / closed - 1.0).abs() < 1e-12, "{gamma} vs {closed}");
+        // Exact root: T11 mu^4 + c D11 mu^3 - 3 pi^4/4, positive real mu.
+        let pi = std::f64::consts::PI;
+        let t11 = m.t()[(0, 0)];
+        let c_d11 = eps / (2.0 * lambda) * slip_gram_n2(2.0)[0];
+        let f = |mu: f64| t11 * mu.powi(4) + c_d11 * mu.powi(3) - 3.0 * pi.powi(4) / 4.0;
+        let (mut lo, mut hi) = (0.0f64, 10.0f64);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) < 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        let exact = DampedSpectrum::with_stokes(&m, &zero, Some(&cd), About::Second, d).unwrap();
+        let root = 0.5 * (lo + hi);
+        assert!(
+            (exact.growth_rate() / (root * root) - 1.0).abs() < 1e-12,
+            "{} vs {}",
+            exact.growth_rate(),
+            root * root
+        );
+    }
+
+    /// Method B6 (classical form): the decay rate from the first-order formula equals the
+    /// mean dissipation over twice the energy, computed from the mode's own fields:
+    /// gamma = (eps/(4 lambda)) (omega/2)^(1/2) oint |U|^2 / (int int |u|^2/(2 lambda) x 2 ... ),
+    /// i.e. gamma = (eps/(4 lambda)) (omega/2)^(1/2) x^T D x / x^T T x with x^T D x the slip's
+    /// integral over the no-slip boundaries and 2 lambda x^T T x = int int |grad phi|^2 +
+    /// lambda int y_t^2, both by quadrature of the mode's flow (N = 4, M = 12).
+    #[test]
+    fn decay_rate_is_dissipation_over_energy() {
+        use crate::small::fields::{unit_rule, Flow, Side};
+        let (n, mf, lambda, eps) = (4, 12, 0.2, 1e-3);
+        let d = Excess::new(0.01).unwrap();
+        let (m, cd) = stokes_parts(n, Some(mf), lambda, eps);
+        let zero = DMatrix::zeros(n, n);
+        let mode = DampedSpectrum::new(&m, &zero, About::First, d)
+            .unwrap()
+            .principal()
+            .unwrap()
+            .clone();
+        let gamma = -first_order_shift(&m, &zero, &cd, &mode).re;
+        let omega = mode.s.im;
+        let x: Vec<f64> = mode.amplitudes.iter().map(|a| a.re).collect();
+        assert!(mode.amplitudes.iter().all(|a| a.im.abs() < 1e-12));
+        let tr = Truncation::with_fluid_modes(n, mf).unwrap();
+        let flow = Flow::new(&fluttering_derive::Coefficients::new(tr), 2.0, &x);
+        let (rule, pieces) = (unit_rule(20), 2 * mf);
+        let (mut slip, mut kinetic) = (0.0, 0.0);
+        for k in 0..pieces {
+            for &(s, w) in &rule {
+                let t = (k as f64 + s) / pieces as f64;
+                let wt = w / pieces as f64;
+                for side in [Side::Upper, Side::Lower] {
+                    slip += wt * flow.velocity(t, 0.0, side)[0].powi(2);
+                }
+                for (side, sign) in [(Side::Upper, 1.0), (Side::Lower, -1.0)] {
+                    for wall in [0.0, 1.0] {
+                        slip += wt * flow.velocity(wall, sign * t, side)[1].powi(2);
+                    }
+                    for &(s2, w2) in &rule {
+                        let [u, v] = flow.velocity(t, sign * s2, side);
+                        kinetic += wt * w2 * (u * u + v * v);
+                    }
+                }
+                let yt = crate::small::fields::sheet_height(&x, t);
+                kinetic += wt * lambda * yt * yt;
+            }
+        }
+        // 2 lambda x^T T x = int int |grad phi|^2 + lambda int y_t^2 (the area per half is 1 x 1 = L_y/2).
+        let classical =
+            eps / (4.0 * lambda) * (omega / 2.0).sqrt() * slip / (kinetic / (2.0 * lambda));
+        assert!(
+            (gamma / classical - 1.0).abs() < 1e-8,
+            "{gamma} vs {classical}"
+        );
     }
 }

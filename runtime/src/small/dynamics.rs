@@ -40,8 +40,10 @@ use crate::integrator::{Dop853, System};
 use crate::run::{self, stop_time, EventDetector, Rates};
 pub use crate::run::{Energies, Options, Sample, Summary, Until};
 use crate::small::channel::{flux_weights, Channel};
+pub use crate::small::damped::Losses;
 use crate::small::matrices::{ModalMatrices, Parity};
 use crate::small::statics::StaticState;
+use crate::small::stokes::Kernel;
 use crate::small::{fields, stability};
 use crate::{Error, Excess, InitialVolume};
 use fluttering_derive::Coefficients;
@@ -73,6 +75,16 @@ pub struct ModalSystem {
     /// $w_0$ and $T^{-1}w_0$ (used only with a dissipating channel).
     flux: Vec<f64>,
     tinv_flux: Vec<f64>,
+    /// Any dissipation (then $W_r, W_k, W_v$ are states).
+    dissipates: bool,
+    /// Stokes layers: $cD$, $T^{-1}cD$, the sum-of-exponentials kernel, the memory
+    /// $\zeta = \sum_jw_jz_j$ of the state being evaluated and $T^{-1}cD\zeta$ (empty without).
+    viscous: bool,
+    cd: DMatrix<f64>,
+    tinv_cd: DMatrix<f64>,
+    kernel: Kernel,
+    zeta: nalgebra::DVector<f64>,
+    memory: nalgebra::DVector<f64>,
 }
 
 impl ModalSystem {
@@ -88,8 +100,49 @@ impl ModalSystem {
         delta: Excess,
         channel: Channel,
     ) -> Result<ModalSystem, Error> {
-        let m = &channel.matrices(chamber);
-        let n = m.truncation().sheet_modes();
+        ModalSystem::with_losses(
+            chamber,
+            delta,
+            Losses {
+                channel,
+                ..Losses::none()
+            },
+        )
+    }
+
+    /// Build with the losses of the extensions: the channel's inertance joins T; with Stokes
+    /// layers the fast part of the half-derivative's kernel joins it too,
+    /// $T_{eff} = T_\iota + c\,m_\infty D$ (method B7), and the slow part is carried by the
+    /// states $z_j$, $\dot z_j = \ddot A - \beta_jz_j$.
+    pub fn with_losses(
+        chamber: &ModalMatrices,
+        delta: Excess,
+        losses: Losses,
+    ) -> Result<ModalSystem, Error> {
+        let channel = losses.channel;
+        let energy = channel.matrices(chamber);
+        let n = energy.truncation().sheet_modes();
+        let viscous = !losses.viscous.is_none();
+        let kernel = if viscous {
+            Kernel::default()
+        } else {
+            Kernel {
+                weights: Vec::new(),
+                rates: Vec::new(),
+                fast_mass: 0.0,
+            }
+        };
+        let cd = if viscous {
+            losses.viscous.slip_gram(chamber)?
+                * losses.viscous.coefficient(chamber.chamber().lambda())
+        } else {
+            DMatrix::zeros(0, 0)
+        };
+        let m = &if viscous {
+            energy.with_added_mass(&(&cd * kernel.fast_mass))
+        } else {
+            energy.clone()
+        };
         let mut blocks = Vec::new();
         for parity in [Parity::Odd, Parity::Even] {
             let idx: Vec<usize> = parity.indices(n).collect();
@@ -118,16 +171,22 @@ impl ModalSystem {
             });
         }
         let flux: Vec<f64> = flux_weights(m).iter().copied().collect();
-        let tinv_flux = if channel.dissipates() {
-            let x = m
-                .t()
+        let chol = || {
+            m.t()
                 .clone()
                 .cholesky()
-                .ok_or(Error::NotPositiveDefinite { what: "dynamics" })?
-                .solve(&nalgebra::DVector::from_column_slice(&flux));
+                .ok_or(Error::NotPositiveDefinite { what: "dynamics" })
+        };
+        let tinv_flux = if channel.dissipates() {
+            let x = chol()?.solve(&nalgebra::DVector::from_column_slice(&flux));
             x.iter().copied().collect()
         } else {
             vec![0.0; n]
+        };
+        let tinv_cd = if viscous {
+            chol()?.solve(&cd)
+        } else {
+            DMatrix::zeros(0, 0)
         };
         Ok(ModalSystem {
             n,
@@ -136,7 +195,7 @@ impl ModalSystem {
             lambda: m.chamber().lambda(),
             v: m.v().iter().copied().collect(),
             c: m.c().iter().copied().collect(),
-            t: m.t().clone(),
+            t: energy.t().clone(),
             blocks,
             coefficients: Coefficients::new(m.truncation()),
             u: vec![0.0; n],
@@ -144,12 +203,57 @@ impl ModalSystem {
             channel,
             flux,
             tinv_flux,
+            dissipates: losses.dissipates(),
+            viscous,
+            cd,
+            tinv_cd,
+            zeta: nalgebra::DVector::zeros(if viscous { n } else { 0 }),
+            memory: nalgebra::DVector::zeros(if viscous { n } else { 0 }),
+            kernel,
         })
     }
 
-    /// The length of the ODE state: $(A, \dot A)$, and $(W_r, W_k)$ with a dissipating channel.
+    /// The length of the ODE state: $(A, \dot A)$; with any dissipation the works
+    /// $(W_r, W_k, W_v)$; with Stokes layers the memory states $z_1..z_J$ ($J$ vectors of N).
     pub fn state_len(&self) -> usize {
-        2 * self.n + if self.channel.dissipates() { 2 } else { 0 }
+        2 * self.n + if self.dissipates { 3 } else { 0 } + self.kernel.len() * self.n
+    }
+
+    /// Where the memory states start.
+    fn memory_offset(&self) -> usize {
+        2 * self.n + 3
+    }
+
+    /// $\ddot A$ of a full state (its Stokes-layer memory included).
+    pub fn state_acceleration(&mut self, y: &[f64]) -> Vec<f64> {
+        self.set_memory(y);
+        let mut acc = vec![0.0; self.n];
+        let (a, adot) = (y[..self.n].to_vec(), y[self.n..2 * self.n].to_vec());
+        self.acceleration(&a, &adot, &mut acc);
+        acc
+    }
+
+    /// $cD$ of the Stokes layers (0 x 0 without them).
+    pub fn stokes_matrix(&self) -> &DMatrix<f64> {
+        &self.cd
+    }
+
+    /// Take the Stokes-layer memory $\zeta = \sum_jw_jz_j$ (and $T^{-1}cD\zeta$) from a full
+    /// state; [`ModalSystem::acceleration`] and the quantities derived from it then belong to
+    /// that state (a no-op without Stokes layers).
+    pub fn set_memory(&mut self, y: &[f64]) {
+        if !self.viscous {
+            return;
+        }
+        let (n, off) = (self.n, self.memory_offset());
+        self.zeta.fill(0.0);
+        for (j, w) in self.kernel.weights.iter().enumerate() {
+            let z = &y[off + j * n..off + (j + 1) * n];
+            for (o, zi) in self.zeta.iter_mut().zip(z) {
+                *o += w * zi;
+            }
+        }
+        self.memory.gemv(1.0, &self.tinv_cd, &self.zeta, 0.0);
     }
 
     /// The net flux through the sheet, $Q = w_0\cdot\dot A$.
@@ -212,6 +316,11 @@ impl ModalSystem {
                     .map(|i| self.c[i] * a[i] * self.tinv_flux[i])
                     .sum::<f64>();
         }
+        if self.viscous {
+            num += (0..self.n)
+                .map(|i| self.c[i] * a[i] * self.memory[i])
+                .sum::<f64>();
+        }
         num / den
     }
 
@@ -226,6 +335,11 @@ impl ModalSystem {
             let g = self.damping(adot);
             for (o, t) in out.iter_mut().zip(&self.tinv_flux) {
                 *o -= g * t;
+            }
+        }
+        if self.viscous {
+            for (o, m) in out.iter_mut().zip(self.memory.iter()) {
+                *o -= m;
             }
         }
         f
@@ -311,23 +425,48 @@ impl ModalSystem {
 impl System for ModalSystem {
     fn rhs(&mut self, y: &[f64], dy: &mut [f64]) {
         let n = self.n;
-        let (a, adot) = y.split_at(n);
-        let adot = &adot[..n];
+        let (a, adot) = (&y[..n], &y[n..2 * n]);
         dy[..n].copy_from_slice(adot);
-        self.products(a);
-        let f = self.fx_from_products(a, adot);
-        for i in 0..n {
-            dy[n + i] = -(self.u[i] - f * self.w[i]);
-        }
-        if self.channel.dissipates() {
-            let q = self.flux(adot);
-            let g = self.channel.damping_amplitude(q);
+        if !self.dissipates {
+            // The paper's model: the loop of the original code, bit for bit.
+            self.products(a);
+            let f = self.fx_from_products(a, adot);
             for i in 0..n {
-                dy[n + i] -= g * self.tinv_flux[i];
+                dy[n + i] = -(self.u[i] - f * self.w[i]);
             }
-            let (wr, wk) = self.channel.dissipation(q);
-            dy[2 * n] = wr;
-            dy[2 * n + 1] = wk;
+            return;
+        }
+        self.set_memory(y);
+        let (head, tail) = dy.split_at_mut(2 * n);
+        let acc = &mut head[n..];
+        self.acceleration(a, adot, acc);
+        let q = self.flux(adot);
+        let (wr, wk) = self.channel.dissipation(q);
+        tail[0] = wr;
+        tail[1] = wk;
+        tail[2] = if self.viscous {
+            // W_v' = (eps/lambda) A'^T D D^(1/2)[A'] = 2 A'^T (cD)(zeta + m_inf A'').
+            let slip: Vec<f64> = self
+                .zeta
+                .iter()
+                .zip(acc.iter())
+                .map(|(z, a)| z + self.kernel.fast_mass * a)
+                .collect();
+            let total: f64 = adot
+                .iter()
+                .enumerate()
+                .map(|(i, q)| q * (0..n).map(|k| self.cd[(i, k)] * slip[k]).sum::<f64>())
+                .sum();
+            2.0 * total
+        } else {
+            0.0
+        };
+        let off = 3;
+        for (j, beta) in self.kernel.rates.iter().enumerate() {
+            let base = 2 * n + off + j * n;
+            for i in 0..n {
+                tail[off + j * n + i] = acc[i] - beta * y[base + i];
+            }
         }
     }
 }
@@ -361,23 +500,13 @@ pub fn simulate_with_progress(
     simulate_with_channel(m, Channel::none(), v0, options, progress)
 }
 
-/// The growth rate about the second mode with a channel: the symmetric pencil of
-/// [`stability::growth_rate`] on $T_\iota$, or the quadratic eigenproblem of
-/// [`crate::small::damped`] when the channel dissipates.
+/// The growth rate about the second mode with a channel ([`Losses::growth_rate`]).
 pub fn growth_rate_with_channel(m: &ModalMatrices, channel: Channel) -> Result<f64, Error> {
-    let mi = channel.matrices(m);
-    if channel.dissipates() {
-        let delta = Excess::new(0.01)?;
-        Ok(crate::small::damped::DampedSpectrum::new(
-            &mi,
-            &channel.rayleigh(&mi),
-            crate::About::Second,
-            delta,
-        )?
-        .growth_rate())
-    } else {
-        stability::growth_rate(&mi)
+    Losses {
+        channel,
+        ..Losses::none()
     }
+    .growth_rate(m)
 }
 
 /// [`simulate_with_progress`] with a connecting channel (extension A): `m` are the chamber's
@@ -392,37 +521,70 @@ pub fn simulate_with_channel(
     options: Options,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<(Summary, Vec<Sample>), Error> {
+    let losses = Losses {
+        channel,
+        ..Losses::none()
+    };
+    simulate_with_losses(m, losses, v0, options, progress)
+}
+
+/// [`simulate_with_channel`] with the Stokes layers too (extension B): the summary's
+/// `dissipated_fraction` then includes $W_v$, reported apart as `viscous_work_fraction`, with
+/// the part of it stored in the layers' kinetic energy at $t_p$, `layer_energy_fraction`
+/// (method B5: $K$; the heat is $W_v - K$). `energy_drift` is that of the budget
+/// $E + W_r + W_k + W_v = E(0)$.
+pub fn simulate_with_losses(
+    m: &ModalMatrices,
+    losses: Losses,
+    v0: InitialVolume,
+    options: Options,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<(Summary, Vec<Sample>), Error> {
+    let channel = losses.channel;
     let delta = v0.delta();
-    let mut model = ModalSystem::with_channel(m, delta, channel)?;
+    let mut model = ModalSystem::with_losses(m, delta, losses)?;
     let n = model.sheet_modes();
-    let sigma = if channel.is_none() {
+    let sigma = if losses.is_none() {
         stability::growth_rate(m)?
     } else {
-        growth_rate_with_channel(m, channel)?
+        losses.growth_rate(m)?
     };
     if sigma.is_nan() || sigma <= 0.0 {
         return Err(Error::Numerical {
             what: "simulation",
-            why: format!("the second mode is not unstable with this channel (sigma = {sigma:e})"),
+            why: format!("the second mode is not unstable with these losses (sigma = {sigma:e})"),
         });
     }
+    // The accelerations at the accepted steps, for the layers' stored energy at t_p.
+    let mut history: Vec<(f64, Vec<f64>)> = Vec::new();
     let t_end = stop_time(options.until, v0, sigma)?;
     let a0 = StaticState::solve(v0)?.amplitudes(m.truncation())?;
     let len = model.state_len();
     let mut y = vec![0.0; len];
     y[..n].copy_from_slice(&a0);
     let e0 = model.energies(&y[..n], &y[n..2 * n]).total;
-    // The budget: E + W_r + W_k (the works are the last two states, with dissipation).
+    // The budget: E + W_r + W_k + W_v (the works follow A, A' with any dissipation).
+    let works = |y: &[f64]| -> f64 {
+        if losses.dissipates() {
+            y[2 * n..2 * n + 3].iter().sum()
+        } else {
+            0.0
+        }
+    };
     let budget = |model: &ModalSystem, y: &[f64]| {
         let e = model.energies(&y[..n], &y[n..2 * n]).total;
-        e + y[2 * n..].iter().sum::<f64>()
+        e + works(y)
     };
     let detector = EventDetector::new(e0, model.midpoint(&y[..n]), delta.get());
+    if !losses.viscous.is_none() {
+        history.push((0.0, model.state_acceleration(&y)));
+    }
     let atol = options.atol_scale * delta.get().sqrt();
     let mut solver = Dop853::new(&mut model, 0.0, &y, options.rtol, atol, options.max_steps)?;
 
     let mut samples = Vec::new();
     let record = |model: &mut ModalSystem, t: f64, y: &[f64], out: &mut Vec<Sample>| {
+        model.set_memory(y);
         let (a, da) = y[..2 * n].split_at(n);
         let fx = model.fx(a, da);
         let (p_bar, v_du) = model.pressure_and_volume(a, da);
@@ -506,20 +668,30 @@ pub fn simulate_with_channel(
         for (t, event) in events {
             flush(&mut model, t * (1.0 - 4.0 * f64::EPSILON), &mut samples);
             solver.dense(t, &mut buf);
+            model.set_memory(&buf);
             let (a, da) = buf[..2 * n].split_at(n);
             match event {
                 Event::Peak => {
                     let en = model.energies(a, da);
                     let (p, _) = model.pressure_and_volume(a, da);
                     summary.record_peak(t, en, p);
+                    let scale = 3.0 * std::f64::consts::PI.powi(2) * delta.get();
+                    let mut acc = vec![0.0; n];
+                    model.acceleration(a, da, &mut acc);
                     if !channel.is_none() {
-                        let mut acc = vec![0.0; n];
-                        model.acceleration(a, da, &mut acc);
                         summary.channel_pressure_drop_peak =
                             Some(model.channel_pressure_drop(da, &acc));
-                        let lost: f64 = buf[2 * n..].iter().sum();
-                        summary.dissipated_fraction =
-                            Some(lost / (3.0 * std::f64::consts::PI.powi(2) * delta.get()));
+                    }
+                    if !losses.is_none() {
+                        summary.dissipated_fraction = Some(works(&buf) / scale);
+                    }
+                    if !losses.viscous.is_none() {
+                        summary.viscous_work_fraction = Some(buf[2 * n + 2] / scale);
+                        history.push((t, acc.clone()));
+                        summary.layer_energy_fraction = Some(
+                            crate::small::stokes::layer_energy(&history, t, model.stokes_matrix())
+                                / scale,
+                        );
                     }
                 }
                 Event::FirstMax => summary.record_max(t, model.midpoint(a)),
@@ -541,6 +713,9 @@ pub fn simulate_with_channel(
         let mut projected = end;
         model.project(&mut projected);
         solver.replace_state(&mut model, &projected);
+        if !losses.viscous.is_none() {
+            history.push((solver.x(), model.state_acceleration(&projected)));
+        }
         if options.record && options.sample_dt.is_none() {
             record(&mut model, solver.x(), &projected, &mut samples);
         }
@@ -747,5 +922,137 @@ mod tests {
                 drop / s.p_bar
             );
         }
+    }
+
+    fn run_viscous(
+        n: usize,
+        lambda: f64,
+        ratio: f64,
+        eps: f64,
+        options: Options,
+    ) -> (Summary, Vec<Sample>) {
+        let m = ModalMatrices::new(
+            Truncation::new(n).unwrap(),
+            Chamber::new(lambda, 2.0).unwrap(),
+        );
+        let losses = Losses {
+            viscous: crate::small::stokes::Viscous::new(eps, None).unwrap(),
+            ..Losses::none()
+        };
+        let v0 = InitialVolume::from_ratio(Excess::new(0.01).unwrap(), ratio).unwrap();
+        simulate_with_losses(&m, losses, v0, options, &mut |_, _| {}).unwrap()
+    }
+
+    /// Method B10.6 and B10.7: with Stokes layers the budget E + W_v = E(0) closes at the
+    /// integrator's tolerance; W_v recomputed from the recorded A' by the L1 rule (another road
+    /// to the half-derivative) matches the run's sum-of-exponentials value; W_v/eps converges
+    /// as eps -> 0 (linearly in eps), and eps -> 0 recovers the inviscid run.
+    #[test]
+    fn viscous_budget_and_dissipation() {
+        use crate::small::stokes::{half_derivative_l1, slip_gram, slip_modes};
+        let (lambda, n) = (0.1, 3);
+        let dt = 5e-4;
+        let options = Options {
+            record: true,
+            sample_dt: Some(dt),
+            ..Options::default()
+        };
+        let (s, samples) = run_viscous(n, lambda, 0.01, 1e-3, options);
+        assert_drifts(&s, 1e-9, "viscous eps = 1e-3");
+        // W_v = (eps/lambda) int A'^T D D^(1/2)[A'] dt by the L1 rule on the samples (uniform
+        // from t = 0, cut at the last grid point before t_p) and the trapezoid in time.
+        let d = slip_gram(n, slip_modes(n), 2.0).unwrap();
+        let grid: Vec<&Sample> = samples
+            .iter()
+            .filter(|x| ((x.t / dt).round() * dt - x.t).abs() < 1e-12)
+            .collect();
+        let mut w_v = 0.0;
+        let mut last = 0.0;
+        for k in 1..grid.len() {
+            let half: Vec<f64> = (0..n)
+                .map(|i| {
+                    half_derivative_l1(&grid[..=k].iter().map(|x| x.da[i]).collect::<Vec<_>>(), dt)
+                })
+                .collect();
+            let power: f64 = (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| grid[k].da[i] * d[(i, j)] * half[j])
+                        .sum::<f64>()
+                })
+                .sum::<f64>()
+                * 1e-3
+                / lambda;
+            w_v += 0.5 * dt * (power + last);
+            last = power;
+        }
+        let t_cut = grid.last().unwrap().t;
+        // The run's W_v at t_p, less the last bit of the interval (t_cut, t_p].
+        let scale = 3.0 * PI * PI * 0.01;
+        let run_wv = s.viscous_work_fraction.unwrap() * scale;
+        let tail = last * (s.t_peak.unwrap() - t_cut);
+        assert!(
+            ((w_v + tail) / run_wv - 1.0).abs() < 2e-3,
+            "L1 {} vs run {run_wv}",
+            w_v + tail
+        );
+        // W_v/eps as eps -> 0.
+        let w = |eps: f64| {
+            run_viscous(n, lambda, 0.01, eps, Options::default())
+                .0
+                .viscous_work_fraction
+                .unwrap()
+                / eps
+        };
+        let (w3, w4, w5) = (w(1e-3), w(1e-4), w(1e-5));
+        assert!(((w4 - w5) / (w3 - w5)).abs() < 0.2, "{w3} {w4} {w5}");
+        // eps -> 0: the inviscid run.
+        let (tiny, _) = run_viscous(n, lambda, 0.01, 1e-12, Options::default());
+        let (plain, _) = run(n, lambda, 0.01, Options::default());
+        assert!((tiny.t_peak.unwrap() / plain.t_peak.unwrap() - 1.0).abs() < 1e-9);
+        // The layers' stored energy is a part of W_v, positive.
+        let k = s.layer_energy_fraction.unwrap();
+        assert!(k > 0.0 && k < s.viscous_work_fraction.unwrap(), "K = {k}");
+    }
+
+    /// Method B10.6: the growth rate measured in the linear phase of a viscous run (v0 = 1e-6
+    /// v_cr, N = 2) equals the real root of the quartic (B.5).
+    #[test]
+    fn viscous_growth_rate_from_the_linear_phase() {
+        let (lambda, eps) = (0.1, 3e-3);
+        let m = ModalMatrices::new(
+            Truncation::new(2).unwrap(),
+            Chamber::new(lambda, 2.0).unwrap(),
+        );
+        let losses = Losses {
+            viscous: crate::small::stokes::Viscous::new(eps, None).unwrap(),
+            ..Losses::none()
+        };
+        let sigma = losses.growth_rate(&m).unwrap();
+        let inviscid = stability::growth_rate(&m).unwrap();
+        assert!(sigma < inviscid);
+        let (t1, t2) = (8.0 / sigma, 10.0 / sigma);
+        let options = Options {
+            until: Until::Time(t2 * 1.01),
+            record: true,
+            sample_dt: Some(t2 - t1),
+            ..Options::default()
+        };
+        let v0 = InitialVolume::from_ratio(Excess::new(0.01).unwrap(), 1e-6).unwrap();
+        let (_, samples) = simulate_with_losses(&m, losses, v0, options, &mut |_, _| {}).unwrap();
+        let at = |t: f64| {
+            samples
+                .iter()
+                .find(|s| (s.t - t).abs() < 1e-9 * t)
+                .unwrap()
+                .v_du
+        };
+        let measured = (at(t2) / at(t1)).ln() / (t2 - t1);
+        // The fractional problem's branch cut adds an algebraically decaying transient: at
+        // sigma t = 8..10 it is below 1e-4 of the mode.
+        assert!(
+            (measured / sigma - 1.0).abs() < 1e-4,
+            "{measured} vs {sigma} (inviscid {inviscid})"
+        );
     }
 }
