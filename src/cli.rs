@@ -311,6 +311,10 @@ const FLAGS: &[(&str, &str)] = &[
     ("channel_gap", "--channel-gap"),
     ("channel_width", "--channel-width"),
     ("channel_loss_coefficient", "--channel-loss-coefficient"),
+    ("viscous_eps", "--viscous-eps"),
+    ("viscous_span", "--viscous-span"),
+    ("ambient_pressure", "--ambient-pressure"),
+    ("vapour_pressure", "--vapour-pressure"),
 ];
 
 /// The error in one line, led by the flag it concerns.

@@ -248,29 +248,32 @@ fn verify_default_runs_and_cases_files_parse() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("L_y"));
 }
 
+/// The paper's PET-in-water example as `dimensional` flags.
+const PET: [&str; 19] = [
+    "dimensional",
+    "--sheet-length",
+    "5.5e-3",
+    "--chamber-length",
+    "5e-3",
+    "--chamber-height",
+    "5e-3",
+    "--chamber-width",
+    "5e-3",
+    "--thickness",
+    "1e-4",
+    "--youngs-modulus",
+    "1e9",
+    "--poisson-ratio",
+    "0.3",
+    "--sheet-density",
+    "1500",
+    "--fluid-density",
+    "1000",
+];
+
 #[test]
 fn dimensional_keys() {
-    let v = json(&[
-        "dimensional",
-        "--sheet-length",
-        "5.5e-3",
-        "--chamber-length",
-        "5e-3",
-        "--chamber-height",
-        "5e-3",
-        "--chamber-width",
-        "5e-3",
-        "--thickness",
-        "1e-4",
-        "--youngs-modulus",
-        "1e9",
-        "--poisson-ratio",
-        "0.3",
-        "--sheet-density",
-        "1500",
-        "--fluid-density",
-        "1000",
-    ]);
+    let v = json(&PET);
     for key in [
         "lambda",
         "ly",
@@ -602,5 +605,88 @@ fn channel_flags_on_stability_and_simulate() {
             "1",
         ],
         "channel_inertance",
+    );
+}
+
+/// Extension B on the command line: the exact root beside its first-order value, the first
+/// mode's decay and quality factor, the dissipated energy of a run, the device's eps, layer
+/// thickness and cavitation margin; bad values are input errors.
+#[test]
+fn viscous_flags_on_stability_simulate_and_dimensional() {
+    let plain = json(&["stability", "--about", "2", "--lambda", "0.1"]);
+    let s = json(&[
+        "stability",
+        "--about",
+        "2",
+        "--lambda",
+        "0.1",
+        "--viscous-eps",
+        "1e-3",
+    ]);
+    let (exact, first) = (
+        s["sigma"].as_f64().unwrap(),
+        s["sigma_first_order"].as_f64().unwrap(),
+    );
+    let sigma0 = plain["sigma"].as_f64().unwrap();
+    assert!(exact < sigma0);
+    // First order: the two corrections agree to O(eps) of themselves.
+    assert!(
+        ((exact - sigma0) / (first - sigma0) - 1.0).abs() < 0.05,
+        "{exact} {first} {sigma0}"
+    );
+    let one = json(&[
+        "stability",
+        "--about",
+        "1",
+        "--lambda",
+        "0.1",
+        "--viscous-eps",
+        "1e-3",
+    ]);
+    let (g, q) = (
+        one["decay_rate"].as_f64().unwrap(),
+        one["quality_factor"].as_f64().unwrap(),
+    );
+    assert!(g > 0.0 && (q - one["omega"].as_f64().unwrap() / (2.0 * g)).abs() < 1e-9 * q);
+    let sim = json(&[
+        "simulate",
+        "--lambda",
+        "0.1",
+        "--n",
+        "3",
+        "--viscous-eps",
+        "1e-3",
+    ]);
+    let w = sim["viscous_work_fraction"].as_f64().unwrap();
+    assert!(w > 0.0 && w == sim["dissipated_fraction"].as_f64().unwrap());
+    assert!(sim["layer_energy_fraction"].as_f64().unwrap() < w);
+    assert!(sim["energy_drift"].as_f64().unwrap() < 1e-9);
+    let d = json(&[&PET[..], &["--viscosity", "1e-3"]].concat());
+    let eps = d["viscous"]["eps"].as_f64().unwrap();
+    assert!((eps - 0.00636).abs() < 1e-5, "{eps}");
+    assert!(d["viscous"]["first_order_valid"].as_bool().unwrap());
+    assert!(d["cavitation"]["margin_si"].as_f64().is_some());
+    one_line_error(
+        &[
+            "stability",
+            "--about",
+            "2",
+            "--lambda",
+            "0.1",
+            "--viscous-eps",
+            "-1",
+        ],
+        "viscous_eps",
+    );
+    one_line_error(
+        &[
+            "simulate",
+            "--lambda",
+            "0.1",
+            "--finite",
+            "--viscous-eps",
+            "1e-3",
+        ],
+        "viscous_eps",
     );
 }

@@ -81,6 +81,43 @@ impl ChannelFlags {
     }
 }
 
+/// The Stokes layers of extension B (docs/extensions.md), shared by `stability` and
+/// `simulate`; `--viscous-eps 0` (the default) is the paper's inviscid fluid, bit for bit.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct ViscousFlags {
+    /// The small parameter of the Stokes layers, eps = Re_*^(-1/2) = (nu t*)^(1/2)/L (the
+    /// paper: 0; `dimensional --viscosity` gives it for a device).
+    #[arg(long, default_value_t = 0.0)]
+    pub viscous_eps: f64,
+    /// The chamber's span W (in sheet lengths): its front and back walls then carry Stokes
+    /// layers too (not part of the paper's 2-D model).
+    #[arg(long, requires = "viscous_eps")]
+    pub viscous_span: Option<f64>,
+}
+
+impl ViscousFlags {
+    /// The losses of both extensions, refusing them with the finite model.
+    pub fn losses(
+        &self,
+        channel: &ChannelFlags,
+        finite: bool,
+    ) -> Result<fluttering_runtime::small::damped::Losses, Error> {
+        let viscous =
+            fluttering_runtime::small::stokes::Viscous::new(self.viscous_eps, self.viscous_span)?;
+        if finite && !viscous.is_none() {
+            return Err(Error::OutOfRange {
+                name: "viscous_eps",
+                value: viscous.eps(),
+                range: "0 with --finite (the Stokes-layer extension is of the small-amplitude model; see docs/extensions.md)".into(),
+            });
+        }
+        Ok(fluttering_runtime::small::damped::Losses {
+            channel: channel.small_only(finite)?,
+            viscous,
+        })
+    }
+}
+
 /// `--delta` with `--v0` or `--v0-ratio`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct Volume {

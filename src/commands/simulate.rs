@@ -3,7 +3,7 @@
 
 use super::{ModelFlags, Volume};
 use crate::output::{num, render, Format, Table};
-use fluttering_runtime::dynamics::{simulate_with_channel, Options, Sample, Summary, Until};
+use fluttering_runtime::dynamics::{simulate_with_losses, Options, Sample, Summary, Until};
 use fluttering_runtime::finite::dynamics as finite;
 use fluttering_runtime::matrices::ModalMatrices;
 use fluttering_runtime::Error;
@@ -20,6 +20,8 @@ pub struct Args {
     pub volume: Volume,
     #[command(flatten)]
     pub channel: super::ChannelFlags,
+    #[command(flatten)]
+    pub viscous: super::ViscousFlags,
     /// Stop at the peak time t_p (`peak`), at the first maximum of y(1/2, t) (`first-max`), or
     /// at a time T.
     #[arg(long, default_value = "peak", value_parser = parse_until)]
@@ -86,7 +88,8 @@ fn to_peak(until: &str, summary: &Summary, mut samples: Vec<Sample>) -> Vec<Samp
 }
 
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
-    let channel = args.channel.small_only(args.finite)?;
+    let losses = args.viscous.losses(&args.channel, args.finite)?;
+    let channel = losses.channel;
     if args.finite {
         return run_finite(args, format);
     }
@@ -127,7 +130,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
             last = std::time::Instant::now();
         }
     };
-    let result = simulate_with_channel(&m, channel, v0, options, &mut progress);
+    let result = simulate_with_losses(&m, losses, v0, options, &mut progress);
     if on_terminal {
         eprint!("\r{:60}\r", "");
     }
@@ -149,6 +152,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         until: &args.until,
         rtol: Some(args.rtol),
         channel: (!channel.is_none()).then_some(channel),
+        viscous: (!losses.viscous.is_none()).then_some(losses.viscous),
         warnings: warnings
             .into_iter()
             .chain(crate::output::warnings(v0.delta().warning()))
@@ -207,6 +211,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         until: &args.until,
         rtol: None,
         channel: None,
+        viscous: None,
         warnings: Vec::new(),
     };
     let title = format!(
@@ -241,6 +246,8 @@ struct Setup<'a> {
     rtol: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     channel: Option<fluttering_runtime::small::channel::Channel>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    viscous: Option<fluttering_runtime::small::stokes::Viscous>,
     warnings: Vec<String>,
 }
 
@@ -320,6 +327,12 @@ fn report(
     }
     if let Some(w) = summary.dissipated_fraction {
         rows.push(("dissipated by t_p / (3 pi^2 Delta)", num(w)));
+    }
+    if let Some(w) = summary.viscous_work_fraction {
+        rows.push(("  of it by the Stokes layers", num(w)));
+    }
+    if let Some(k) = summary.layer_energy_fraction {
+        rows.push(("  still in the layers' kinetic energy", num(k)));
     }
     rows.extend([
         ("constraint drift", num(summary.constraint_drift)),

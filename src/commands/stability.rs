@@ -53,6 +53,8 @@ pub struct Args {
     #[command(flatten)]
     pub channel: super::ChannelFlags,
     #[command(flatten)]
+    pub viscous: super::ViscousFlags,
+    #[command(flatten)]
     pub out: crate::output::OutDir,
     /// Also solve the finite model in strong form (Chebyshev collocation of degree 2 x basis)
     /// and report its rate and the relative difference: the two discretizations' agreement.
@@ -210,12 +212,12 @@ struct Output {
 }
 
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
-    let channel = args.channel.small_only(args.finite)?;
+    let losses = args.viscous.losses(&args.channel, args.finite)?;
     if args.finite {
         return run_finite(args, format);
     }
-    if !channel.is_none() {
-        return run_channel(args, format, channel);
+    if !losses.is_none() {
+        return run_losses(args, format, losses);
     }
     let warnings = crate::output::warnings(args.delta.map(|d| {
         format!("--delta {d} is ignored without --finite: the small-amplitude eigenvalues do not depend on Delta")
@@ -348,10 +350,18 @@ struct ChannelOutput {
     lambda: f64,
     ly: f64,
     channel: fluttering_runtime::small::channel::Channel,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    viscous: Option<fluttering_runtime::small::stokes::Viscous>,
     sigma: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sigma_first_order: Option<f64>,
     sigma_n2_closed_form: Option<f64>,
     omega: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    omega_first_order: Option<f64>,
     decay_rate: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    decay_rate_first_order: Option<f64>,
     quality_factor: Option<f64>,
     eigenvalues: Vec<Growth>,
     class: Option<Parity>,
@@ -360,30 +370,43 @@ struct ChannelOutput {
     warnings: Vec<String>,
 }
 
-/// Linear stability with a connecting channel (extension A): the quadratic eigenproblem
-/// $(s^2T_\iota + sR + K)x = b\bar F$ on the constraint's tangent space. About the second
-/// mode: `sigma` (largest real root) beside the N = 2 closed form (A.5); about the first: the
-/// lowest damped oscillation $s = -\gamma + i\omega$ with `decay_rate` $\gamma$ and
-/// `quality_factor` $\omega/(2\gamma)$ (null when undamped).
-fn run_channel(
+/// Linear stability with the losses of the extensions: a connecting channel (the quadratic
+/// eigenproblem $(s^2T_\iota + sR + K)x = b\bar F$ on the constraint's tangent space) and Stokes
+/// layers (the quartic in $s^{1/2}$, exact for the fractional term). About the second mode:
+/// `sigma` (largest real root) beside the N = 2 closed form (A.5) of the channel; about the
+/// first: the lowest damped oscillation $s = -\gamma + i\omega$ with `decay_rate` $\gamma$ and
+/// `quality_factor` $\omega/(2\gamma)$ (null when undamped). With Stokes layers the first-order
+/// values (method B6) are reported beside the exact root.
+fn run_losses(
     args: &Args,
     format: Format,
-    channel: fluttering_runtime::small::channel::Channel,
+    losses: fluttering_runtime::small::damped::Losses,
 ) -> Result<String, Error> {
-    use fluttering_runtime::small::damped::DampedSpectrum;
+    use fluttering_runtime::small::damped::{first_order_shift, DampedSpectrum};
+    let channel = losses.channel;
     let warnings = crate::output::warnings(args.delta.map(|d| {
         format!("--delta {d} is ignored without --finite: the small-amplitude eigenvalues do not depend on Delta")
     }));
     let tr = args.model.truncation()?;
-    let m = channel.matrices(&ModalMatrices::new(tr, args.model.chamber(args.lambda)?));
+    let chamber = ModalMatrices::new(tr, args.model.chamber(args.lambda)?);
     let about = args.about.about();
-    let spectrum = DampedSpectrum::new(&m, &channel.rayleigh(&m), about, Excess::new(0.01)?)?;
-    let p = spectrum.principal().ok_or_else(|| Error::Numerical {
+    let delta = Excess::new(0.01)?;
+    let (spectrum, mi, rayleigh, cd) = losses.spectrum(&chamber, about, delta)?;
+    let missing = || Error::Numerical {
         what: "linear stability",
         why: "no eigenmode of the requested kind".into(),
-    })?;
+    };
+    let p = spectrum.principal().ok_or_else(missing)?;
     let second = about == About::Second;
     let gamma = -p.s.re;
+    let viscous = !losses.viscous.is_none();
+    let first_order = if viscous {
+        let plain = DampedSpectrum::new(&mi, &rayleigh, about, delta)?;
+        let p0 = plain.principal().ok_or_else(missing)?;
+        Some(p0.s + first_order_shift(&mi, &rayleigh, &cd, p0))
+    } else {
+        None
+    };
     let out = ChannelOutput {
         about: about.mode() as u8,
         n: tr.sheet_modes(),
@@ -391,12 +414,16 @@ fn run_channel(
         lambda: args.lambda,
         ly: args.model.ly,
         channel,
+        viscous: viscous.then_some(losses.viscous),
         sigma: second.then_some(spectrum.growth_rate()),
-        sigma_n2_closed_form: second.then(|| {
+        sigma_first_order: first_order.filter(|_| second).map(|s| s.re),
+        sigma_n2_closed_form: (second && !viscous).then(|| {
             fluttering_runtime::small::channel::growth_rate_n2(args.lambda, args.model.ly, channel)
         }),
         omega: (!second).then_some(p.s.im),
+        omega_first_order: first_order.filter(|_| !second).map(|s| s.im),
         decay_rate: (!second).then_some(gamma),
+        decay_rate_first_order: first_order.filter(|_| !second).map(|s| -s.re),
         // An even mode carries no flux and is undamped: its decay is round-off (~1e-12 omega),
         // and its quality factor is reported as null, not as 1e12.
         quality_factor: (!second && gamma > 1e-9 * p.s.im).then(|| p.s.im / (2.0 * gamma)),
@@ -414,19 +441,25 @@ fn run_channel(
         warnings,
     };
     let title = format!(
-        "linear stability with a channel (iota = {}, r = {}) about mode {}, N = {}, M = {}, lambda = {}, L_y = {}",
-        channel.inertance(), channel.resistance(), out.about, out.n, out.fluid_modes, out.lambda, out.ly
+        "linear stability with losses (iota = {}, r = {}, eps = {}) about mode {}, N = {}, M = {}, lambda = {}, L_y = {}",
+        channel.inertance(), channel.resistance(), losses.viscous.eps(), out.about, out.n, out.fluid_modes, out.lambda, out.ly
     );
     let mut t = Table::new(title, &["quantity", "value"]);
     let opt = |x: Option<f64>| x.map(num);
     for (k, v) in [
         ("sigma", opt(out.sigma)),
+        ("sigma, first order in eps", opt(out.sigma_first_order)),
         (
             "sigma, N = 2 closed form (A.5)",
             opt(out.sigma_n2_closed_form),
         ),
         ("omega", opt(out.omega)),
+        ("omega, first order in eps", opt(out.omega_first_order)),
         ("decay rate", opt(out.decay_rate)),
+        (
+            "decay rate, first order in eps",
+            opt(out.decay_rate_first_order),
+        ),
         ("quality factor", opt(out.quality_factor)),
     ] {
         if let Some(v) = v {
@@ -452,6 +485,7 @@ fn run_channel(
         out.fluid_modes.to_string(),
         num(channel.inertance()),
         num(channel.resistance()),
+        num(losses.viscous.eps()),
     ];
     let cols = [
         "about",
@@ -461,6 +495,7 @@ fn run_channel(
         "fluid_modes",
         "channel_inertance",
         "channel_resistance",
+        "viscous_eps",
     ];
     let with = |extra: &[&'static str]| -> Vec<&'static str> {
         cols.iter().chain(extra).copied().collect()
@@ -490,12 +525,25 @@ fn run_channel(
             ("fluid_modes", meta[4].clone()),
             ("channel_inertance", meta[5].clone()),
             ("channel_resistance", meta[6].clone()),
+            ("viscous_eps", meta[7].clone()),
             ("sigma", out.sigma.map(num).unwrap_or_default()),
+            (
+                "sigma_first_order",
+                out.sigma_first_order.map(num).unwrap_or_default(),
+            ),
             ("omega", out.omega.map(num).unwrap_or_default()),
             ("decay_rate", out.decay_rate.map(num).unwrap_or_default()),
             (
                 "quality_factor",
                 out.quality_factor.map(num).unwrap_or_default(),
+            ),
+            (
+                "omega_first_order",
+                out.omega_first_order.map(num).unwrap_or_default(),
+            ),
+            (
+                "decay_rate_first_order",
+                out.decay_rate_first_order.map(num).unwrap_or_default(),
             ),
         ],
     );

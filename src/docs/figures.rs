@@ -990,7 +990,133 @@ fn sheet_pressure(runs: &NonlinearRuns) -> Result<Figure, Error> {
 /// The figures of docs/extensions.md (issue 17): not counterparts of the paper's figures, so
 /// [`all`] does not list them and the figures page leaves them out.
 pub fn extension_figures() -> Result<Vec<Figure>, Error> {
-    Ok(vec![channel_sigma()?, channel_peak()?])
+    Ok(vec![
+        channel_sigma()?,
+        channel_peak()?,
+        viscous_losses()?,
+        viscous_validity()?,
+    ])
+}
+
+/// The dissipated fraction by t_p and the relative changes of sigma and t_p against eps
+/// (extension B), N = 4 (the runs in parallel).
+fn viscous_losses() -> Result<Figure, Error> {
+    use fluttering_runtime::dynamics::{simulate_with_losses, Losses};
+    use fluttering_runtime::small::stokes::Viscous;
+    use rayon::prelude::*;
+    let epsilons = logspace(1e-4, 3e-2, 6);
+    let lambdas = [(0.01, BLUE_), (0.1, GREEN_), (10.0, RED_)];
+    let v0 = InitialVolume::from_ratio(excess(), 0.01)?;
+    let jobs: Vec<(f64, f64)> = lambdas
+        .iter()
+        .flat_map(|&(l, _)| epsilons.iter().map(move |&e| (l, e)))
+        .collect();
+    let results = jobs
+        .par_iter()
+        .map(|&(lambda, eps)| -> Result<(f64, f64, f64), Error> {
+            let m = mm(4, 3, lambda, LY)?;
+            let losses = Losses {
+                viscous: Viscous::new(eps, None)?,
+                ..Losses::none()
+            };
+            let (s, _) = simulate_with_losses(&m, losses, v0, Options::default(), &mut |_, _| {})?;
+            let (p, _) = simulate(&m, v0, Options::default())?;
+            let need = |x: Option<f64>| x.unwrap_or(f64::NAN);
+            Ok((
+                need(s.dissipated_fraction),
+                1.0 - s.sigma / p.sigma,
+                need(s.t_peak) / need(p.t_peak) - 1.0,
+            ))
+        })
+        .collect::<Result<Vec<_>, Error>>()?;
+    let mut series = Vec::new();
+    for (k, &(lambda, color)) in lambdas.iter().enumerate() {
+        let rows = &results[k * epsilons.len()..(k + 1) * epsilons.len()];
+        let pick = |f: fn(&(f64, f64, f64)) -> f64| -> Vec<(f64, f64)> {
+            epsilons.iter().zip(rows).map(|(&e, r)| (e, f(r))).collect()
+        };
+        series.push(Series::new(
+            format!("dissipated fraction, lambda = {lambda}"),
+            pick(|r| r.0),
+            Style::Solid,
+            color,
+        ));
+        series.push(Series::new(
+            format!("-d sigma/sigma, lambda = {lambda}"),
+            pick(|r| r.1),
+            Style::Dashed,
+            color,
+        ));
+        series.push(Series::new(
+            format!("d t_p/t_p, lambda = {lambda}"),
+            pick(|r| r.2),
+            Style::Points,
+            color,
+        ));
+    }
+    Ok(fig(
+        "ext-viscous-losses.svg",
+        "extension-B",
+        "Stokes-layer losses against eps = Re_*^(-1/2), N = 4, L_y = 2, Delta = 0.01, v_du(0) = 0.01 v_cr: the fraction of the released energy dissipated by t_p (solid), the relative lowering of sigma (dashed, the quartic's exact root) and the relative delay of t_p (points); all grow linearly in eps, most where the fluid dominates (lambda small).".into(),
+        Chart {
+            title: "Stokes-layer losses against eps (N = 4)".into(),
+            x_label: "eps".into(),
+            y_label: "relative size".into(),
+            log_x: true,
+            log_y: true,
+            series,
+            legend: Legend::LowerRight,
+        },
+    ))
+}
+
+/// The lowest Re_* for which the first-order theory holds (method B9), against lambda: the
+/// layer thin against the decay length L/pi and the half-height at t_p, eps t_p^(1/2) < 0.1/pi
+/// and < 0.1 L_y/2, and the neglected terms small, eps sigma^(-1/2) < 0.1; N = 8.
+fn viscous_validity() -> Result<Figure, Error> {
+    use rayon::prelude::*;
+    let lambdas = logspace(1e-3, 1e3, 25);
+    let v0 = InitialVolume::from_ratio(excess(), 0.01)?;
+    let rows = lambdas
+        .par_iter()
+        .map(|&l| -> Result<(f64, f64, f64, f64), Error> {
+            let m = mm(8, 7, l, LY)?;
+            let (s, _) = simulate(&m, v0, Options::default())?;
+            let tp = s.t_peak.unwrap_or(f64::NAN);
+            // Re_* = eps^-2: eps < 0.1 sqrt(sigma) <=> Re > 100/sigma, and so on.
+            Ok((
+                l,
+                100.0 / s.sigma,
+                (10.0 * PI).powi(2) * tp,
+                tp * (10.0 / (LY / 2.0)).powi(2),
+            ))
+        })
+        .collect::<Result<Vec<_>, Error>>()?;
+    let curve = |f: fn(&(f64, f64, f64, f64)) -> f64| -> Vec<(f64, f64)> {
+        rows.iter().map(|r| (r.0, f(r))).collect()
+    };
+    let p = fluttering_runtime::units::pet_in_water();
+    let s = p.scales()?;
+    let re_pet = p.sheet_length * p.sheet_length / (1.0e-6 * s.t_star);
+    Ok(fig(
+        "ext-viscous-validity.svg",
+        "extension-B",
+        format!("Where the first-order Stokes-layer theory holds (above the curves), L_y = 2, N = 8, Delta = 0.01: the layer's thickness at t_p below a tenth of the decay length L/pi (solid) and of the half-height (dashed), and the neglected terms eps sigma^(-1/2) below 0.1 (points). The square: the paper's PET-in-water example (lambda = {:.4}, Re_* = {:.0}, its own L_y = {:.3}).", s.lambda, re_pet, s.ly),
+        Chart {
+            title: "validity of the first-order theory (Re_* = eps^-2)".into(),
+            x_label: "lambda".into(),
+            y_label: "lowest Re_*".into(),
+            log_x: true,
+            log_y: true,
+            series: vec![
+                Series::new("layer < 0.1 L/pi at t_p", curve(|r| r.2), Style::Solid, BLUE_),
+                Series::new("layer < 0.1 L_y/2 at t_p", curve(|r| r.3), Style::Dashed, GREEN_),
+                Series::new("eps sigma^(-1/2) < 0.1", curve(|r| r.1), Style::Points, RED_),
+                Series::new("PET in water", vec![(s.lambda, re_pet)], Style::Squares, BLACK_),
+            ],
+            legend: Legend::UpperRight,
+        },
+    ))
 }
 
 /// sigma against lambda with a connecting channel, N = 8 (extension A).

@@ -56,7 +56,7 @@ pub fn pages(
         ("labels.md".into(), labels_page(&registry, &report)),
         ("figures.md".into(), figures_page(figures)),
         ("matrices.md".into(), matrices_page()),
-        ("extensions.md".into(), extensions_page(&report, extensions).map_err(|e| e.to_string())?),
+        ("extensions.md".into(), extensions_page(&report, extensions, cli)?),
         ("guide.md".into(), guide_page(cli)?),
         ("convergence.md".into(), format!("{HEADER}# Convergence in N and the fluid-sum cut\n\nOutput of `fluttering convergence --format md`.\n\n{}", cli(&["convergence", "--format", "md"])?)),
         ("SUMMARY.md".into(), "# Summary\n\n- [Guide](guide.md)\n- [Claims](claims.md)\n- [Equation labels](labels.md)\n- [Figures](figures.md)\n- [Matrices](matrices.md)\n- [Convergence](convergence.md)\n- [Extensions](extensions.md)\n- [Derivations](derivations.md)\n".into()),
@@ -425,18 +425,21 @@ fn labels_page(registry: &[claims::Claim], report: &claims::Report) -> String {
 fn extensions_page(
     report: &claims::Report,
     figures: &[Figure],
-) -> Result<String, fluttering_runtime::Error> {
+    cli: Cli,
+) -> Result<String, String> {
+    let e = |e: fluttering_runtime::Error| e.to_string();
     use fluttering_runtime::dynamics::growth_rate_with_channel;
     use fluttering_runtime::matrices::ModalMatrices;
     use fluttering_runtime::small::channel::{growth_rate_n2, Channel};
     use fluttering_runtime::{Chamber, Truncation};
     let mut table = String::from("sigma about the second mode, L_y = 2: the N = 2 closed form (A.5), the quadratic eigenproblem at N = 2 and at N = 8 (M = N - 1).\n\n| lambda | iota | r | (A.5) | N = 2 | N = 8 | N = 8, no channel |\n| --- | --- | --- | --- | --- | --- | --- |\n");
     for lambda in [0.01, 0.1, 1.0, 10.0] {
-        let m2 = ModalMatrices::new(Truncation::new(2)?, Chamber::new(lambda, 2.0)?);
-        let m8 = ModalMatrices::new(Truncation::new(8)?, Chamber::new(lambda, 2.0)?);
-        let plain = growth_rate_with_channel(&m8, Channel::none())?;
+        let chamber = Chamber::new(lambda, 2.0).map_err(e)?;
+        let m2 = ModalMatrices::new(Truncation::new(2).map_err(|x| x.to_string())?, chamber);
+        let m8 = ModalMatrices::new(Truncation::new(8).map_err(|x| x.to_string())?, chamber);
+        let plain = growth_rate_with_channel(&m8, Channel::none()).map_err(e)?;
         for (iota, r) in [(1.0, 0.0), (0.0, 1.0), (2.0, 2.0), (0.0, 20.0)] {
-            let ch = Channel::new(iota, r, 0.0)?;
+            let ch = Channel::new(iota, r, 0.0).map_err(e)?;
             let _ = writeln!(
                 table,
                 "| {} | {} | {} | {} | {} | {} | {} |",
@@ -444,51 +447,95 @@ fn extensions_page(
                 crate::output::short(iota),
                 crate::output::short(r),
                 crate::output::short(growth_rate_n2(lambda, 2.0, ch)),
-                crate::output::short(growth_rate_with_channel(&m2, ch)?),
-                crate::output::short(growth_rate_with_channel(&m8, ch)?),
+                crate::output::short(growth_rate_with_channel(&m2, ch).map_err(e)?),
+                crate::output::short(growth_rate_with_channel(&m8, ch).map_err(e)?),
                 crate::output::short(plain)
             );
         }
     }
-    let mut checks = String::from("| check | verdict | expected | computed | case | what |\n| --- | --- | --- | --- | --- | --- |\n");
-    for e in report
-        .claims
-        .iter()
-        .chain(&report.beyond_the_paper)
-        .filter(|e| e.id.starts_with("DIS-"))
-    {
-        let verdict = if report.beyond_the_paper.iter().any(|b| std::ptr::eq(b, e)) {
-            "beyond the paper"
-        } else {
-            e.verdict.as_str()
-        };
-        let _ = writeln!(
-            checks,
-            "| {} | {} | {} | {} | {} | {} |",
-            e.id,
-            verdict,
-            crate::output::short(e.closed_form),
-            crate::output::short(e.numeric),
-            e.case.replace('|', "\\|"),
-            e.what.replace('|', "\\|")
-        );
-    }
+    let table_of = |ids: &[&str]| -> String {
+        let mut checks = String::from("| check | verdict | expected | computed | case | what |\n| --- | --- | --- | --- | --- | --- |\n");
+        for e in report
+            .claims
+            .iter()
+            .chain(&report.beyond_the_paper)
+            .filter(|e| ids.iter().any(|id| e.id.starts_with(id)))
+        {
+            let verdict = if report.beyond_the_paper.iter().any(|b| std::ptr::eq(b, e)) {
+                "beyond the paper"
+            } else {
+                e.verdict.as_str()
+            };
+            let _ = writeln!(
+                checks,
+                "| {} | {} | {} | {} | {} | {} |",
+                e.id,
+                verdict,
+                crate::output::short(e.closed_form),
+                crate::output::short(e.numeric),
+                e.case.replace('|', "\\|"),
+                e.what.replace('|', "\\|")
+            );
+        }
+        checks
+    };
+    let mut checks = table_of(&["DIS-1", "DIS-2"]);
     checks.push_str("\nDIS-2 reads \"much smaller\" as a channel whose largest pressure drop over the run is 5% of the paper's |pbar(t_p)|, and \"negligible\" as a change of t_p no larger than that 5%. For an inertance the statement holds (the change of t_p is at most about half the pressure ratio). For a resistance it fails where the fluid matters: the pressure drop is largest during the release, while the losses act through the energy taken during the growth, and at t_p itself the resistive drop vanishes (Q(t_p) = 0), so the paper's yardstick cannot see them.\n");
-    let mut figs = String::new();
-    for f in figures {
-        let _ = writeln!(
-            figs,
-            "![{}](figures/{})\n\n{}\n",
-            f.file.trim_end_matches(".svg"),
-            f.file,
-            f.caption
-        );
-    }
+    let figs = |label: &str| -> String {
+        let mut s = String::new();
+        for f in figures.iter().filter(|f| f.label == label) {
+            let _ = writeln!(
+                s,
+                "![{}](figures/{})\n\n{}\n",
+                f.file.trim_end_matches(".svg"),
+                f.file,
+                f.caption
+            );
+        }
+        s
+    };
+    let pet = cli(&[
+        "dimensional",
+        "--sheet-length",
+        "5.5e-3",
+        "--chamber-length",
+        "5e-3",
+        "--chamber-height",
+        "5e-3",
+        "--chamber-width",
+        "5e-3",
+        "--thickness",
+        "1e-4",
+        "--youngs-modulus",
+        "1e9",
+        "--poisson-ratio",
+        "0.3",
+        "--sheet-density",
+        "1500",
+        "--fluid-density",
+        "1000",
+        "--viscosity",
+        "1e-3",
+        "--channel-length",
+        "5e-3",
+        "--channel-gap",
+        "1e-3",
+        "--channel-width",
+        "5e-3",
+        "--channel-loss-coefficient",
+        "1.5",
+        "--format",
+        "md",
+    ])?;
+    let viscous = table_of(&["DIS-3"]) + "\nDIS-3 reads \"rather small\" as less than 5% of the released energy dissipated by t_p and \"agrees\" as t_p changed by less than 1%. DIS-3b gives the fraction the PET example's Stokes layers take by t_p on the 2-D model's boundaries, DIS-3d the factor by which the front and back walls of its 5 mm span (not in the paper's model) raise it.\n";
     Ok(String::from(HEADER)
         + &include_str!("templates/extensions.md")
             .replace("{{channel-table}}", &table)
             .replace("{{channel-claims}}", &checks)
-            .replace("{{channel-figures}}", &figs))
+            .replace("{{channel-figures}}", &figs("extension-A"))
+            .replace("{{viscous-claims}}", &viscous)
+            .replace("{{viscous-figures}}", &figs("extension-B"))
+            .replace("{{pet}}", &pet))
 }
 
 fn figures_page(figures: &[Figure]) -> String {

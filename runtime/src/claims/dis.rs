@@ -21,6 +21,7 @@ pub(super) fn claims() -> Vec<Claim> {
     vec![
         Claim { id: "DIS-1", labels: "discussion", statement: "a narrow transition channel slows down the dynamics and decreases the growth rate", scope: Scope::Global, run: std::sync::Arc::new(dis1) },
         Claim { id: "DIS-2", labels: "discussion", statement: "a channel whose pressure drop is much smaller than |pbar(t_p)| has a negligible effect on the dynamics (inertance and resistance apart)", scope: Scope::Global, run: std::sync::Arc::new(dis2) },
+        Claim { id: "DIS-3", labels: "discussion", statement: "the theory agrees with the viscous equations at high Reynolds numbers, where energy dissipation is rather small (the PET example, Re ~ 1e3)", scope: Scope::Global, run: std::sync::Arc::new(dis3) },
     ]
 }
 
@@ -230,5 +231,144 @@ fn dis2(_: &Case) -> Result<Vec<Entry>, Error> {
                 .statement(),
         );
     }
+    Ok(out)
+}
+
+/// The PET-in-water example of the Discussion with water's viscosity (1.0e-3 Pa s at 20 C):
+/// its nondimensional chamber and eps = (nu t*)^(1/2)/L.
+fn pet_example() -> Result<(ModalMatrices, Excess, f64), Error> {
+    let p = crate::units::pet_in_water();
+    let s = p.scales()?;
+    let nu = 1.0e-3 / p.fluid_density;
+    let eps = (nu * s.t_star).sqrt() / p.sheet_length;
+    let m = ModalMatrices::new(Truncation::new(N)?, Chamber::new(s.lambda, s.ly)?);
+    Ok((m, Excess::new(s.delta)?, eps))
+}
+
+/// DIS-3: the inviscid theory as the limit of the viscous one (method part B), and the size
+/// of the losses at the paper's example. "Rather small" is read as less than 5% of the released
+/// energy dissipated by t_p; "agrees" as sigma and t_p changed by less than 1%.
+fn dis3(_: &Case) -> Result<Vec<Entry>, Error> {
+    use crate::small::damped::{first_order_shift, Losses};
+    use crate::small::dynamics::simulate_with_losses;
+    use crate::small::stokes::{decay_rate_n2, growth_shift_n2, Viscous};
+    let viscous = |eps: f64, span: Option<f64>| -> Result<Losses, Error> {
+        Ok(Losses {
+            viscous: Viscous::new(eps, span)?,
+            ..Losses::none()
+        })
+    };
+    let mut out = Vec::new();
+    // The limit: (sigma(eps)/sigma_0 - 1)/eps converges as eps -> 0 (N = 8, lambda = 0.1).
+    let m = matrices(N, 0.1)?;
+    let s0 = growth_rate_with_channel(&m, Channel::none())?;
+    let slope = |eps: f64| -> Result<f64, Error> {
+        Ok((viscous(eps, None)?.growth_rate(&m)? / s0 - 1.0) / eps)
+    };
+    let (k3, k4, k5) = (slope(1e-3)?, slope(1e-4)?, slope(1e-5)?);
+    out.push(
+        entry("DIS-3a", "discussion", "lambda=0.1, L_y=2, N=8, eps = 1e-3, 1e-4, 1e-5", &format!("agrees in the limit: (sigma(eps)/sigma - 1)/eps converges (-> {k5:.5}); ratio of the slopes at eps = 1e-4 and 1e-3"), Rule::Qualitative, 1.0, k4 / k3)
+            .route("the quartic eigenproblem in s^(1/2) (exact for the fractional term) against the undamped pencil, along eps")
+            .statement(),
+    );
+    // The paper's example.
+    let (pm, d, eps) = pet_example()?;
+    let v0 = InitialVolume::from_ratio(d, 0.01)?;
+    let (inviscid, _) =
+        simulate_with_losses(&pm, Losses::none(), v0, Options::default(), &mut |_, _| {})?;
+    let (wet, _) = simulate_with_losses(
+        &pm,
+        viscous(eps, None)?,
+        v0,
+        Options::default(),
+        &mut |_, _| {},
+    )?;
+    let need = |v: Option<f64>| super::dyn_claims::need(v, "t_p");
+    let label = format!("PET in water, mu = 1e-3 Pa s: eps = {eps:.5}, N = 8, v0 = 0.01 v_cr");
+    let lost = need(wet.dissipated_fraction)?;
+    out.push(
+        entry("DIS-3b", "discussion", &label, &format!("energy dissipation is rather small: (W_v/(3 pi^2 Delta))(t_p) <= 5% (of it {:.4} still in the layers' kinetic energy)", need(wet.layer_energy_fraction)?), Rule::Bound, 0.05, lost)
+            .route("DOP853 integration of eq. eom-An with the Stokes layers' fractional term (sum of exponentials, 93 nodes), to t_p")
+            .statement(),
+    );
+    let sp = growth_rate_with_channel(&pm, Channel::none())?;
+    let sv = viscous(eps, None)?.growth_rate(&pm)?;
+    out.push(
+        entry(
+            "DIS-3c",
+            "discussion",
+            &label,
+            &format!(
+                "the theory is accurate there: |t_p(eps)/t_p - 1| <= 1% (sigma changes by {:.3e})",
+                sv / sp - 1.0
+            ),
+            Rule::Bound,
+            0.01,
+            (need(wet.t_peak)? / need(inviscid.t_peak)? - 1.0).abs(),
+        )
+        .route("DOP853 integration of eq. eom-An with and without the Stokes layers, to t_p")
+        .statement(),
+    );
+    // Beyond the paper: the front and back walls of the example's 5 mm span.
+    let span =
+        crate::units::pet_in_water().chamber_width / crate::units::pet_in_water().sheet_length;
+    let (walls, _) = simulate_with_losses(
+        &pm,
+        viscous(eps, Some(span))?,
+        v0,
+        Options::default(),
+        &mut |_, _| {},
+    )?;
+    out.push(
+        entry("DIS-3d", "discussion", &format!("{label}, span W = {span:.4} L"), &format!("with the front and back walls (not in the paper's 2-D model) the dissipation is still rather small: <= 5% ({:.2}x the 2-D model's {lost:.4})", need(walls.dissipated_fraction)? / lost), Rule::Bound, 0.05, need(walls.dissipated_fraction)?)
+            .route("DOP853 integration with the Stokes layers of the sheet, the side walls and the front and back walls")
+            .statement()
+            .beyond_the_paper(),
+    );
+    // The first-mode quality factor at the example (exact root) and its first-order value.
+    let (spectrum, mi, rayleigh, cd) = viscous(eps, None)?.spectrum(&pm, crate::About::First, d)?;
+    let exact = spectrum
+        .principal()
+        .ok_or_else(|| Error::Numerical {
+            what: "linear stability",
+            why: "no first-mode oscillation".into(),
+        })?
+        .clone();
+    let plain = DampedSpectrum::new(&mi, &rayleigh, crate::About::First, d)?;
+    let p0 = plain.principal().ok_or_else(|| Error::Numerical {
+        what: "linear stability",
+        why: "no first-mode oscillation".into(),
+    })?;
+    let first = p0.s + first_order_shift(&mi, &rayleigh, &cd, p0);
+    let q_exact = exact.s.im / (-2.0 * exact.s.re);
+    out.push(
+        entry("DIS-3e", "discussion", &label, &format!("the first mode's quality factor omega/(2 gamma) = {q_exact:.2} (exact root): first-order gamma vs the exact root's"), Rule::Qualitative, -first.re, -exact.s.re)
+            .route("the quartic eigenproblem in s^(1/2) about the first mode against the first-order shift of the undamped mode (method B6)")
+            .statement()
+            .beyond_the_paper(),
+    );
+    // The N = 2 (M = 1) closed forms of the method against the quartic at small eps.
+    let m2 = ModalMatrices::new(Truncation::with_fluid_modes(2, 1)?, Chamber::new(0.1, LY)?);
+    let e = 1e-4;
+    let cd2 = crate::small::stokes::slip_gram(2, 1, LY)? * (e / 0.2);
+    let zero = nalgebra::DMatrix::zeros(2, 2);
+    let d01 = Excess::new(0.01)?;
+    let up = DampedSpectrum::with_stokes(&m2, &zero, Some(&cd2), crate::About::Second, d01)?
+        .growth_rate();
+    let s2 = DampedSpectrum::new(&m2, &zero, crate::About::Second, d01)?.growth_rate();
+    out.push(
+        entry("DIS-3f", "discussion", "lambda=0.1, L_y=2, N=2, M=1, eps = 1e-4", "the method's N = 2 delta sigma/sigma = -eps sigma^(-1/2) a_1/(1 + a_1) vs the quartic's exact root", Rule::Qualitative, growth_shift_n2(0.1, LY, 0.0, e, s2), up / s2 - 1.0)
+            .route("the quartic eigenproblem in s^(1/2) at N = 2, M = 1 (general-N code)")
+            .cites(&[ids::VISCOUS_GROWTH_N2])
+            .beyond_the_paper(),
+    );
+    let one = DampedSpectrum::with_stokes(&m2, &zero, Some(&cd2), crate::About::First, d01)?;
+    let g = -one.principal().map_or(f64::NAN, |p| p.s.re);
+    out.push(
+        entry("DIS-3g", "discussion", "lambda=0.1, L_y=2, N=2, M=1, eps = 1e-4", "the method's N = 2 first-mode decay rate gamma vs the quartic's exact root", Rule::Qualitative, decay_rate_n2(0.1, LY, e), g)
+            .route("the quartic eigenproblem in s^(1/2) at N = 2, M = 1 about the first mode (general-N code)")
+            .cites(&[ids::VISCOUS_DECAY_N2])
+            .beyond_the_paper(),
+    );
     Ok(out)
 }
