@@ -146,28 +146,37 @@ fn dis1(_: &Case) -> Result<Vec<Entry>, Error> {
 }
 
 /// The resistance whose largest pressure drop over the run to t_p is `share` of the paper's
-/// |pbar(t_p)|: bisection in ln r (the largest drop r max|Q| grows with r) from the bracket
-/// [r0/2, 100 r0] around the estimate r0 = share |pbar| / max|Q| of the paper's run, 16 halvings
-/// (r to 1e-4 relative).
+/// |pbar(t_p)|: the secant method on ln(largest drop) against ln r (a smooth, increasing,
+/// nearly linear relation) from the estimate r0 = share |pbar| / max|Q| of the paper's run and
+/// 2 r0, to 1e-6 relative in the drop (at most 20 iterations, else an error).
 fn resistance_for(
     m: &ModalMatrices,
     share: f64,
     target: f64,
     largest_flux: f64,
 ) -> Result<(f64, Run), Error> {
-    let r0 = share * target / largest_flux;
-    let (mut lo, mut hi) = ((0.5 * r0).ln(), (100.0 * r0).ln());
-    for _ in 0..16 {
-        let mid = 0.5 * (lo + hi);
-        let r = run(m, Channel::new(0.0, mid.exp(), 0.0)?)?;
-        if r.largest_drop < share * target {
-            lo = mid;
-        } else {
-            hi = mid;
+    let goal = (share * target).ln();
+    let f = |ln_r: f64| -> Result<(f64, Run), Error> {
+        let run = run(m, Channel::new(0.0, ln_r.exp(), 0.0)?)?;
+        Ok((run.largest_drop.ln() - goal, run))
+    };
+    let r0 = (share * target / largest_flux).ln();
+    let (mut x0, mut x1) = (r0, r0 + 2f64.ln());
+    let (mut f0, _) = f(x0)?;
+    let (mut f1, mut last) = f(x1)?;
+    for _ in 0..20 {
+        if f1.abs() < 1e-6 {
+            return Ok((x1.exp(), last));
         }
+        let x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
+        (x0, f0) = (x1, f1);
+        x1 = x2;
+        (f1, last) = f(x1)?;
     }
-    let r = (0.5 * (lo + hi)).exp();
-    Ok((r, run(m, Channel::new(0.0, r, 0.0)?)?))
+    Err(Error::NotConverged {
+        what: "DIS-2 resistance for a 5% pressure drop",
+        iterations: 20,
+    })
 }
 
 /// DIS-2: "much smaller" read as a channel whose largest pressure drop over the run is 5% of
