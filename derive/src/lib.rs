@@ -53,6 +53,8 @@ mod coefficients;
 mod error;
 mod exact;
 mod generator;
+pub mod proofs;
+pub mod symbolic;
 
 pub use coefficients::{
     c, fluid_mode_weight, h, sheet_mass, t_fluid_piece, t_uniform_piece, uniform_flow_weight, v, w,

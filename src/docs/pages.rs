@@ -55,11 +55,12 @@ pub fn pages(
         ("claims.md".into(), claims_page(&registry, &report, &cases) + &departure_section().map_err(|e| e.to_string())? + &finite_lin_section().map_err(|e| e.to_string())?),
         ("labels.md".into(), labels_page(&registry, &report)),
         ("figures.md".into(), figures_page(figures)),
-        ("matrices.md".into(), matrices_page()),
+        ("matrices.md".into(), matrices_page() + &characteristic_section()),
+        ("proofs.md".into(), proofs_page(&report)),
         ("extensions.md".into(), extensions_page(&report, extensions, cli)?),
         ("guide.md".into(), guide_page(cli)?),
         ("convergence.md".into(), format!("{HEADER}# Convergence in N and the fluid-sum cut\n\nOutput of `fluttering convergence --format md`.\n\n{}", cli(&["convergence", "--format", "md"])?)),
-        ("SUMMARY.md".into(), "# Summary\n\n- [Guide](guide.md)\n- [Claims](claims.md)\n- [Equation labels](labels.md)\n- [Figures](figures.md)\n- [Matrices](matrices.md)\n- [Convergence](convergence.md)\n- [Extensions](extensions.md)\n- [Derivations](derivations.md)\n".into()),
+        ("SUMMARY.md".into(), "# Summary\n\n- [Guide](guide.md)\n- [Claims](claims.md)\n- [Equation labels](labels.md)\n- [Figures](figures.md)\n- [Matrices](matrices.md)\n- [Convergence](convergence.md)\n- [Proofs](proofs.md)\n- [Extensions](extensions.md)\n- [Derivations](derivations.md)\n".into()),
         ("book.toml".into(), include_str!("templates/book.toml").into()),
     ])
 }
@@ -572,6 +573,50 @@ fn latex_matrix(
         "\\begin{{pmatrix}} {} \\end{{pmatrix}}",
         body.join(" \\\\ ")
     )
+}
+
+/// The characteristic polynomials of the projected pencils at N = 3 and 4 (issue 19).
+fn characteristic_section() -> String {
+    use fluttering_derive::proofs::characteristic;
+    let mut s = String::from("\n## Characteristic polynomials of the projected pencils\n\nAbout a pure buckling mode k the constraint's tangent space is spanned by the other coordinate vectors, so the projected pencil is $K + sT$ with row and column k deleted, $K = V - \\pi^2k^2C$; its determinant, with $x = s = \\sigma^2 = -\\mu$ and $\\tau_m = \\tanh(\\pi mL_y/2)$, from `fluttering_derive::proofs::characteristic` (M = N - 1). It factors by parity.\n\n");
+    for (n, about) in [(3, 2), (3, 1), (4, 2), (4, 1)] {
+        let _ = writeln!(
+            s,
+            "- N = {n}, about mode {about}: `{}` = 0\n",
+            characteristic(n, n - 1, about)
+        );
+    }
+    s.push_str("Which closed forms extend exactly: at N = 3 (M = 2) about the first mode, mode 2 is alone in its parity block and meets fluid mode 1 only, so eq. omega-1st-mode-N2 holds exactly (proved in [proofs](proofs.md)); about the second mode, modes 1 and 3 couple and sigma is a root of the quadratic above, so eq. growth-rate-2nd-app does not extend (N = 3 moves sigma by the amounts of `docs/convergence.md`).\n");
+    s
+}
+
+/// docs/proofs.md: every symbolic proof with its certificate (issue 19).
+fn proofs_page(report: &claims::Report) -> String {
+    use fluttering_derive::proofs::{proofs, COMPLETE};
+    let mut s = String::from(HEADER);
+    let all = proofs();
+    let _ = writeln!(s, "# Proofs\n\nThe paper's closed forms derived from the generator's exact matrices (rationals times powers of pi; lambda, L_y, tanh(pi m L_y/2) and Delta^(1/2) as independent indeterminates) and compared with the printed formulas as rational-function identities (`fluttering_derive::symbolic`, `fluttering_derive::proofs`; `cargo test -p fluttering-derive` runs them, perturbs every printed form by 1001/1000 and requires each proof to fail, and evaluates every identity at random parameters against f64 to 1e-12). Square roots are removed by squaring (sigma, omega > 0); a limit compares the leading term in lambda and its power.\n\nA claim whose every statement is proved and whose numerical checks hold gets the verdict `proved`: {}. The others keep `holds` with their proved parts listed (their statements add numerical ones). No printed formula failed: no erratum. Not identities, and why: DYN-4's constant (an exponential of an artanh: transcendental), eq. sigma-tp-analytic (an integral), the static branches (square roots of the parametric force), and the N = 8 statements (LIN-3, LIN-5, LIN-6: numerical by nature).\n", COMPLETE.iter().map(|c| { let v = report.summary.iter().find(|x| x.id == *c).map(|x| x.verdict.as_str()).unwrap_or("-"); format!("{c} ({v})") }).collect::<Vec<_>>().join(", "));
+    let _ = writeln!(
+        s,
+        "{} proofs, {} hold.\n",
+        all.len(),
+        all.iter().filter(|p| p.holds()).count()
+    );
+    for p in &all {
+        let _ = writeln!(
+            s,
+            "## {} ({}): {}\n\n- derived ({}): `{}`\n- printed: `{}`\n- numerator of derived - printed: `{}`{}\n",
+            p.claim,
+            p.label,
+            p.statement,
+            p.derivation,
+            p.derived,
+            p.printed,
+            p.difference(),
+            if p.holds() { " (proved)" } else { " (the erratum)" }
+        );
+    }
+    s
 }
 
 fn matrices_page() -> String {

@@ -43,6 +43,11 @@ use serde::Serialize;
 /// The verdict of one check.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 pub enum Verdict {
+    /// A claim (never a single check) whose every statement follows from the generator's exact
+    /// matrices as a rational-function identity (`fluttering_derive::proofs`) and whose numerical
+    /// checks hold: stronger than `holds`.
+    #[serde(rename = "proved")]
+    Proved,
     /// Agrees to the tolerance.
     #[serde(rename = "holds")]
     Holds,
@@ -58,6 +63,7 @@ impl Verdict {
     /// As printed in tables.
     pub fn as_str(self) -> &'static str {
         match self {
+            Verdict::Proved => "proved",
             Verdict::Holds => "holds",
             Verdict::HoldsApproximately => "holds approximately",
             Verdict::Fails => "fails",
@@ -726,6 +732,8 @@ pub fn run_claims_with_progress(
         beyond_the_paper: Vec::new(),
         errors: Vec::new(),
     };
+    // The claims every statement of which is proved symbolically (a few milliseconds).
+    let proved = fluttering_derive::proofs::proved_claims();
     for claim in registry {
         let mut counted: Vec<Entry> = Vec::new();
         for case in cases_of(claim, cases) {
@@ -745,7 +753,10 @@ pub fn run_claims_with_progress(
                     .push((claim.id.to_string(), case.label(), e.to_string())),
             }
         }
-        if let Some(verdict) = counted.iter().map(|e| e.verdict).max() {
+        if let Some(mut verdict) = counted.iter().map(|e| e.verdict).max() {
+            if verdict == Verdict::Holds && proved.contains(&claim.id) {
+                verdict = Verdict::Proved;
+            }
             let worst = counted
                 .iter()
                 .max_by(|a, b| severity(a).total_cmp(&severity(b)))
