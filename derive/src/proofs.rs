@@ -21,7 +21,7 @@ use crate::symbolic::{Poly, RatFn, Var};
 /// numerical checks also hold). The others have proved parts only: LIN-2 also states the
 /// eigenvector's parity, LIN-7 the quasi-static reading, LIN-8 that N = 8 "almost does not
 /// alter" omega, DYN-7 the figure's values: numerical statements, kept as `holds`.
-pub const COMPLETE: &[&str] = &["LIN-4", "DYN-1", "DYN-2", "DYN-6", "DYN-11"];
+pub const COMPLETE: &[&str] = &["LIN-4", "DYN-1", "DYN-2", "DYN-6", "DYN-11", "STA-2", "STA-6"];
 
 /// The claims of [`COMPLETE`] whose proofs all hold.
 pub fn proved_claims() -> Vec<&'static str> {
@@ -183,6 +183,42 @@ fn asymptote(r: &RatFn, v: Var, top: bool, expected_power: i32) -> RatFn {
     }
 }
 
+/// $\int_0^1 x^k\,f(a x)\,dx$ for $f = \sin$ (`sine`) or $\cos$, $a = m\pi$, exactly, by
+/// integration by parts ($\sin m\pi = 0$, $\cos m\pi = (-1)^m$): a Laurent polynomial in pi.
+pub fn moment(k: u32, m: u32, sine: bool) -> Poly {
+    if m == 0 {
+        return if sine {
+            Poly::zero()
+        } else {
+            q(1, k as i128 + 1)
+        };
+    }
+    let sign = if m % 2 == 0 { 1 } else { -1 };
+    // 1/a = (1/m) pi^-1, a Laurent monomial.
+    let over_a = q(1, m as i128).mul(&pi(-1));
+    if sine {
+        // I_k = [-x^k cos(ax)/a]_0^1 + (k/a) J_{k-1}
+        let boundary = if k == 0 {
+            // -(cos(a) - 1)/a
+            q(1 - sign as i128, 1).mul(&over_a)
+        } else {
+            q(-(sign as i128), 1).mul(&over_a)
+        };
+        if k == 0 {
+            boundary
+        } else {
+            boundary.add(&q(k as i128, 1).mul(&over_a).mul(&moment(k - 1, m, false)))
+        }
+    } else {
+        // J_k = [x^k sin(ax)/a]_0^1 - (k/a) I_{k-1} = -(k/a) I_{k-1}
+        if k == 0 {
+            Poly::zero()
+        } else {
+            q(-(k as i128), 1).mul(&over_a).mul(&moment(k - 1, m, true))
+        }
+    }
+}
+
 /// Every proof.
 pub fn proofs() -> Vec<Proof> {
     let one = Poly::one();
@@ -270,6 +306,60 @@ pub fn proofs() -> Vec<Proof> {
         q(-432, 1).mul(&pi(5)).mul(&ly).mul(&d),
         q(9, 1).mul(&pi(3)).mul(&lam).add(&q(128, 1).mul(&tau1)),
     );
+    // The static asymmetric shape (eqs. asym-branch-static-1, -2) for v_du(0) = x:
+    // y = p/(16 pi^4) [2 pi^2 (1 - x) x + 1 - cos 2 pi x] + S sin 2 pi x,
+    // p = 24 pi^4 v/(3 + pi^2), S^2 = (Delta - (15 + 2 pi^2) p^2/(768 pi^6))/pi^2.
+    let v0 = p(Var::X);
+    let three_pi2 = q(3, 1).add(&pi(2));
+    let pstat = RatFn::new(q(24, 1).mul(&pi(4)).mul(&v0), three_pi2.clone());
+    let s2 = RatFn::from(delta.clone())
+        .sub(
+            &RatFn::new(q(15, 1).add(&q(2, 1).mul(&pi(2))), q(768, 1).mul(&pi(6)))
+                .mul(&pstat)
+                .mul(&pstat),
+        )
+        .div(&RatFn::from(pi(2)));
+    // A_1(0) = 2 int y sin(pi x): the polynomial and cosine parts by exact moments (the sine
+    // part has no first-mode component: 2 int sin(2 pi x) sin(pi x) = 0, the moments again).
+    // int (1 - x) x sin(pi x) = int x sin - int x^2 sin.
+    let poly_part = q(2, 1)
+        .mul(&pi(2))
+        .mul(&moment(1, 1, true).sub(&moment(2, 1, true)));
+    // int cos(2 pi x) sin(pi x) = W(1, 2) from the generator.
+    let cos_part = Poly::exact(&w(1, 2));
+    let a1_0 = RatFn::from(q(2, 1))
+        .mul(&pstat)
+        .mul(&RatFn::new(one.clone(), q(16, 1).mul(&pi(4))))
+        .mul(&RatFn::from(
+            poly_part.add(&Poly::exact(&w(1, 0))).sub(&cos_part),
+        ));
+    let a1_0_printed = RatFn::new(q(32, 1).mul(&v0), q(3, 1).mul(&pi(1)).add(&pi(3)));
+    // A_2(0)^2 from the constraint C_11 A_1^2 + C_22 A_2^2 = Delta.
+    let a2_0_sq = RatFn::from(delta.clone())
+        .sub(&RatFn::from(Poly::exact(&c_exact(1))).mul(&a1_0).mul(&a1_0))
+        .div(&RatFn::from(Poly::exact(&c_exact(2))));
+    let a2_0_printed = RatFn::new(delta.clone(), pi(2)).sub(&RatFn::new(
+        q(256, 1).mul(&v0).mul(&v0),
+        q(3, 1).mul(&pi(1)).add(&pi(3)).pow(2),
+    ));
+    // E_as = (1/2) int y''^2: y'' = p/(16 pi^4) 4 pi^2 (cos 2 pi x - 1) - 4 pi^2 S sin 2 pi x; the
+    // squares' integrals by the same moments (cos^2 = (1 + cos 4 pi x)/2, sin^2 = (1 - cos)/2),
+    // the cross term's integrals of cos(2 pi x) sin(2 pi x) and sin(2 pi x) both zero.
+    let int_cos_minus_one_sq = q(1, 2)
+        .mul(&moment(0, 0, false).add(&moment(0, 4, false)))
+        .sub(&q(2, 1).mul(&moment(0, 2, false)))
+        .add(&moment(0, 0, false));
+    let int_sin_sq = q(1, 2).mul(&moment(0, 0, false).sub(&moment(0, 4, false)));
+    let amp = RatFn::new(q(4, 1).mul(&pi(2)), q(16, 1).mul(&pi(4))).mul(&pstat);
+    let e_as = RatFn::from(q(1, 2)).mul(
+        &amp.mul(&amp)
+            .mul(&RatFn::from(int_cos_minus_one_sq))
+            .add(&RatFn::from(q(16, 1).mul(&pi(4)).mul(&int_sin_sq)).mul(&s2)),
+    );
+    let e_as_printed = RatFn::from(q(4, 1).mul(&pi(2)).mul(&delta)).sub(&RatFn::new(
+        q(6, 1).mul(&pi(4)).mul(&v0).mul(&v0),
+        three_pi2,
+    ));
     let fluid_energy = fluid.clone();
     let kinetic_energy = kinetic.clone();
     let proofs = vec![
@@ -417,6 +507,30 @@ pub fn proofs() -> Vec<Proof> {
             derived: asymptote(&pbar, Var::Lambda, false, 0),
             printed: RatFn::new(q(-27, 8).mul(&pi(5)).mul(&ly).mul(&d), tau1),
         },
+        Proof {
+            claim: "STA-6",
+            label: "two-modes-approx (footnote)",
+            statement: "A_1(0) = 2 int_0^1 y_sh(x, 0) sin(pi x) dx = 32 v_du(0)/(3 pi + pi^3) for the static shape of eq. asym-branch-static",
+            derivation: "the projection of eq. asym-branch-static-1 with eq. asym-branch-static-2, v_du(0) = x: exact moments int x^k sin(pi x) and W(1, 0), W(1, 2) of the generator",
+            derived: a1_0,
+            printed: a1_0_printed,
+        },
+        Proof {
+            claim: "STA-6",
+            label: "two-modes-approx (footnote)",
+            statement: "A_2(0)^2 = Delta/pi^2 - 256 v_du(0)^2/(3 pi + pi^3)^2 (the footnote's A_2(0), squared)",
+            derivation: "the constraint C_11 A_1^2 + C_22 A_2^2 = Delta with the derived A_1(0)",
+            derived: a2_0_sq,
+            printed: a2_0_printed,
+        },
+        Proof {
+            claim: "STA-2",
+            label: "energy-as-static",
+            statement: "E_as = 4 pi^2 Delta - 6 pi^4 v_du(0)^2/(3 + pi^2), the bending energy (1/2) int y''^2 of eq. asym-branch-static",
+            derivation: "(1/2) int y''^2 of eq. asym-branch-static-1 (S^2 from its square root, squared), by exact moments of cos(2 m pi x)",
+            derived: e_as,
+            printed: e_as_printed,
+        },
     ];
     proofs
 }
@@ -479,6 +593,40 @@ mod tests {
                     p.statement
                 );
             }
+        }
+    }
+
+    /// The exact moments against Gauss-free midpoint sums (1e5 points) in f64.
+    #[test]
+    fn moments_match_quadrature() {
+        let pi_v = std::f64::consts::PI;
+        for (k, m, sine) in [
+            (0, 1, true),
+            (1, 1, true),
+            (2, 1, true),
+            (3, 2, true),
+            (2, 3, false),
+            (0, 4, false),
+            (1, 0, false),
+        ] {
+            let exact = RatFn::from(moment(k, m, sine)).eval(&values(1.0, 1.0, 0.01, [0.0; 4]));
+            let n = 100_000;
+            let sum: f64 = (0..n)
+                .map(|i| (i as f64 + 0.5) / n as f64)
+                .map(|x| {
+                    x.powi(k as i32)
+                        * if sine {
+                            (m as f64 * pi_v * x).sin()
+                        } else {
+                            (m as f64 * pi_v * x).cos()
+                        }
+                })
+                .sum::<f64>()
+                / n as f64;
+            assert!(
+                (exact - sum).abs() < 1e-9,
+                "k={k} m={m} sine={sine}: {exact} vs {sum}"
+            );
         }
     }
 
