@@ -72,7 +72,7 @@ fn claims_page(
 ) -> String {
     let mut s = String::from(HEADER);
     let _ = writeln!(s, "# The paper's claims, verified\n");
-    let _ = writeln!(s, "{} checks on {} parameter cases; verdict rules in `runtime/src/claims/mod.rs` (fixed before measuring). Each label links to the checks that cite it. Derivations behind the findings: [derivations](derivations.md).\n", report.claims.len(), cases.len());
+    let _ = writeln!(s, "{} checks on {} parameter cases; verdict rules in `runtime/src/claims/mod.rs` (fixed before measuring; `proved`, above `holds`, for a claim whose every statement is also an exact identity from the generator's matrices: [proofs](proofs.md)). Each label links to the checks that cite it. Derivations behind the findings: [derivations](derivations.md).\n", report.claims.len(), cases.len());
     let _ = writeln!(s, "Cases:\n");
     for c in cases {
         let _ = writeln!(s, "- {}", c.label());

@@ -16,7 +16,10 @@
 //! * `bound`: the paper states its own bound ("less than 5%"), used literally.
 //!
 //! A claim that splits into several checks reports each as its own entry (DYN-4a, DYN-4b, ...)
-//! and gets the worst verdict of its entries.
+//! and gets the worst verdict of its entries. A claim whose entries all hold and whose every
+//! statement is also proved as an exact identity from the generator's matrices
+//! (`fluttering_derive::proofs::COMPLETE`, certificates in docs/proofs.md) gets `proved`, the
+//! strongest verdict; a check is never `proved` by itself.
 //!
 //! ```
 //! use fluttering_runtime::claims::{run, Case, Verdict};
