@@ -21,7 +21,9 @@ use crate::symbolic::{Poly, RatFn, Var};
 /// numerical checks also hold). The others have proved parts only: LIN-2 also states the
 /// eigenvector's parity, LIN-7 the quasi-static reading, LIN-8 that N = 8 "almost does not
 /// alter" omega, DYN-7 the figure's values: numerical statements, kept as `holds`.
-pub const COMPLETE: &[&str] = &["LIN-4", "DYN-1", "DYN-2", "DYN-6", "DYN-11", "STA-2", "STA-6"];
+pub const COMPLETE: &[&str] = &[
+    "LIN-4", "DYN-1", "DYN-2", "DYN-6", "DYN-11", "STA-2", "STA-6",
+];
 
 /// The claims of [`COMPLETE`] whose proofs all hold.
 pub fn proved_claims() -> Vec<&'static str> {

@@ -22,6 +22,8 @@ pub struct Figure {
     pub label: &'static str,
     pub caption: String,
     pub svg: String,
+    /// The figure's data as one tidy CSV table (written beside it as NAME.csv).
+    pub csv: String,
 }
 
 const DELTA: f64 = 0.01;
@@ -145,6 +147,17 @@ fn fig(file: &str, label: &'static str, caption: String, chart: Chart) -> Figure
         label,
         caption,
         svg: plot::render(&chart),
+        csv: plot::csv(&chart),
+    }
+}
+
+fn field_fig(file: String, label: &'static str, caption: String, map: FieldMap) -> Figure {
+    Figure {
+        file,
+        label,
+        caption,
+        svg: plot::render_field(&map),
+        csv: plot::field_csv(&map),
     }
 }
 
@@ -455,18 +468,18 @@ fn fields_figure(about: About) -> Result<Vec<Figure>, Error> {
         .map(|b| format!(", beta = {b:.4e}"))
         .unwrap_or_default();
     Ok(vec![
-        Figure {
-            file: format!("flow-{tag}.svg"),
-            label: if about == About::Second { "flow-pressures-2nd-mode" } else { "flow-pressure-1st-mode" },
-            caption: format!("Flow of the {label}-mode eigenfunction, Delta = 0.01, lambda = 0.1, L_y = 2, N = 8, normalized {norm}: speed |grad phi| (colour, range [{vlo:.3}, {vhi:.3}]) and direction (arrows); black: the base shape{beta}."),
-            svg: plot::render_field(&FieldMap { title: format!("{name}: flow"), bar_label: "|v|".into(), nx, ny, ly: LY, values: speed, arrows, curve: curve.clone(), symmetric: false }),
-        },
-        Figure {
-            file: format!("pressure-{tag}.svg"),
-            label: if about == About::Second { "flow-pressures-2nd-mode" } else { "flow-pressure-1st-mode" },
-            caption: format!("Pressure of the same eigenfunction, p_i = -d(phi_i)/dt/lambda (range [-{pmax:.1}, {pmax:.1}]); black: the base shape."),
-            svg: plot::render_field(&FieldMap { title: format!("{name}: pressure"), bar_label: "p".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true }),
-        },
+        field_fig(
+            format!("flow-{tag}.svg"),
+            if about == About::Second { "flow-pressures-2nd-mode" } else { "flow-pressure-1st-mode" },
+            format!("Flow of the {label}-mode eigenfunction, Delta = 0.01, lambda = 0.1, L_y = 2, N = 8, normalized {norm}: speed |grad phi| (colour, range [{vlo:.3}, {vhi:.3}]) and direction (arrows); black: the base shape{beta}."),
+            FieldMap { title: format!("{name}: flow"), bar_label: "|v|".into(), nx, ny, ly: LY, values: speed, arrows, curve: curve.clone(), symmetric: false },
+        ),
+        field_fig(
+            format!("pressure-{tag}.svg"),
+            if about == About::Second { "flow-pressures-2nd-mode" } else { "flow-pressure-1st-mode" },
+            format!("Pressure of the same eigenfunction, p_i = -d(phi_i)/dt/lambda (range [-{pmax:.1}, {pmax:.1}]); black: the base shape."),
+            FieldMap { title: format!("{name}: pressure"), bar_label: "p".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true },
+        ),
     ])
 }
 
@@ -551,18 +564,18 @@ fn finite_fields_figure() -> Result<Vec<Figure>, Error> {
         .map(|b| format!(", beta = {b:.4e}"))
         .unwrap_or_default();
     Ok(vec![
-        Figure {
-            file: "flow-2nd-mode-finite.svg".into(),
-            label: "flow-pressures-2nd-mode",
-            caption: format!("Flow of the second-mode eigenfunction at finite Delta = {delta} (elastica base state, boundary-integral fluid with 512 panels, Rayleigh-Ritz), lambda = {lambda}, L_y = 2, normalized y_hat(1/2) = 1: speed (colour, largest {vmax:.3}) and direction (arrows); sigma = {:.6}{beta}. Blank: beyond x = L_x = {lx} and within 0.02 of the sheet, where the double layer's quadrature is not resolved.", spec.rate),
-            svg: plot::render_field(&FieldMap { title: format!("finite Delta = {delta}: flow"), bar_label: "|v|".into(), nx, ny, ly: LY, values: speed, arrows, curve: curve.clone(), symmetric: false }),
-        },
-        Figure {
-            file: "pressure-2nd-mode-finite.svg".into(),
-            label: "flow-pressures-2nd-mode",
-            caption: format!("Pressure of the same eigenfunction, p = -(sigma^2/lambda)[phi - phi(L_x/2, -L_y/2)] (range [-{pmax:.1}, {pmax:.1}])."),
-            svg: plot::render_field(&FieldMap { title: format!("finite Delta = {delta}: pressure"), bar_label: "p".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true }),
-        },
+        field_fig(
+            "flow-2nd-mode-finite.svg".into(),
+            "flow-pressures-2nd-mode",
+            format!("Flow of the second-mode eigenfunction at finite Delta = {delta} (elastica base state, boundary-integral fluid with 512 panels, Rayleigh-Ritz), lambda = {lambda}, L_y = 2, normalized y_hat(1/2) = 1: speed (colour, largest {vmax:.3}) and direction (arrows); sigma = {:.6}{beta}. Blank: beyond x = L_x = {lx} and within 0.02 of the sheet, where the double layer's quadrature is not resolved.", spec.rate),
+            FieldMap { title: format!("finite Delta = {delta}: flow"), bar_label: "|v|".into(), nx, ny, ly: LY, values: speed, arrows, curve: curve.clone(), symmetric: false },
+        ),
+        field_fig(
+            "pressure-2nd-mode-finite.svg".into(),
+            "flow-pressures-2nd-mode",
+            format!("Pressure of the same eigenfunction, p = -(sigma^2/lambda)[phi - phi(L_x/2, -L_y/2)] (range [-{pmax:.1}, {pmax:.1}])."),
+            FieldMap { title: format!("finite Delta = {delta}: pressure"), bar_label: "p".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true },
+        ),
     ])
 }
 

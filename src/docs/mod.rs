@@ -86,6 +86,7 @@ pub fn generate(cli: pages::Cli) -> Result<Vec<(String, String)>, String> {
         eprint!("\r");
     }
     for f in figures.into_iter().chain(extensions) {
+        files.push((format!("figures/{}", f.file.replace(".svg", ".csv")), f.csv));
         files.push((format!("figures/{}", f.file), f.svg));
     }
     Ok(files)

@@ -545,12 +545,14 @@ fn figures_page(figures: &[Figure]) -> String {
     for f in figures {
         let _ = writeln!(
             s,
-            "## {} ({})\n\n![{}](figures/{})\n\n{}\n",
+            "## {} ({})\n\n![{}](figures/{})\n\n{} Data: [{}](figures/{}).\n",
             f.file.trim_end_matches(".svg"),
             f.label,
             f.label,
             f.file,
-            f.caption
+            f.caption,
+            f.file.replace(".svg", ".csv"),
+            f.file.replace(".svg", ".csv")
         );
     }
     s

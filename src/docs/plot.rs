@@ -2,6 +2,7 @@
 //! no system font library is needed). Log axes are drawn as linear axes in log10 coordinates with
 //! `1e k` tick labels, so one chart routine serves every combination.
 
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 
@@ -73,6 +74,115 @@ pub fn register_font() {
     });
 }
 
+/// The drawing scale: plotters' SVG backend writes whole-pixel coordinates, so the charts are
+/// drawn on a canvas S times larger and shown at the nominal size through the SVG's viewBox
+/// (curves without stair-steps, issue 15); every pixel size below is multiplied by S.
+const S: u32 = 3;
+
+fn px(v: i32) -> i32 {
+    v * S as i32
+}
+
+fn pt(v: f64) -> f64 {
+    v * S as f64
+}
+
+/// Show the S-times canvas at its nominal size.
+fn nominal(svg: String, w: u32, h: u32) -> String {
+    let big = format!(
+        "width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\"",
+        w * S,
+        h * S,
+        w * S,
+        h * S
+    );
+    let small = format!(
+        "width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {} {}\"",
+        w * S,
+        h * S
+    );
+    svg.replacen(&big, &small, 1)
+}
+
+/// The paper's symbols for the ASCII names used in titles, axes and legends: Greek letters
+/// and the overbar of the mean pressure (`lambda` -> λ, `sigma` -> σ, `omega` -> ω, `Delta` ->
+/// Δ, `pbar` -> p̄, `pi` -> π, `iota` -> ι, `eps` -> ε, `L_y` -> Lᵧ), whole words only.
+pub fn symbols(text: &str) -> String {
+    const MAP: [(&str, &str); 11] = [
+        ("lambda", "λ"),
+        ("sigma", "σ"),
+        ("omega", "ω"),
+        ("Delta", "Δ"),
+        ("delta", "δ"),
+        ("pbar", "p̄"),
+        ("iota", "ι"),
+        ("eps", "ε"),
+        ("gamma", "γ"),
+        ("pi", "π"),
+        ("beta", "β"),
+    ];
+    let mut out = String::new();
+    let mut word = String::new();
+    let flush = |word: &mut String, out: &mut String| {
+        let w = MAP
+            .iter()
+            .find(|(a, _)| *a == word.as_str())
+            .map_or(word.as_str(), |(_, b)| b);
+        out.push_str(w);
+        word.clear();
+    };
+    for ch in text.chars() {
+        if ch.is_ascii_alphabetic() {
+            word.push(ch);
+        } else {
+            flush(&mut word, &mut out);
+            out.push(ch);
+        }
+    }
+    flush(&mut word, &mut out);
+    out.replace("L_y", "Lᵧ")
+}
+
+/// A chart's data as one tidy CSV table: `series,x,y`, one row per point.
+pub fn csv(chart: &Chart) -> String {
+    let mut out = String::from("series,x,y\n");
+    for s in &chart.series {
+        let name = if s.label.is_empty() {
+            "(unlabelled)"
+        } else {
+            s.label.as_str()
+        };
+        let name = if name.contains(',') || name.contains('"') {
+            format!("\"{}\"", name.replace('"', "\"\""))
+        } else {
+            name.to_string()
+        };
+        for (x, y) in &s.points {
+            out.push_str(&format!("{name},{x:e},{y:e}\n"));
+        }
+    }
+    out
+}
+
+/// A field map's data as one tidy CSV table: `x,y,value` at the cell centres (empty value
+/// outside the fluid).
+pub fn field_csv(f: &FieldMap) -> String {
+    let mut out = String::from("x,y,value\n");
+    let (dx, dy) = (1.0 / f.nx as f64, f.ly / f.ny as f64);
+    for j in 0..f.ny {
+        for i in 0..f.nx {
+            let v = f.values[j * f.nx + i];
+            let (x, y) = ((i as f64 + 0.5) * dx, -f.ly / 2.0 + (j as f64 + 0.5) * dy);
+            if v.is_finite() {
+                out.push_str(&format!("{x:e},{y:e},{v:e}\n"));
+            } else {
+                out.push_str(&format!("{x:e},{y:e},\n"));
+            }
+        }
+    }
+    out
+}
+
 fn tx(log: bool, v: f64) -> f64 {
     if log {
         v.log10()
@@ -100,7 +210,25 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
 
 fn tick(log: bool, v: f64) -> String {
     if log {
-        format!("1e{}", v.round() as i64)
+        // Powers of ten as the paper writes them: 10⁻³ (Unicode superscripts).
+        let sup: String = (v.round() as i64)
+            .to_string()
+            .chars()
+            .map(|c| match c {
+                '-' => '⁻',
+                '0' => '⁰',
+                '1' => '¹',
+                '2' => '²',
+                '3' => '³',
+                '4' => '⁴',
+                '5' => '⁵',
+                '6' => '⁶',
+                '7' => '⁷',
+                '8' => '⁸',
+                _ => '⁹',
+            })
+            .collect();
+        format!("10{sup}")
     } else {
         let a = v.abs();
         if a != 0.0 && !(1e-3..1e4).contains(&a) {
@@ -117,12 +245,17 @@ fn tick(log: bool, v: f64) -> String {
     }
 }
 
-/// Render a chart as SVG (640 x 440).
+/// Render a chart as SVG (640 x 440, drawn at S times that and shown through the viewBox).
 pub fn render(chart: &Chart) -> String {
     register_font();
     let mut svg = String::new();
+    let (title, x_label, y_label) = (
+        symbols(&chart.title),
+        symbols(&chart.x_label),
+        symbols(&chart.y_label),
+    );
     {
-        let root = SVGBackend::with_string(&mut svg, (640, 440)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (640 * S, 440 * S)).into_drawing_area();
         let _ = root.fill(&WHITE);
         let pts: Vec<(f64, f64)> = chart
             .series
@@ -134,10 +267,10 @@ pub fn render(chart: &Chart) -> String {
         let (x0, x1) = range(pts.iter().map(|p| p.0), chart.log_x);
         let (y0, y1) = range(pts.iter().map(|p| p.1), chart.log_y);
         let mut c = match ChartBuilder::on(&root)
-            .caption(&chart.title, ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(42)
-            .y_label_area_size(70)
+            .caption(&title, ("sans-serif", pt(18.0)))
+            .margin(px(12))
+            .x_label_area_size(px(42))
+            .y_label_area_size(px(70))
             .build_cartesian_2d(x0..x1, y0..y1)
         {
             Ok(c) => c,
@@ -146,8 +279,8 @@ pub fn render(chart: &Chart) -> String {
         let (lx, ly) = (chart.log_x, chart.log_y);
         let _ = c
             .configure_mesh()
-            .x_desc(&chart.x_label)
-            .y_desc(&chart.y_label)
+            .x_desc(&x_label)
+            .y_desc(&y_label)
             .x_labels(if lx {
                 ((x1 - x0) as usize + 1).min(13)
             } else {
@@ -160,8 +293,10 @@ pub fn render(chart: &Chart) -> String {
             })
             .x_label_formatter(&|v| tick(lx, *v))
             .y_label_formatter(&|v| tick(ly, *v))
-            .label_style(("sans-serif", 13))
-            .axis_desc_style(("sans-serif", 15))
+            .label_style(("sans-serif", pt(13.0)))
+            .axis_desc_style(("sans-serif", pt(15.0)))
+            .axis_style(BLACK.stroke_width(S))
+            .bold_line_style(BLACK.mix(0.15).stroke_width(S))
             .light_line_style(WHITE.mix(0.0))
             .draw();
         for s in &chart.series {
@@ -174,48 +309,48 @@ pub fn render(chart: &Chart) -> String {
                 .map(|&(x, y)| (tx(lx, x), tx(ly, y)))
                 .collect();
             let color = s.color;
-            let style = ShapeStyle::from(&color).stroke_width(2);
+            let line = move || ShapeStyle::from(&color).stroke_width(2 * S);
             let drawn = match s.style {
-                Style::Solid => c.draw_series(LineSeries::new(data, style)),
-                Style::Dashed => c.draw_series(DashedLineSeries::new(data, 8, 5, style)),
-                Style::Points => c.draw_series(
-                    data.into_iter()
-                        .map(move |p| Circle::new(p, 4, ShapeStyle::from(&color).stroke_width(2))),
-                ),
+                Style::Solid => c.draw_series(LineSeries::new(data, line())),
+                Style::Dashed => c.draw_series(DashedLineSeries::new(data, px(8), px(5), line())),
+                Style::Points => {
+                    c.draw_series(data.into_iter().map(move |p| Circle::new(p, px(4), line())))
+                }
                 Style::Squares => c.draw_series(data.into_iter().map(move |p| {
-                    EmptyElement::at(p)
-                        + Rectangle::new(
-                            [(-4, -4), (4, 4)],
-                            ShapeStyle::from(&color).stroke_width(2),
-                        )
+                    EmptyElement::at(p) + Rectangle::new([(px(-4), px(-4)), (px(4), px(4))], line())
                 })),
-                Style::Triangles => c
-                    .draw_series(data.into_iter().map(move |p| {
-                        TriangleMarker::new(p, 5, ShapeStyle::from(&color).filled())
-                    })),
+                Style::Triangles => c.draw_series(data.into_iter().map(move |p| {
+                    TriangleMarker::new(p, px(5), ShapeStyle::from(&color).filled())
+                })),
             };
             if let Ok(d) = drawn {
                 if !s.label.is_empty() {
                     let st = s.style;
-                    d.label(s.label.clone()).legend(move |(x, y)| match st {
-                        Style::Points => {
-                            Circle::new((x + 10, y), 4, ShapeStyle::from(&color).stroke_width(2))
-                                .into_dyn()
-                        }
+                    // The legend shows each series as it is drawn: a dashed line for a dashed
+                    // curve, the marker for points.
+                    d.label(symbols(&s.label)).legend(move |(x, y)| match st {
+                        Style::Points => Circle::new((x + px(10), y), px(4), line()).into_dyn(),
                         Style::Squares => Rectangle::new(
-                            [(x + 6, y - 4), (x + 14, y + 4)],
-                            ShapeStyle::from(&color).stroke_width(2),
+                            [(x + px(6), y - px(4)), (x + px(14), y + px(4))],
+                            line(),
                         )
                         .into_dyn(),
-                        Style::Triangles => {
-                            TriangleMarker::new((x + 10, y), 5, ShapeStyle::from(&color).filled())
-                                .into_dyn()
+                        Style::Triangles => TriangleMarker::new(
+                            (x + px(10), y),
+                            px(5),
+                            ShapeStyle::from(&color).filled(),
+                        )
+                        .into_dyn(),
+                        Style::Dashed => DashedPathElement::new(
+                            vec![(x, y), (x + px(22), y)],
+                            px(6),
+                            px(4),
+                            line(),
+                        )
+                        .into_dyn(),
+                        Style::Solid => {
+                            PathElement::new(vec![(x, y), (x + px(22), y)], line()).into_dyn()
                         }
-                        _ => PathElement::new(
-                            vec![(x, y), (x + 20, y)],
-                            ShapeStyle::from(&color).stroke_width(2),
-                        )
-                        .into_dyn(),
                     });
                 }
             }
@@ -223,13 +358,15 @@ pub fn render(chart: &Chart) -> String {
         let _ = c
             .configure_series_labels()
             .position(chart.legend.clone())
+            .margin(px(8))
+            .legend_area_size(px(30))
             .background_style(WHITE.mix(0.9))
             .border_style(BLACK.mix(0.4))
-            .label_font(("sans-serif", 13))
+            .label_font(("sans-serif", pt(13.0)))
             .draw();
         let _ = root.present();
     }
-    svg
+    nominal(svg, 640, 440)
 }
 
 fn svg_placeholder(title: &str) -> String {
