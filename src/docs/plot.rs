@@ -388,14 +388,47 @@ pub struct FieldMap {
     pub symmetric: bool,
 }
 
-/// Render a field map as SVG (640 x 520).
+/// A diverging colour map (blue, light grey, red: the "coolwarm" end points) for a signed field
+/// centred on 0, `t` in [0, 1].
+fn diverging(t: f64) -> RGBColor {
+    let t = t.clamp(0.0, 1.0);
+    let (lo, mid, hi) = (
+        (59.0, 76.0, 192.0),
+        (221.0, 221.0, 221.0),
+        (180.0, 4.0, 38.0),
+    );
+    let mix = |a: (f64, f64, f64), b: (f64, f64, f64), u: f64| {
+        RGBColor(
+            (a.0 + (b.0 - a.0) * u).round() as u8,
+            (a.1 + (b.1 - a.1) * u).round() as u8,
+            (a.2 + (b.2 - a.2) * u).round() as u8,
+        )
+    };
+    if t < 0.5 {
+        mix(lo, mid, 2.0 * t)
+    } else {
+        mix(mid, hi, 2.0 * t - 1.0)
+    }
+}
+
+/// Render a field map as SVG, the chamber to scale (x in [0, 1], y in [-L_y/2, L_y/2]): a
+/// sequential map (viridis) for magnitudes, a diverging one centred on 0 for signed fields
+/// (`symmetric`), the colour bar beside the plot with its label; drawn on a canvas S times
+/// larger and shown through the viewBox. Cells overlap their neighbours by 15% (drawn in order,
+/// so the overlap takes the next cell's colour) and renderers leave no seams between them.
 pub fn render_field(f: &FieldMap) -> String {
     register_font();
     let mut svg = String::new();
+    // The data area is 260 px wide and 260 L_y high: x and y to the same scale.
+    let (data_w, data_h) = (260.0, 260.0 * f.ly);
+    let (left, bottom, top, bar_w) = (56u32, 44u32, 40u32, 110u32);
+    let w = left + data_w as u32 + 16 + bar_w;
+    let h = top + data_h as u32 + bottom;
+    let (title, bar_label) = (symbols(&f.title), symbols(&f.bar_label));
     {
-        let root = SVGBackend::with_string(&mut svg, (640, 520)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (w * S, h * S)).into_drawing_area();
         let _ = root.fill(&WHITE);
-        let (main, bar) = root.split_horizontally(520);
+        let (main, bar) = root.split_horizontally(((w - bar_w) * S) as i32);
         let (mut lo, mut hi) = f
             .values
             .iter()
@@ -411,11 +444,19 @@ pub fn render_field(f: &FieldMap) -> String {
         if hi.is_nan() || lo.is_nan() || hi <= lo {
             hi = lo + 1.0;
         }
+        let color = |v: f64| -> RGBColor {
+            if f.symmetric {
+                diverging((v - lo) / (hi - lo))
+            } else {
+                ViridisRGB::get_color_normalized(v, lo, hi)
+            }
+        };
         let mut c = match ChartBuilder::on(&main)
-            .caption(&f.title, ("sans-serif", 17))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(52)
+            .caption(&title, ("sans-serif", pt(16.0)))
+            .margin_top(px(8))
+            .margin_right(px(16))
+            .x_label_area_size(px(bottom as i32))
+            .y_label_area_size(px(left as i32))
             .build_cartesian_2d(0.0..1.0, -f.ly / 2.0..f.ly / 2.0)
         {
             Ok(c) => c,
@@ -426,10 +467,12 @@ pub fn render_field(f: &FieldMap) -> String {
             .x_desc("x")
             .y_desc("y")
             .disable_mesh()
-            .label_style(("sans-serif", 13))
-            .axis_desc_style(("sans-serif", 15))
+            .axis_style(BLACK.stroke_width(S))
+            .label_style(("sans-serif", pt(13.0)))
+            .axis_desc_style(("sans-serif", pt(15.0)))
             .draw();
         let (dx, dy) = (1.0 / f.nx as f64, f.ly / f.ny as f64);
+        let (ox, oy) = (0.15 * dx, 0.15 * dy);
         // Non-finite values (outside the chamber, or masked) are left blank.
         let _ = c.draw_series(
             (0..f.ny)
@@ -440,16 +483,17 @@ pub fn render_field(f: &FieldMap) -> String {
                     let x = i as f64 * dx;
                     let y = -f.ly / 2.0 + j as f64 * dy;
                     Rectangle::new(
-                        [(x, y), (x + dx, y + dy)],
-                        ViridisRGB::get_color_normalized(v, lo, hi).filled(),
+                        [(x - ox, y - oy), (x + dx + ox, y + dy + oy)],
+                        color(v).filled(),
                     )
                 }),
         );
+        let arrow = if f.symmetric { BLACK } else { WHITE };
         for &(x, y, u, v) in &f.arrows {
             let (x1, y1) = (x + u, y + v);
             let _ = c.draw_series(std::iter::once(PathElement::new(
                 vec![(x, y), (x1, y1)],
-                WHITE.stroke_width(1),
+                arrow.stroke_width(S),
             )));
             // Arrow head: two short strokes back from the tip.
             let (l, a) = ((u * u + v * v).sqrt(), 0.35);
@@ -465,21 +509,21 @@ pub fn render_field(f: &FieldMap) -> String {
                     let hy = y1 + h * (ux * s_ + uy * c_);
                     let _ = c.draw_series(std::iter::once(PathElement::new(
                         vec![(x1, y1), (hx, hy)],
-                        WHITE.stroke_width(1),
+                        arrow.stroke_width(S),
                     )));
                 }
             }
         }
         if !f.curve.is_empty() {
-            let _ = c.draw_series(LineSeries::new(f.curve.clone(), BLACK.stroke_width(3)));
+            let _ = c.draw_series(LineSeries::new(f.curve.clone(), BLACK.stroke_width(3 * S)));
         }
-        // Colour bar.
+        // Colour bar, with its label above it.
         if let Ok(mut b) = ChartBuilder::on(&bar)
-            .margin_top(40)
-            .margin_bottom(52)
-            .margin_right(8)
-            .y_label_area_size(50)
-            .caption(&f.bar_label, ("sans-serif", 12))
+            .margin_top(px(top as i32))
+            .margin_bottom(px(bottom as i32))
+            .margin_right(px(40))
+            .y_label_area_size(px(56))
+            .caption(&bar_label, ("sans-serif", pt(13.0)))
             .build_cartesian_2d(0.0..1.0, lo..hi)
         {
             let _ = b
@@ -488,19 +532,20 @@ pub fn render_field(f: &FieldMap) -> String {
                 .disable_x_axis()
                 .y_labels(6)
                 .y_label_formatter(&|v| tick(false, *v))
-                .label_style(("sans-serif", 11))
+                .label_style(("sans-serif", pt(11.0)))
+                .axis_style(BLACK.stroke_width(S))
                 .draw();
-            let steps = 64;
+            let steps = 128;
             let _ = b.draw_series((0..steps).map(|k| {
                 let v0 = lo + (hi - lo) * k as f64 / steps as f64;
-                let v1 = lo + (hi - lo) * (k + 1) as f64 / steps as f64;
+                let v1 = lo + (hi - lo) * (k as f64 + 2.0) / steps as f64;
                 Rectangle::new(
-                    [(0.0, v0), (1.0, v1)],
-                    ViridisRGB::get_color_normalized(0.5 * (v0 + v1), lo, hi).filled(),
+                    [(0.0, v0), (1.0, v1.min(hi))],
+                    color(0.5 * (v0 + v1)).filled(),
                 )
             }));
         }
         let _ = root.present();
     }
-    svg
+    nominal(svg, w, h)
 }
