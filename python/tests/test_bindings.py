@@ -102,20 +102,55 @@ def test_errors_are_python_exceptions_with_the_librarys_message():
 
 
 def test_the_gil_is_released_two_threads_overlap():
+    """Two long sweeps in two threads against one alone, best of three each: a call that held
+    the GIL would make the pair take 2x; released, they overlap on two cores (measured 1.0x to
+    1.8x on a loaded 2-core machine, hence the bound)."""
     lam = np.logspace(-3, 3, 4000)
+
+    def one():
+        fluttering.sweep(lam=lam, n=64)
+
+    def best(f):
+        times = []
+        for _ in range(3):
+            t0 = time.perf_counter()
+            f()
+            times.append(time.perf_counter() - t0)
+        return min(times)
+
+    def pair():
+        threads = [threading.Thread(target=one) for _ in range(2)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+
+    serial, both = best(one), best(pair)
+    print(f"one sweep {serial:.3f} s, two in threads {both:.3f} s (serialized would be {2 * serial:.3f} s)")
+    assert both < 1.85 * serial
+
+
+def test_python_threads_run_during_a_call():
+    """While one thread is inside a long call, a pure-Python thread keeps running: the GIL is
+    released (held, the counter could advance only at the 50 ms signal checks)."""
+    lam = np.logspace(-3, 3, 20000)
+    count = [0]
+    stop = threading.Event()
+
+    def spin():
+        while not stop.is_set():
+            count[0] += 1
+
+    t = threading.Thread(target=spin)
+    t.start()
     t0 = time.perf_counter()
-    fluttering.sweep(lam=lam, n=48)
-    serial = time.perf_counter() - t0
-    threads = [threading.Thread(target=fluttering.sweep, kwargs=dict(lam=lam, n=48)) for _ in range(2)]
-    t0 = time.perf_counter()
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    both = time.perf_counter() - t0
-    print(f"one sweep {serial:.3f} s, two in threads {both:.3f} s (serial would be {2 * serial:.3f} s)")
-    # Two calls holding the GIL would take 2x; on 2 cores released calls take ~1x.
-    assert both < 1.6 * serial
+    fluttering.sweep(lam=lam, n=64)
+    during = time.perf_counter() - t0
+    stop.set()
+    t.join()
+    rate = count[0] / during
+    print(f"the Python thread counted {count[0]} in {during:.3f} s ({rate:.3g}/s)")
+    assert during > 0.2 and count[0] > 100_000
 
 
 def test_keyboard_interrupt_stops_a_long_call():
