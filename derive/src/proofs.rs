@@ -362,8 +362,6 @@ pub fn proofs() -> Vec<Proof> {
         q(6, 1).mul(&pi(4)).mul(&v0).mul(&v0),
         three_pi2,
     ));
-    let fluid_energy = fluid.clone();
-    let kinetic_energy = kinetic.clone();
     let proofs = vec![
         Proof {
             claim: "LIN-2",
@@ -474,7 +472,7 @@ pub fn proofs() -> Vec<Proof> {
             label: "energies-Ek-Ef",
             statement: "E_f(t_p) ~ delta_1 = 128 Delta tanh(pi L_y/2)/(3 pi lambda) as lambda -> infinity",
             derivation: "leading term of the derived E_f(t_p) in lambda (power -1)",
-            derived: asymptote(&fluid_energy, Var::Lambda, true, -1),
+            derived: asymptote(&fluid, Var::Lambda, true, -1),
             printed: RatFn::new(q(128, 3).mul(&delta).mul(&tau1).mul(&pi(-1)), one.clone()),
         },
         Proof {
@@ -482,7 +480,7 @@ pub fn proofs() -> Vec<Proof> {
             label: "energies-Ek-Ef",
             statement: "E_sh^k(t_p) ~ delta_2 = 27 pi^5 Delta lambda/(128 tanh(pi L_y/2)) as lambda -> 0",
             derivation: "lowest term of the derived E_sh^k(t_p) in lambda (power 1)",
-            derived: asymptote(&kinetic_energy, Var::Lambda, false, 1),
+            derived: asymptote(&kinetic, Var::Lambda, false, 1),
             printed: RatFn::new(q(27, 128).mul(&pi(5)).mul(&delta), tau1.clone()),
         },
         Proof {

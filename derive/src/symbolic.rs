@@ -209,41 +209,27 @@ impl fmt::Display for Poly {
             return write!(f, "0");
         }
         for (k, (e, c)) in self.0.iter().rev().enumerate() {
-            let sign = if c.is_negative() {
-                "-"
-            } else if k > 0 {
-                "+"
-            } else {
-                ""
-            };
-            let a = c.abs();
             let vars: Vec<String> = (0..NV)
                 .filter(|&i| e[i] != 0)
-                .map(|i| {
-                    if e[i] == 1 {
-                        NAMES[i].to_string()
-                    } else {
-                        format!("{}^{}", NAMES[i], e[i])
-                    }
+                .map(|i| match e[i] {
+                    1 => NAMES[i].to_string(),
+                    p => format!("{}^{p}", NAMES[i]),
                 })
                 .collect();
-            let coef = if a.is_one() && !vars.is_empty() {
-                String::new()
+            let a = c.abs();
+            let mut body = if a.is_one() && !vars.is_empty() {
+                vec![]
             } else {
-                a.to_string()
+                vec![a.to_string()]
             };
-            let body = [coef, vars.join(" ")]
-                .into_iter()
-                .filter(|s| !s.is_empty())
-                .collect::<Vec<_>>()
-                .join(" ");
-            write!(
-                f,
-                "{}{}{}",
-                if k > 0 { " " } else { "" },
-                sign,
-                if k > 0 { format!(" {body}") } else { body }
-            )?;
+            body.extend(vars);
+            let body = body.join(" ");
+            match (k, c.is_negative()) {
+                (0, false) => write!(f, "{body}")?,
+                (0, true) => write!(f, "-{body}")?,
+                (_, false) => write!(f, " + {body}")?,
+                (_, true) => write!(f, " - {body}")?,
+            }
         }
         Ok(())
     }

@@ -345,54 +345,17 @@ fn check_claim(
     let call = |f: &Py<PyAny>, c: &Case| -> Result<f64, Error> {
         Python::attach(|py| {
             let d = PyDict::new(py);
-            let items: [(&str, Py<PyAny>); 6] = [
-                (
-                    "n",
-                    c.n.into_pyobject(py)
-                        .map(|v| v.into_any().unbind())
-                        .unwrap_or_else(|_| py.None()),
-                ),
-                (
-                    "fluid_modes",
-                    c.fluid_modes
-                        .into_pyobject(py)
-                        .map(|v| v.into_any().unbind())
-                        .unwrap_or_else(|_| py.None()),
-                ),
-                (
-                    "lam",
-                    c.lambda
-                        .into_pyobject(py)
-                        .map(|v| v.into_any().unbind())
-                        .unwrap_or_else(|_| py.None()),
-                ),
-                (
-                    "ly",
-                    c.ly.into_pyobject(py)
-                        .map(|v| v.into_any().unbind())
-                        .unwrap_or_else(|_| py.None()),
-                ),
-                (
-                    "delta",
-                    c.delta
-                        .into_pyobject(py)
-                        .map(|v| v.into_any().unbind())
-                        .unwrap_or_else(|_| py.None()),
-                ),
-                (
-                    "v0_ratio",
-                    c.v0_ratio
-                        .into_pyobject(py)
-                        .map(|v| v.into_any().unbind())
-                        .unwrap_or_else(|_| py.None()),
-                ),
-            ];
-            for (k, v) in items {
-                d.set_item(k, v).map_err(|e| Error::Numerical {
-                    what: "user claim",
-                    why: e.to_string(),
-                })?;
-            }
+            let filled = d
+                .set_item("n", c.n)
+                .and_then(|_| d.set_item("fluid_modes", c.fluid_modes))
+                .and_then(|_| d.set_item("lam", c.lambda))
+                .and_then(|_| d.set_item("ly", c.ly))
+                .and_then(|_| d.set_item("delta", c.delta))
+                .and_then(|_| d.set_item("v0_ratio", c.v0_ratio));
+            filled.map_err(|e| Error::Numerical {
+                what: "user claim",
+                why: e.to_string(),
+            })?;
             f.call1(py, (d,))
                 .and_then(|v| v.extract::<f64>(py))
                 .map_err(|e| Error::Numerical {

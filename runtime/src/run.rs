@@ -215,6 +215,12 @@ impl Summary {
         }
     }
 
+    /// The recorded sample at $t_p$ (a run records one there when it records and reaches it).
+    pub fn sample_at_peak<'a>(&self, samples: &'a [Sample]) -> Option<&'a Sample> {
+        let tp = self.t_peak?;
+        samples.iter().rev().find(|s| s.t == tp)
+    }
+
     /// Record the peak time `t` with the energies and $\bar p_{ud}$ there.
     pub(crate) fn record_peak(&mut self, t: f64, energies: Energies, p_bar: f64) {
         self.t_peak = Some(t);

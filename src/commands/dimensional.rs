@@ -136,27 +136,18 @@ struct Output {
 }
 
 /// The lowest pressure of the flow field at the peak time, relative to the walls' (where the
-/// modal potentials vanish), from the recorded state at t_p: $p = -\partial_t\phi/\lambda$ on a
-/// 101 x 101 grid of each half, the sheet's faces included.
-fn lowest_pressure_at_peak(m: &ModalMatrices, delta: Excess, v0_ratio: f64) -> Result<f64, Error> {
+/// modal potentials vanish), from the run's recorded state at t_p: $p = -\partial_t\phi/\lambda$
+/// on a 101 x 101 grid of each half, the sheet's faces included.
+fn lowest_pressure_at_peak(
+    m: &ModalMatrices,
+    delta: Excess,
+    summary: &fluttering_runtime::dynamics::Summary,
+    samples: &[fluttering_runtime::dynamics::Sample],
+) -> Result<f64, Error> {
     use fluttering_runtime::dynamics::ModalSystem;
     use fluttering_runtime::fields::{Flow, Side};
-    let (s, samples) = simulate(
-        m,
-        InitialVolume::from_ratio(delta, v0_ratio)?,
-        Options {
-            record: true,
-            ..Options::default()
-        },
-    )?;
-    let tp = s.t_peak.ok_or_else(|| Error::Numerical {
-        what: "simulation",
-        why: "t_p not reached".into(),
-    })?;
-    let at = samples
-        .iter()
-        .rev()
-        .find(|x| x.t == tp)
+    let at = summary
+        .sample_at_peak(samples)
         .ok_or_else(|| Error::Numerical {
             what: "simulation",
             why: "no sample at t_p".into(),
@@ -218,10 +209,14 @@ pub fn run(a: &Args, format: Format) -> Result<String, Error> {
         .principal()
         .map(|e| e.sigma.im)
         .unwrap_or(f64::NAN);
-    let (sim, _) = simulate(
+    // Recorded: the state at t_p gives the pressure field of the cavitation margin.
+    let (sim, samples) = simulate(
         &m,
         InitialVolume::from_ratio(delta, a.v0_ratio)?,
-        Options::default(),
+        Options {
+            record: true,
+            ..Options::default()
+        },
     )?;
     let missing = || Error::Numerical {
         what: "simulation",
@@ -332,7 +327,7 @@ pub fn run(a: &Args, format: Format) -> Result<String, Error> {
             });
         }
     }
-    let lowest = lowest_pressure_at_peak(&m, delta, a.v0_ratio)? * s.pressure;
+    let lowest = lowest_pressure_at_peak(&m, delta, &sim, &samples)? * s.pressure;
     let margin = a.ambient_pressure + lowest - a.vapour_pressure;
     let cavitation = Cavitation {
         lowest_pressure_si: lowest,

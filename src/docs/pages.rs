@@ -495,26 +495,15 @@ fn extensions_page(
         }
         s
     };
-    let pet = cli(&[
-        "dimensional",
-        "--sheet-length",
-        "5.5e-3",
-        "--chamber-length",
-        "5e-3",
-        "--chamber-height",
-        "5e-3",
-        "--chamber-width",
-        "5e-3",
-        "--thickness",
-        "1e-4",
-        "--youngs-modulus",
-        "1e9",
-        "--poisson-ratio",
-        "0.3",
-        "--sheet-density",
-        "1500",
-        "--fluid-density",
-        "1000",
+    // The paper's device as `dimensional` flags, from the library's one copy of its values.
+    let device = serde_json::to_value(fluttering_runtime::units::pet_in_water())
+        .map_err(|e| e.to_string())?;
+    let mut argv: Vec<String> = vec!["dimensional".into()];
+    for (k, v) in device.as_object().into_iter().flatten() {
+        argv.push(format!("--{}", k.replace('_', "-")));
+        argv.push(v.to_string());
+    }
+    for flag in [
         "--viscosity",
         "1e-3",
         "--channel-length",
@@ -527,7 +516,10 @@ fn extensions_page(
         "1.5",
         "--format",
         "md",
-    ])?;
+    ] {
+        argv.push(flag.into());
+    }
+    let pet = cli(&argv.iter().map(String::as_str).collect::<Vec<_>>())?;
     let viscous = table_of(&["DIS-3"]) + "\nDIS-3 reads \"rather small\" as less than 5% of the released energy dissipated by t_p and \"agrees\" as t_p changed by less than 1%. DIS-3b gives the fraction the PET example's Stokes layers take by t_p on the 2-D model's boundaries, DIS-3d the factor by which the front and back walls of its 5 mm span (not in the paper's model) raise it.\n";
     Ok(String::from(HEADER)
         + &include_str!("templates/extensions.md")

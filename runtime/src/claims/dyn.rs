@@ -173,11 +173,9 @@ fn dyn11(_: &Case) -> Result<Vec<Entry>, Error> {
 fn mean_speed_at_peak(lambda: f64) -> Result<f64, Error> {
     let ly = 2.0;
     let (summary, samples) = sim(2, lambda, ly, 0.01, 0.01, Until::Peak, true)?;
-    let t_p = need(summary.t_peak, "t_p")?;
-    let at = samples
-        .iter()
-        .rev()
-        .find(|s| s.t == t_p)
+    need(summary.t_peak, "t_p")?;
+    let at = summary
+        .sample_at_peak(&samples)
         .ok_or_else(|| Error::Numerical {
             what: "simulation",
             why: "no sample at t_p".into(),
