@@ -315,6 +315,12 @@ const FLAGS: &[(&str, &str)] = &[
     ("viscous_span", "--viscous-span"),
     ("ambient_pressure", "--ambient-pressure"),
     ("vapour_pressure", "--vapour-pressure"),
+    ("integrator", "--integrator"),
+    // Parameters of the library's Gauss-Legendre stepper that the CLI fixes (4 stages, the
+    // Newton tolerance 1e-3 rtol, (A, A') of one length): no flag, the message alone.
+    ("stages", ""),
+    ("tol", ""),
+    ("qdot0", ""),
 ];
 
 /// The error in one line, led by the flag it concerns.

@@ -22,6 +22,7 @@ pub mod closed_form;
 mod dop853_tableau;
 pub mod error;
 pub mod finite;
+pub mod gauss_legendre;
 pub mod integrator;
 pub mod linalg;
 pub mod modal;

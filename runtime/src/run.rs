@@ -104,6 +104,9 @@ pub struct Options {
     /// events) instead of at its accepted steps (small-amplitude model; the nonlinear stepper
     /// records its fixed steps).
     pub sample_dt: Option<f64>,
+    /// The small-amplitude model's integrator ([`crate::small::stepper::Method`]; default
+    /// `Auto`: DOP853 at small N, Gauss-Legendre collocation where it is cheaper).
+    pub method: crate::small::stepper::Method,
 }
 
 impl Default for Options {
@@ -116,6 +119,7 @@ impl Default for Options {
             atol_scale: 1e-14,
             dt: None,
             sample_dt: None,
+            method: crate::small::stepper::Method::Auto,
         }
     }
 }
@@ -173,6 +177,9 @@ pub struct Summary {
     pub steps: usize,
     /// Right-hand-side evaluations.
     pub evaluations: usize,
+    /// The integrator that ran: `dop853` or `gauss-legendre-8` (small amplitude), `rk4` (the
+    /// nonlinear model's fixed-step stepper).
+    pub integrator: &'static str,
     /// The channel's pressure drop $\Delta p_{ch}(t_p)$ (extension A; absent without a
     /// channel).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -208,6 +215,7 @@ impl Summary {
             t_end: 0.0,
             steps: 0,
             evaluations: 0,
+            integrator: "dop853",
             channel_pressure_drop_peak: None,
             dissipated_fraction: None,
             viscous_work_fraction: None,

@@ -6,6 +6,7 @@ use crate::output::{num, render, Format, Table};
 use fluttering_runtime::dynamics::{simulate_with_losses, Options, Sample, Summary, Until};
 use fluttering_runtime::finite::dynamics as finite;
 use fluttering_runtime::matrices::ModalMatrices;
+use fluttering_runtime::small::stepper::Method;
 use fluttering_runtime::Error;
 use std::io::IsTerminal;
 
@@ -29,6 +30,11 @@ pub struct Args {
     /// Relative tolerance of the integrator (small-amplitude model).
     #[arg(long, default_value = "1e-12")]
     pub rtol: f64,
+    /// Integrator of the small-amplitude model: `auto` (DOP853 at small N, 8th-order
+    /// Gauss-Legendre collocation where its cost model says it is cheaper), `dop853` or
+    /// `gauss-legendre`.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "dop853", "gauss-legendre"])]
+    pub integrator: String,
     /// CSV rows every T in time, from the integrator's dense output (small-amplitude model;
     /// default: one row per accepted step).
     #[arg(long, conflicts_with = "finite")]
@@ -108,16 +114,21 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         rtol: args.rtol,
         record: format == Format::Csv,
         sample_dt: args.sample_dt,
+        method: match args.integrator.as_str() {
+            "dop853" => Method::Explicit,
+            "gauss-legendre" => Method::Implicit,
+            _ => Method::Auto,
+        },
         ..Options::default()
     };
     let n_modes = tr.sheet_modes();
     // The explicit step is bounded by the stiffest bending mode (~pi^2 N^2): measured 3.6 s to
-    // t_p at N = 64, lambda = 0.1, growing like N^4.
+    // t_p at N = 64, lambda = 0.1, growing like N^4 (Auto takes the implicit method there).
     let estimate = 3.6 * (n_modes as f64 / 64.0).powi(4);
     let mut warnings = Vec::new();
-    if estimate > 30.0 && args.until.parse::<f64>().is_err() {
+    if estimate > 30.0 && args.until.parse::<f64>().is_err() && options.method == Method::Explicit {
         warnings.push(format!(
-            "N = {n_modes}: expect about {} s to the event (the explicit step is bounded by the stiffest bending mode, ~pi^2 N^2; 3.6 s at N = 64, growing like N^4)",
+            "N = {n_modes}: expect about {} s to the event with dop853 (its step is bounded by the stiffest bending mode, ~pi^2 N^2; 3.6 s at N = 64, growing like N^4); --integrator auto takes Gauss-Legendre collocation",
             crate::output::short(estimate.round())
         ));
     }

@@ -36,13 +36,14 @@
 //! ```
 
 use crate::error::Event;
-use crate::integrator::{Dop853, System};
+use crate::integrator::System;
 use crate::run::{self, stop_time, EventDetector, Rates};
 pub use crate::run::{Energies, Options, Sample, Summary, Until};
 use crate::small::channel::{flux_weights, Channel};
 pub use crate::small::damped::Losses;
 use crate::small::matrices::{ModalMatrices, Parity};
 use crate::small::statics::StaticState;
+use crate::small::stepper::{self, Method, Stepper};
 use crate::small::stokes::Kernel;
 use crate::small::{fields, stability};
 use crate::{Error, Excess, InitialVolume};
@@ -345,6 +346,23 @@ impl ModalSystem {
         f
     }
 
+    /// The parity blocks of $M = T^{-1}(V - fC)$, the stiffness of $\ddot A = -MA$ at
+    /// $F_x = f$ (the implicit integrator's Jacobian, [`crate::gauss_legendre`]).
+    pub fn stiffness_at(&self, f: f64) -> Vec<crate::gauss_legendre::StiffnessBlock> {
+        self.blocks
+            .iter()
+            .map(|b| crate::gauss_legendre::StiffnessBlock {
+                indices: b.idx.clone(),
+                matrix: b
+                    .tinv_v
+                    .iter()
+                    .zip(&b.tinv_c)
+                    .map(|(v, c)| v - f * c)
+                    .collect(),
+            })
+            .collect()
+    }
+
     /// $C A\cdot A$.
     pub fn constraint(&self, a: &[f64]) -> f64 {
         (0..self.n).map(|i| self.c[i] * a[i] * a[i]).sum()
@@ -374,12 +392,12 @@ impl ModalSystem {
     }
 
     /// $\frac{d}{dt}y(1/2, t)$.
-    fn midpoint_rate(&self, adot: &[f64]) -> f64 {
+    pub(crate) fn midpoint_rate(&self, adot: &[f64]) -> f64 {
         fields::sheet_height(adot, 0.5)
     }
 
     /// $\frac{d}{dt}E^p_{sh} = 2 V A\cdot\dot A$.
-    fn potential_rate(&self, a: &[f64], adot: &[f64]) -> f64 {
+    pub(crate) fn potential_rate(&self, a: &[f64], adot: &[f64]) -> f64 {
         2.0 * (0..self.n).map(|i| self.v[i] * a[i] * adot[i]).sum::<f64>()
     }
 
@@ -469,15 +487,6 @@ impl System for ModalSystem {
             }
         }
     }
-}
-
-/// Locate the root of `g(state)` in the last step by Brent's method on the dense output.
-fn locate_in_step(solver: &Dop853, n2: usize, g: impl Fn(&[f64]) -> f64) -> Result<f64, Error> {
-    let mut buf = vec![0.0; n2];
-    run::locate(solver.x_old(), solver.x(), |t| {
-        solver.dense(t, &mut buf);
-        g(&buf)
-    })
 }
 
 /// Run eq. eom-An from the projected static shape for `v0`, at rest.
@@ -580,7 +589,24 @@ pub fn simulate_with_losses(
         history.push((0.0, model.state_acceleration(&y)));
     }
     let atol = options.atol_scale * delta.get().sqrt();
-    let mut solver = Dop853::new(&mut model, 0.0, &y, options.rtol, atol, options.max_steps)?;
+    let method = if losses.dissipates() {
+        match options.method {
+            Method::Implicit => Method::Implicit, // refused by Stepper::new with its reason
+            _ => Method::Explicit,
+        }
+    } else {
+        let f0 = model.fx(&y[..n], &y[n..2 * n]);
+        stepper::choose(options.method, &model.stiffness_at(f0), sigma, options.rtol)
+    };
+    let mut solver = Stepper::new(
+        method,
+        &mut model,
+        &y,
+        options.rtol,
+        atol,
+        options.max_steps,
+        sigma,
+    )?;
 
     let mut samples = Vec::new();
     let record = |model: &mut ModalSystem, t: f64, y: &[f64], out: &mut Vec<Sample>| {
@@ -627,28 +653,27 @@ pub fn simulate_with_losses(
                 Some(event) => return Err(Error::NeverPeaks { event, t_end }),
             }
         }
-        solver.step(&mut model, t_end)?;
+        solver.step(&mut model, t_end, options.max_steps)?;
         progress(solver.x(), t_end);
-        let end = solver.y().to_vec();
+        let end = solver.y();
         // Drifts, before projection.
         let e = budget(&model, &end);
         summary.energy_drift = summary.energy_drift.max(((e - e0) / e0).abs());
         let cd = ((model.constraint(&end[..n]) - delta.get()) / delta.get()).abs();
         summary.constraint_drift = summary.constraint_drift.max(cd);
 
-        let mut events: Vec<(f64, Event)> = Vec::new();
+        let mut events: Vec<(f64, Event, Vec<f64>)> = Vec::new();
         for event in detector.bracketed(&summary, rates(&model, &start), rates(&model, &end)) {
-            let t = locate_in_step(&solver, len, |s| match event {
-                Event::Peak => model.potential_rate(&s[..n], &s[n..2 * n]),
-                Event::FirstMax => model.midpoint_rate(&s[n..2 * n]),
-            })?;
-            solver.dense(t, &mut buf);
-            let potential = model.energies(&buf[..n], &buf[n..2 * n]).sheet_potential;
-            if detector.counts(event, potential, model.midpoint(&buf[..n])) {
-                events.push((t, event));
+            let (t, state) =
+                solver.event(&mut model, len, |m, s| stepper::event_rate(event, m, s))?;
+            let potential = model
+                .energies(&state[..n], &state[n..2 * n])
+                .sheet_potential;
+            if detector.counts(event, potential, model.midpoint(&state[..n])) {
+                events.push((t, event, state));
             }
         }
-        run::in_time_order(&mut events, |e| *e);
+        run::in_time_order(&mut events, |e| (e.0, e.1));
         // Dense samples at k sample_dt up to `upto` (inclusive), from the step's interpolant.
         let mut flush = |model: &mut ModalSystem, upto: f64, samples: &mut Vec<Sample>| {
             let Some(dt) = options.sample_dt.filter(|_| options.record) else {
@@ -665,9 +690,9 @@ pub fn simulate_with_losses(
                 }
             }
         };
-        for (t, event) in events {
+        for (t, event, state) in events {
             flush(&mut model, t * (1.0 - 4.0 * f64::EPSILON), &mut samples);
-            solver.dense(t, &mut buf);
+            buf.copy_from_slice(&state);
             model.set_memory(&buf);
             let (a, da) = buf[..2 * n].split_at(n);
             match event {
@@ -722,8 +747,8 @@ pub fn simulate_with_losses(
         start = projected;
         summary.t_end = solver.x();
     }
-    summary.steps = solver.steps;
-    summary.evaluations = solver.evaluations;
+    (summary.steps, summary.evaluations) = solver.counts();
+    summary.integrator = solver.method().name();
     Ok((summary, samples))
 }
 

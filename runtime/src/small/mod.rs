@@ -20,6 +20,7 @@ pub mod matrices;
 pub mod moderate;
 pub mod stability;
 pub mod statics;
+pub mod stepper;
 pub mod stokes;
 
 #[cfg(test)]

@@ -141,6 +141,7 @@ pub fn simulate_with_progress(
         samples.push(sample(&cur));
     }
     let mut summary = Summary::new(sigma);
+    summary.integrator = "rk4";
     summary.evaluations = 1;
     let bending_rate = |q: &DVector<f64>, qd: &DVector<f64>| q.dot(&model.k.component_mul(qd));
     let mid_rate = |q: &DVector<f64>, qd: &DVector<f64>| model.midpoint(q, qd).1;

@@ -1,0 +1,721 @@
+//! Gauss-Legendre collocation for stiff, undamped second-order systems $\ddot q = F(q, \dot q)$.
+//!
+//! The $s$-stage Gauss method (order $2s$) is A-stable and symplectic, and it conserves every
+//! quadratic first integral of the system to the Newton tolerance (Hairer, Lubich & Wanner,
+//! *Geometric Numerical Integration*, sec. II.1.3 and IV.2.1). Its step is therefore set by the
+//! accuracy of the slow motion, not by the stiffest mode: a mode with $h\omega \gg 1$ keeps its
+//! (small) amplitude, since $|R(i\omega h)| = 1$, and only its phase is wrong.
+//!
+//! The stage equations are solved for the stage displacements $Z_i = Q_i - q_0$,
+//! $Z = hc\,\dot q_0 + h^2A^2F(Q, \dot Q)$ with $\dot Q = \dot q_0 + h^{-1}A^{-1}(Z - hc\,\dot q_0)$,
+//! by simplified Newton with the Jacobian $\partial F/\partial q \approx -M$
+//! frozen, $M$ supplied by the system in its own blocks (the small-amplitude model: the parity
+//! blocks of $T^{-1}(V - F_xC)$). The iteration matrix $I + h^2A^2\otimes M$ is factored once
+//! per block (faer's partial-pivoting LU) and kept while the iteration contracts fast; it is
+//! refactored at the current state when it contracts slowly or the step changes. The parts of
+//! the Jacobian left out (the dependence of $F_x$ on $q$ and $\dot q$, of rank one) only slow the
+//! contraction. The iteration stops when the increment is at round-off (so the invariants hold
+//! to about $10^{-15}$), and the predictor is the previous step's stage polynomial extrapolated.
+//!
+//! Written here because no crate offers a Gauss collocation integrator with a second-order
+//! structure, block Jacobians and a step interface: `diffsol` (the Rust anchor for implicit
+//! solvers) provides BDF, SDIRK and Radau-type methods for first-order systems $M y' = f(y)$ with
+//! sparse or dense Jacobians, but no symplectic method; its methods damp the undamped high modes
+//! (BDF, SDIRK are L-stable) and its first-order form doubles the linear systems' size.
+//!
+//! The step size is the caller's (the dynamics choose it from the growth rate and the tolerance:
+//! see [`crate::small::dynamics`]); events are located on the quintic Hermite interpolant of
+//! $(q, \dot q, \ddot q)$ at both ends of a step and then polished by stepping exactly to them
+//! ([`GaussLegendre::trial`]).
+//!
+//! ```
+//! use fluttering_runtime::gauss_legendre::{GaussLegendre, SecondOrder, StiffnessBlock};
+//! // q'' = -w^2 q with w = 1e4 (stiff) and w = 1: one step of h = 0.1 each.
+//! struct Oscillators;
+//! impl SecondOrder for Oscillators {
+//!     fn acceleration(&mut self, q: &[f64], _: &[f64], out: &mut [f64]) {
+//!         out[0] = -1e8 * q[0];
+//!         out[1] = -q[1];
+//!     }
+//!     fn stiffness(&mut self, _: &[f64], _: &[f64]) -> Vec<StiffnessBlock> {
+//!         vec![StiffnessBlock { indices: vec![0, 1], matrix: vec![1e8, 0.0, 0.0, 1.0] }]
+//!     }
+//! }
+//! let mut s = GaussLegendre::new(&mut Oscillators, 4, 0.0, &[1e-6, 1.0], &[0.0, 0.0], 1e-14)?;
+//! for _ in 0..10 { s.step(&mut Oscillators, 0.1)?; }
+//! assert!((s.position()[1] - 1f64.cos()).abs() < 1e-11); // order 8 on the slow mode
+//! // The stiff mode keeps its energy (|R(i w h)| = 1) although h w = 1000.
+//! let e = 1e8 * s.position()[0].powi(2) + s.velocity()[0].powi(2);
+//! assert!((e / 1e-4 - 1.0).abs() < 1e-12);
+//! # Ok::<(), fluttering_runtime::Error>(())
+//! ```
+
+use crate::Error;
+use faer::linalg::solvers::{PartialPivLu, Solve};
+use faer::{Mat, MatMut};
+
+/// One diagonal block of the stiffness $M \approx -\partial F/\partial q$: the coordinates it
+/// couples and the block itself, row-major.
+#[derive(Clone, Debug)]
+pub struct StiffnessBlock {
+    /// The coordinates of the block, in the system's numbering.
+    pub indices: Vec<usize>,
+    /// The block, row-major (`indices.len()` squared entries).
+    pub matrix: Vec<f64>,
+}
+
+/// A second-order system $\ddot q = F(q, \dot q)$ with a block-diagonal stiffness.
+pub trait SecondOrder {
+    /// Writes $F(q, \dot q)$ into `out`.
+    fn acceleration(&mut self, q: &[f64], qdot: &[f64], out: &mut [f64]);
+    /// The blocks of $M \approx -\partial F/\partial q$ at $(q, \dot q)$; together they cover
+    /// every coordinate once.
+    fn stiffness(&mut self, q: &[f64], qdot: &[f64]) -> Vec<StiffnessBlock>;
+}
+
+/// The Butcher tableau of the $s$-stage Gauss method.
+#[derive(Clone, Debug)]
+struct Tableau {
+    s: usize,
+    /// Nodes $c_i$ in (0, 1), ascending.
+    c: Vec<f64>,
+    /// Weights $b_i$ (read by the tests; the steps use $d$, $e$).
+    #[cfg_attr(not(test), allow(dead_code))]
+    b: Vec<f64>,
+    /// $a_{ij}$, row-major (read by the tests; the steps use $A^2$, $A^{-1}$).
+    #[cfg_attr(not(test), allow(dead_code))]
+    a: Vec<f64>,
+    /// $(A^2)_{ij}$, row-major.
+    aa: Vec<f64>,
+    /// $(A^{-1})_{ij}$, row-major.
+    ainv: Vec<f64>,
+    /// $d = b^TA^{-1}$ and $e = b^TA^{-2}$ (the step's end from the stage displacements).
+    d: Vec<f64>,
+    e: Vec<f64>,
+}
+
+impl Tableau {
+    /// The nodes are those of the $s$-point Gauss-Legendre rule (`gauss_quad`), and
+    /// $a_{ij} = \int_0^{c_i}\ell_j$ with $\ell_j$ the Lagrange basis on the nodes, integrated
+    /// exactly by the same rule on $[0, c_i]$.
+    fn new(s: usize) -> Tableau {
+        let rule = gauss_quad::GaussLegendre::new(
+            std::num::NonZeroUsize::new(s).unwrap_or(std::num::NonZeroUsize::MIN),
+        )
+        .as_node_weight_pairs()
+        .iter()
+        .map(|&(t, w)| (0.5 * (t + 1.0), 0.5 * w))
+        .collect::<Vec<_>>();
+        let mut rule = rule;
+        rule.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let c: Vec<f64> = rule.iter().map(|r| r.0).collect();
+        let b: Vec<f64> = rule.iter().map(|r| r.1).collect();
+        let lagrange = |j: usize, t: f64| {
+            (0..s)
+                .filter(|&m| m != j)
+                .map(|m| (t - c[m]) / (c[j] - c[m]))
+                .product::<f64>()
+        };
+        let mut a = vec![0.0; s * s];
+        for i in 0..s {
+            for j in 0..s {
+                a[i * s + j] = rule
+                    .iter()
+                    .map(|&(t, w)| c[i] * w * lagrange(j, c[i] * t))
+                    .sum();
+            }
+        }
+        let mut aa = vec![0.0; s * s];
+        for i in 0..s {
+            for j in 0..s {
+                aa[i * s + j] = (0..s).map(|m| a[i * s + m] * a[m * s + j]).sum();
+            }
+        }
+        let ainv = nalgebra::DMatrix::from_row_slice(s, s, &a)
+            .try_inverse()
+            .map(|m| (0..s * s).map(|x| m[(x / s, x % s)]).collect())
+            .unwrap_or_else(|| vec![f64::NAN; s * s]);
+        let d: Vec<f64> = (0..s)
+            .map(|j| (0..s).map(|i| b[i] * ainv[i * s + j]).sum())
+            .collect();
+        let e: Vec<f64> = (0..s)
+            .map(|j| (0..s).map(|i| d[i] * ainv[i * s + j]).sum())
+            .collect();
+        Tableau {
+            s,
+            c,
+            b,
+            a,
+            aa,
+            ainv,
+            d,
+            e,
+        }
+    }
+}
+
+/// One factored block of the iteration matrix $I + h^2A^2\otimes M_b$.
+struct Factored {
+    indices: Vec<usize>,
+    lu: PartialPivLu<f64>,
+}
+
+impl std::fmt::Debug for Factored {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Factored({} coordinates)", self.indices.len())
+    }
+}
+
+/// The end of a step: time, position, velocity, acceleration.
+#[derive(Clone, Debug)]
+struct Point {
+    t: f64,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+}
+
+/// The stepper's state: the current point, the previous one (for the interpolant), the last
+/// stage displacements (for the predictor), the factored iteration matrix, counters.
+#[derive(Debug)]
+pub struct GaussLegendre {
+    tab: Tableau,
+    n: usize,
+    /// Newton stops when the increment relative to the state is below this (or at round-off).
+    tol: f64,
+    now: Point,
+    before: Point,
+    /// The stage displacements of the last step (stage-major) and its step.
+    z: Vec<f64>,
+    z_h: f64,
+    factored: Vec<Factored>,
+    /// The step the factorization belongs to (0 when none).
+    h_factored: f64,
+    /// Accepted steps.
+    pub steps: usize,
+    /// Right-hand-side evaluations.
+    pub evaluations: usize,
+    /// Factorizations of the iteration matrix.
+    pub factorizations: usize,
+    /// Newton iterations in all.
+    pub iterations: usize,
+}
+
+/// The outcome of solving the stage equations for one step (not yet taken).
+#[derive(Clone, Debug)]
+pub struct Trial {
+    /// The step.
+    pub h: f64,
+    /// Position and velocity at the step's end.
+    pub q: Vec<f64>,
+    /// Velocity at the step's end.
+    pub v: Vec<f64>,
+    z: Vec<f64>,
+}
+
+/// Newton iterations before the iteration matrix is refactored at the current state.
+const MAX_ITERATIONS: usize = 12;
+/// A contraction slower than this refactors the matrix at the current state.
+const SLOW_CONTRACTION: f64 = 0.25;
+
+impl GaussLegendre {
+    /// Start at `(t0, q0, qdot0)` with the `s`-stage method (order `2s`, `s` in 1..=8);
+    /// `tol` is the Newton tolerance relative to the size of the state.
+    pub fn new(
+        f: &mut impl SecondOrder,
+        s: usize,
+        t0: f64,
+        q0: &[f64],
+        qdot0: &[f64],
+        tol: f64,
+    ) -> Result<GaussLegendre, Error> {
+        if !(1..=8).contains(&s) {
+            return Err(Error::out_of_range(
+                "stages",
+                s as f64,
+                "an integer in 1..=8",
+            ));
+        }
+        if !(tol.is_finite() && tol > 0.0) {
+            return Err(Error::out_of_range("tol", tol, "finite and > 0"));
+        }
+        let n = q0.len();
+        if qdot0.len() != n {
+            return Err(Error::out_of_range(
+                "qdot0",
+                qdot0.len() as f64,
+                "as long as q0",
+            ));
+        }
+        let mut a = vec![0.0; n];
+        f.acceleration(q0, qdot0, &mut a);
+        if a.iter().chain(q0).chain(qdot0).any(|x| !x.is_finite()) {
+            return Err(Error::Numerical {
+                what: "Gauss-Legendre",
+                why: "non-finite initial state or acceleration".into(),
+            });
+        }
+        let now = Point {
+            t: t0,
+            q: q0.to_vec(),
+            v: qdot0.to_vec(),
+            a,
+        };
+        let tab = Tableau::new(s);
+        Ok(GaussLegendre {
+            tab,
+            n,
+            tol,
+            before: now.clone(),
+            now,
+            z: vec![0.0; s * n],
+            z_h: 0.0,
+            factored: Vec::new(),
+            h_factored: 0.0,
+            steps: 0,
+            evaluations: 1,
+            factorizations: 0,
+            iterations: 0,
+        })
+    }
+
+    /// The current time.
+    pub fn t(&self) -> f64 {
+        self.now.t
+    }
+
+    /// The time at the start of the last step.
+    pub fn t_before(&self) -> f64 {
+        self.before.t
+    }
+
+    /// The current position.
+    pub fn position(&self) -> &[f64] {
+        &self.now.q
+    }
+
+    /// The current velocity.
+    pub fn velocity(&self) -> &[f64] {
+        &self.now.v
+    }
+
+    /// Factor $I + h^2A^2\otimes M_b$ for every block of the stiffness at the current point.
+    fn factor(&mut self, f: &mut impl SecondOrder, h: f64, at: &Point) -> Result<(), Error> {
+        let s = self.tab.s;
+        let blocks = f.stiffness(&at.q, &at.v);
+        self.factored.clear();
+        for b in blocks {
+            let m = b.indices.len();
+            let aa = &self.tab.aa;
+            let mat = Mat::<f64>::from_fn(s * m, s * m, |r, c| {
+                let (i, p) = (r / m, r % m);
+                let (j, q) = (c / m, c % m);
+                let id = if r == c { 1.0 } else { 0.0 };
+                id + h * h * aa[i * s + j] * b.matrix[p * m + q]
+            });
+            if mat.col_iter().any(|col| col.iter().any(|x| !x.is_finite())) {
+                return Err(Error::Numerical {
+                    what: "Gauss-Legendre",
+                    why: "non-finite stiffness".into(),
+                });
+            }
+            self.factored.push(Factored {
+                indices: b.indices,
+                lu: mat.partial_piv_lu(),
+            });
+        }
+        self.h_factored = h;
+        self.factorizations += 1;
+        Ok(())
+    }
+
+    /// The predictor: the last step's collocation polynomial (through its start and its stage
+    /// positions) extrapolated to the new stages, as displacements from the current point
+    /// (zero displacements, i.e. the current velocity only, at the first step).
+    fn predict(&self, h: f64, redo: bool) -> Vec<f64> {
+        let (s, n) = (self.tab.s, self.n);
+        let c = &self.tab.c;
+        let mut out = vec![0.0; s * n];
+        if self.z_h == 0.0 {
+            for i in 0..s {
+                for r in 0..n {
+                    out[i * n + r] = h * c[i] * self.now.v[r];
+                }
+            }
+            return out;
+        }
+        for i in 0..s {
+            // The new stage i at t + c_i h, in units of the old step from its start (a redo of
+            // the last step starts where it started).
+            let tau = if redo { 0.0 } else { 1.0 } + c[i] * h / self.z_h;
+            for r in 0..n {
+                out[i * n + r] = if redo {
+                    0.0
+                } else {
+                    self.before.q[r] - self.now.q[r]
+                };
+            }
+            for j in 0..s {
+                // The Lagrange basis on the nodes {0, c_1, .., c_s} for c_j.
+                let l = tau / c[j]
+                    * (0..s)
+                        .filter(|&m| m != j)
+                        .map(|m| (tau - c[m]) / (c[j] - c[m]))
+                        .product::<f64>();
+                for r in 0..n {
+                    out[i * n + r] += l * self.z[j * n + r];
+                }
+            }
+        }
+        out
+    }
+
+    /// Solve the stage equations of a step `h` from the current point (nothing is taken):
+    /// simplified Newton, refactoring when the contraction is slow or the step changed.
+    pub fn trial(&mut self, f: &mut impl SecondOrder, h: f64) -> Result<Trial, Error> {
+        let start = self.now.clone();
+        let refactor = self.h_factored != h;
+        self.solve(f, h, start, false, refactor)
+    }
+
+    /// Solve the last step again with step `h` from its start (to land on an event): the
+    /// present factorization is kept when its step is within 10% of `h`.
+    pub fn trial_from_start(&mut self, f: &mut impl SecondOrder, h: f64) -> Result<Trial, Error> {
+        let start = self.before.clone();
+        let refactor = (self.h_factored - h).abs() > 0.1 * h;
+        self.solve(f, h, start, true, refactor)
+    }
+
+    fn solve(
+        &mut self,
+        f: &mut impl SecondOrder,
+        h: f64,
+        start: Point,
+        redo: bool,
+        refactor: bool,
+    ) -> Result<Trial, Error> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Error::StepSizeTooSmall {
+                what: "Gauss-Legendre",
+                t: start.t,
+            });
+        }
+        if refactor {
+            self.factor(f, h, &start)?;
+        }
+        let guess = self.predict(h, redo);
+        for attempt in 0..2 {
+            let mut z = guess.clone();
+            if self.newton(f, h, &start, &mut z)? {
+                let (q, v) = self.advance(h, &start, &z);
+                return Ok(Trial { h, q, v, z });
+            }
+            if attempt == 0 {
+                self.factor(f, h, &start)?;
+            }
+        }
+        Err(Error::Numerical {
+            what: "Gauss-Legendre",
+            why: format!(
+                "the stage equations did not converge at t = {} with h = {h:e}",
+                start.t
+            ),
+        })
+    }
+
+    /// Stage positions and velocities of the stage displacements `z`:
+    /// $Q_i = q_0 + Z_i$, $\dot Q_i = \dot q_0 + h^{-1}\sum_j(A^{-1})_{ij}(Z_j - c_jh\dot q_0)$.
+    fn stages(&self, h: f64, p: &Point, z: &[f64], q: &mut [f64], v: &mut [f64]) {
+        let (s, n, tab) = (self.tab.s, self.n, &self.tab);
+        for i in 0..s {
+            for r in 0..n {
+                let mut y = 0.0;
+                for j in 0..s {
+                    y += tab.ainv[i * s + j] * (z[j * n + r] - tab.c[j] * h * p.v[r]);
+                }
+                q[i * n + r] = p.q[r] + z[i * n + r];
+                v[i * n + r] = p.v[r] + y / h;
+            }
+        }
+    }
+
+    /// Simplified Newton on the stage displacements for
+    /// $G(Z) = Z - h c\,\dot q_0 - h^2A^2F(Q, \dot Q) = 0$; `false` when it does not contract
+    /// fast enough with the present factorization. The unknowns are displacements, not
+    /// accelerations, so that a stiff mode's large $h^2F$ never enters the step's end by a
+    /// cancellation (Hairer & Wanner, *Solving ODEs II*, sec. IV.8).
+    fn newton(
+        &mut self,
+        f: &mut impl SecondOrder,
+        h: f64,
+        p: &Point,
+        z: &mut [f64],
+    ) -> Result<bool, Error> {
+        let (s, n) = (self.tab.s, self.n);
+        let mut q = vec![0.0; s * n];
+        let mut v = vec![0.0; s * n];
+        let mut fq = vec![0.0; s * n];
+        let mut r = vec![0.0; s * n];
+        let mut previous = f64::INFINITY;
+        let scale =
+            p.q.iter()
+                .fold(0.0f64, |m, x| m.max(x.abs()))
+                .max(f64::MIN_POSITIVE);
+        let aa = &self.tab.aa;
+        for it in 0..MAX_ITERATIONS {
+            self.stages(h, p, z, &mut q, &mut v);
+            for i in 0..s {
+                let span = i * n..(i + 1) * n;
+                f.acceleration(&q[span.clone()], &v[span.clone()], &mut fq[span]);
+            }
+            for i in 0..s {
+                for j in 0..n {
+                    let acc: f64 = (0..s).map(|m| aa[i * s + m] * fq[m * n + j]).sum();
+                    r[i * n + j] = -(z[i * n + j] - self.tab.c[i] * h * p.v[j] - h * h * acc);
+                }
+            }
+            self.evaluations += s;
+            self.iterations += 1;
+            if r.iter().any(|x| !x.is_finite()) {
+                return Err(Error::Numerical {
+                    what: "Gauss-Legendre",
+                    why: format!("non-finite stage at t = {}", p.t),
+                });
+            }
+            // delta = (I + h^2 A^2 (x) M)^-1 (-G), block by block.
+            for b in &self.factored {
+                let m = b.indices.len();
+                let mut x = vec![0.0; s * m];
+                for i in 0..s {
+                    for (p, &g) in b.indices.iter().enumerate() {
+                        x[i * m + p] = r[i * n + g];
+                    }
+                }
+                b.lu.solve_in_place(MatMut::from_column_major_slice_mut(&mut x, s * m, 1));
+                for i in 0..s {
+                    for (p, &g) in b.indices.iter().enumerate() {
+                        r[i * n + g] = x[i * m + p];
+                    }
+                }
+            }
+            let size = r.iter().fold(0.0f64, |m, x| m.max(x.abs())) / scale;
+            z.iter_mut().zip(&r).for_each(|(z, d)| *z += d);
+            // Converged: the increment is at the tolerance, or at round-off (it stopped falling
+            // after reaching a few ulps).
+            if size <= self.tol || (size <= 1e3 * f64::EPSILON && size >= 0.5 * previous) {
+                return Ok(true);
+            }
+            if it >= 2 && size > SLOW_CONTRACTION * previous && size > 1e3 * f64::EPSILON {
+                return Ok(false);
+            }
+            previous = size;
+        }
+        Ok(false)
+    }
+
+    /// The step's end from its stage displacements: with $W_j = Z_j - c_jh\dot q_0$,
+    /// $q_1 = q_0 + h\dot q_0 + \sum_j(b^TA^{-1})_jW_j$ and
+    /// $\dot q_1 = \dot q_0 + h^{-1}\sum_j(b^TA^{-2})_jW_j$.
+    fn advance(&self, h: f64, p: &Point, z: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let (s, n, tab) = (self.tab.s, self.n, &self.tab);
+        let mut q = vec![0.0; n];
+        let mut v = vec![0.0; n];
+        for r in 0..n {
+            let (mut x, mut y) = (0.0, 0.0);
+            for j in 0..s {
+                let w = z[j * n + r] - tab.c[j] * h * p.v[r];
+                x += tab.d[j] * w;
+                y += tab.e[j] * w;
+            }
+            q[r] = p.q[r] + h * p.v[r] + x;
+            v[r] = p.v[r] + y / h;
+        }
+        (q, v)
+    }
+
+    /// Take a solved trial as the step (with the end state `q, v`, possibly projected by the
+    /// caller after the trial).
+    pub fn accept(&mut self, f: &mut impl SecondOrder, trial: Trial, q: &[f64], v: &[f64]) {
+        let mut a = vec![0.0; self.n];
+        f.acceleration(q, v, &mut a);
+        self.evaluations += 1;
+        let next = Point {
+            t: self.now.t + trial.h,
+            q: q.to_vec(),
+            v: v.to_vec(),
+            a,
+        };
+        self.before = std::mem::replace(&mut self.now, next);
+        self.z = trial.z;
+        self.z_h = trial.h;
+        self.steps += 1;
+    }
+
+    /// One step of `h` (solve and accept, without projection).
+    pub fn step(&mut self, f: &mut impl SecondOrder, h: f64) -> Result<(), Error> {
+        let trial = self.trial(f, h)?;
+        let (q, v) = (trial.q.clone(), trial.v.clone());
+        self.accept(f, trial, &q, &v);
+        Ok(())
+    }
+
+    /// The quintic Hermite interpolant of $(q, \dot q, \ddot q)$ at both ends of the last step,
+    /// at `t` in it: position into `q`, velocity into `v` (errors $O(h^6)$ and $O(h^5)$).
+    pub fn dense(&self, t: f64, q: &mut [f64], v: &mut [f64]) {
+        let (p0, p1) = (&self.before, &self.now);
+        let h = p1.t - p0.t;
+        if h <= 0.0 {
+            q.copy_from_slice(&p1.q);
+            v.copy_from_slice(&p1.v);
+            return;
+        }
+        let x = (t - p0.t) / h;
+        let (x2, x3) = (x * x, x * x * x);
+        // The quintic Hermite basis on [0, 1] and its derivatives.
+        let h00 = 1.0 - 10.0 * x3 + 15.0 * x3 * x - 6.0 * x3 * x2;
+        let h10 = x - 6.0 * x3 + 8.0 * x3 * x - 3.0 * x3 * x2;
+        let h20 = 0.5 * x2 - 1.5 * x3 + 1.5 * x3 * x - 0.5 * x3 * x2;
+        let h01 = 10.0 * x3 - 15.0 * x3 * x + 6.0 * x3 * x2;
+        let h11 = -4.0 * x3 + 7.0 * x3 * x - 3.0 * x3 * x2;
+        let h21 = 0.5 * x3 - x3 * x + 0.5 * x3 * x2;
+        let d00 = -30.0 * x2 + 60.0 * x3 - 30.0 * x3 * x;
+        let d10 = 1.0 - 18.0 * x2 + 32.0 * x3 - 15.0 * x3 * x;
+        let d20 = x - 4.5 * x2 + 6.0 * x3 - 2.5 * x3 * x;
+        let d01 = -d00;
+        let d11 = -12.0 * x2 + 28.0 * x3 - 15.0 * x3 * x;
+        let d21 = 1.5 * x2 - 4.0 * x3 + 2.5 * x3 * x;
+        for r in 0..self.n {
+            q[r] = h00 * p0.q[r]
+                + h * (h10 * p0.v[r] + h * h20 * p0.a[r])
+                + h01 * p1.q[r]
+                + h * (h11 * p1.v[r] + h * h21 * p1.a[r]);
+            v[r] = (d00 * p0.q[r] + d01 * p1.q[r]) / h
+                + d10 * p0.v[r]
+                + h * d20 * p0.a[r]
+                + d11 * p1.v[r]
+                + h * d21 * p1.a[r];
+        }
+    }
+
+    /// Replace the current point (after a projection by the caller).
+    pub fn replace_state(&mut self, f: &mut impl SecondOrder, q: &[f64], v: &[f64]) {
+        self.now.q.copy_from_slice(q);
+        self.now.v.copy_from_slice(v);
+        f.acceleration(q, v, &mut self.now.a);
+        self.evaluations += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// $\ddot q = -\omega^2 q$ for several $\omega$ (diagonal).
+    struct Diagonal(Vec<f64>);
+    impl SecondOrder for Diagonal {
+        fn acceleration(&mut self, q: &[f64], _: &[f64], out: &mut [f64]) {
+            for i in 0..q.len() {
+                out[i] = -self.0[i] * q[i];
+            }
+        }
+        fn stiffness(&mut self, _: &[f64], _: &[f64]) -> Vec<StiffnessBlock> {
+            let n = self.0.len();
+            let mut m = vec![0.0; n * n];
+            for i in 0..n {
+                m[i * n + i] = self.0[i];
+            }
+            vec![StiffnessBlock {
+                indices: (0..n).collect(),
+                matrix: m,
+            }]
+        }
+    }
+
+    #[test]
+    fn tableau_is_the_gauss_method() {
+        // s = 2: c = 1/2 -+ sqrt3/6, a = [[1/4, 1/4 - sqrt3/6], [1/4 + sqrt3/6, 1/4]].
+        let t = Tableau::new(2);
+        let r = 3f64.sqrt() / 6.0;
+        let want = [0.25, 0.25 - r, 0.25 + r, 0.25];
+        for (a, w) in t.a.iter().zip(want) {
+            assert!((a - w).abs() < 1e-15, "{a} {w}");
+        }
+        assert!((t.c[0] - (0.5 - r)).abs() < 1e-15);
+        assert!((t.b[0] - 0.5).abs() < 1e-15 && (t.b[1] - 0.5).abs() < 1e-15);
+        // Simplifying conditions C(s): sum_j a_ij c_j^(q-1) = c_i^q / q, for s = 6.
+        let t = Tableau::new(6);
+        for i in 0..6 {
+            for q in 1..=6 {
+                let lhs: f64 = (0..6).map(|j| t.a[i * 6 + j] * t.c[j].powi(q - 1)).sum();
+                assert!((lhs - t.c[i].powi(q) / q as f64).abs() < 1e-14);
+            }
+        }
+    }
+
+    /// The global error at t = 1 of q'' = -q from q = 1 falls as h^(2s).
+    #[test]
+    fn order_is_2s() {
+        for s in [2usize, 3, 4] {
+            let err = |steps: usize| {
+                let mut f = Diagonal(vec![1.0]);
+                let mut g = GaussLegendre::new(&mut f, s, 0.0, &[1.0], &[0.0], 1e-16).unwrap();
+                for _ in 0..steps {
+                    g.step(&mut f, 2.0 / steps as f64).unwrap();
+                }
+                (g.position()[0] - 2f64.cos()).abs()
+            };
+            let (e1, e2) = (err(4), err(8));
+            let order = (e1 / e2).log2();
+            assert!(
+                (order - 2.0 * s as f64).abs() < 0.3,
+                "s = {s}: order {order} ({e1:e}, {e2:e})"
+            );
+        }
+    }
+
+    /// Quadratic invariants: each oscillator's energy to round-off at h w up to 1e4.
+    #[test]
+    fn energies_conserved_at_any_stiffness() {
+        let w2 = vec![1.0, 1e4, 1e8];
+        let mut f = Diagonal(w2.clone());
+        let q0 = [1.0, 1e-3, 1e-6];
+        let mut g = GaussLegendre::new(&mut f, 4, 0.0, &q0, &[0.0; 3], 1e-15).unwrap();
+        for _ in 0..100 {
+            g.step(&mut f, 0.1).unwrap();
+        }
+        for i in 0..3 {
+            let e = w2[i] * g.position()[i].powi(2) + g.velocity()[i].powi(2);
+            let e0 = w2[i] * q0[i] * q0[i];
+            assert!(((e - e0) / e0).abs() < 1e-12, "mode {i}: {e} vs {e0}");
+        }
+    }
+
+    /// The Hermite interpolant inside a step against the exact solution: errors O(h^6).
+    #[test]
+    fn dense_output_is_quintic() {
+        let err = |h: f64| {
+            let mut f = Diagonal(vec![1.0]);
+            let mut g = GaussLegendre::new(&mut f, 4, 0.0, &[1.0], &[0.0], 1e-16).unwrap();
+            g.step(&mut f, h).unwrap();
+            let (mut q, mut v) = ([0.0], [0.0]);
+            g.dense(0.37 * h, &mut q, &mut v);
+            (
+                (q[0] - (0.37 * h).cos()).abs(),
+                (v[0] + (0.37 * h).sin()).abs(),
+            )
+        };
+        let (a, b) = (err(0.4), err(0.2));
+        assert!((a.0 / b.0).log2() > 5.5, "position {:e} {:e}", a.0, b.0);
+        assert!((a.1 / b.1).log2() > 4.5, "velocity {:e} {:e}", a.1, b.1);
+    }
+
+    #[test]
+    fn bad_input_is_an_error() {
+        let mut f = Diagonal(vec![1.0]);
+        assert!(GaussLegendre::new(&mut f, 0, 0.0, &[1.0], &[0.0], 1e-14).is_err());
+        assert!(GaussLegendre::new(&mut f, 2, 0.0, &[1.0], &[0.0, 1.0], 1e-14).is_err());
+        assert!(GaussLegendre::new(&mut f, 2, 0.0, &[f64::NAN], &[0.0], 1e-14).is_err());
+        let mut g = GaussLegendre::new(&mut f, 2, 0.0, &[1.0], &[0.0], 1e-14).unwrap();
+        assert!(g.step(&mut f, -1.0).is_err());
+    }
+}
