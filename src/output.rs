@@ -24,6 +24,9 @@ pub struct Table {
     pub left: Vec<usize>,
     /// The file stem under `--out DIR` (`DIR/NAME.csv`).
     pub name: String,
+    /// Cells shown as written, not shortened to 6 digits (a table whose point is in the last
+    /// digits, as a convergence study's).
+    pub exact: bool,
 }
 
 impl Table {
@@ -34,7 +37,14 @@ impl Table {
             rows: Vec::new(),
             left: Vec::new(),
             name: "table".into(),
+            exact: false,
         }
+    }
+
+    /// Show the cells as written ([`Table::exact`]).
+    pub fn exact(mut self) -> Table {
+        self.exact = true;
+        self
     }
 
     /// Name the table's file under `--out DIR`.
@@ -174,10 +184,21 @@ impl Table {
             rows: self
                 .rows
                 .iter()
-                .map(|r| r.iter().map(|c| humanize_words(c)).collect())
+                .map(|r| {
+                    r.iter()
+                        .map(|c| {
+                            if self.exact {
+                                c.clone()
+                            } else {
+                                humanize_words(c)
+                            }
+                        })
+                        .collect()
+                })
                 .collect(),
             left: self.left.clone(),
             name: self.name.clone(),
+            exact: self.exact,
         }
     }
 }
@@ -271,6 +292,21 @@ pub fn short(x: f64) -> String {
             m
         };
         format!("{m}e{e}")
+    }
+}
+
+/// `x` with `d` significant digits, in fixed notation where that is short (`1.329557857`,
+/// `-146.4752264`), else in scientific.
+pub fn digits(x: f64, d: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let exp = x.abs().log10().floor() as i32;
+    if (-4..6).contains(&exp) {
+        let decimals = (d as i32 - 1 - exp).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.*e}", d.saturating_sub(1))
     }
 }
 

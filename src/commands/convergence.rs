@@ -2,7 +2,7 @@
 //! the effect of the paper's fluid-sum cut over lambda and L_y.
 
 use crate::output::{num, Format, Table};
-use fluttering_runtime::convergence::{in_n, truncation_effect};
+use fluttering_runtime::convergence::{dynamics_in_n, in_n, truncation_effect};
 use fluttering_runtime::Error;
 
 #[derive(clap::Args, Debug)]
@@ -20,6 +20,9 @@ pub struct Args {
 /// The largest `--n-max`: the study solves every power of two up to it at four lambdas with
 /// the fluid sum converged; N = 1024 takes about a minute, N = 4096 over an hour.
 pub const N_MAX: usize = 1024;
+
+/// The largest N of the dynamics' part of the study.
+pub const DYNAMICS_N_MAX: usize = 256;
 
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     if !(2..=N_MAX).contains(&args.n_max) {
@@ -142,11 +145,108 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         ]);
     }
     tables.push(t);
+    // The dynamics in N (up to N = 256: the run to t_p takes 3 s there with the implicit
+    // integrator; beyond, the study would be dominated by it).
+    let dyn_ns: Vec<usize> = ns
+        .iter()
+        .copied()
+        .filter(|&n| n <= DYNAMICS_N_MAX)
+        .collect();
+    let mut dynamics = Vec::new();
+    let mut dyn_tidy = Table::new(
+        "dynamics in N",
+        &[
+            "lambda",
+            "ly",
+            "n",
+            "m",
+            "integrator",
+            "t_peak",
+            "sigma_t_peak",
+            "p_bar_peak",
+            "e_sheet_kinetic_peak",
+            "e_fluid_peak",
+            "e_sheet_potential_peak",
+            "energy_drift",
+            "steps",
+        ],
+    )
+    .named("dynamics");
+    for lambda in [0.01, 0.1, 100.0] {
+        if on_terminal {
+            eprint!(
+                "\rconvergence: the dynamics in N at lambda = {lambda}{:20}",
+                ""
+            );
+        }
+        let r = dynamics_in_n(&dyn_ns, lambda, args.ly)?;
+        let mut t = Table::new(
+            format!(
+                "dynamics in N to t_p, lambda = {lambda}, L_y = {}, Delta = 0.01, v_du(0) = 0.01 v_cr, M converged",
+                args.ly
+            ),
+            &[
+                "N",
+                "M",
+                "integrator",
+                "t_p",
+                "sigma t_p",
+                "pbar(t_p)",
+                "E_sh^k(t_p)",
+                "E_f(t_p)",
+                "E_sh^p(t_p)",
+                "energy drift",
+                "steps",
+            ],
+        )
+        .exact();
+        for row in &r {
+            let s = &row.summary;
+            // Ten significant digits in the table (the convergence is in the last ones); the
+            // tidy CSV and JSON carry every digit.
+            let o = |x: Option<f64>| x.map_or("-".to_string(), |x| crate::output::digits(x, 10));
+            let full = |x: Option<f64>| x.map_or("-".to_string(), num);
+            t.push(vec![
+                row.n.to_string(),
+                row.m.to_string(),
+                s.integrator.to_string(),
+                o(s.t_peak),
+                o(s.sigma_t_peak),
+                o(s.p_bar_peak),
+                o(s.e_sheet_kinetic_peak),
+                o(s.e_fluid_peak),
+                o(s.e_sheet_potential_peak),
+                format!("{:.1e}", s.energy_drift),
+                s.steps.to_string(),
+            ]);
+            dyn_tidy.push(vec![
+                num(lambda),
+                num(args.ly),
+                row.n.to_string(),
+                row.m.to_string(),
+                s.integrator.to_string(),
+                full(s.t_peak),
+                full(s.sigma_t_peak),
+                full(s.p_bar_peak),
+                full(s.e_sheet_kinetic_peak),
+                full(s.e_fluid_peak),
+                full(s.e_sheet_potential_peak),
+                num(s.energy_drift),
+                s.steps.to_string(),
+            ]);
+        }
+        tables.push(t);
+        dynamics.extend(r);
+    }
+    if on_terminal {
+        eprint!("\r{:60}\r", "");
+    }
     #[derive(serde::Serialize)]
     struct Out<'a> {
         ly: f64,
         convergence: &'a [fluttering_runtime::convergence::ConvergenceRow],
         truncation_effect: &'a [fluttering_runtime::convergence::TruncationEffect],
+        dynamics: &'a [fluttering_runtime::convergence::DynamicsRow],
     }
     crate::output::emit(
         format,
@@ -154,9 +254,10 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
             ly: args.ly,
             convergence: &rows,
             truncation_effect: &effect,
+            dynamics: &dynamics,
         },
         &tables,
-        &[tidy, effect_tidy],
+        &[tidy, effect_tidy, dyn_tidy],
         &args.out,
     )
 }

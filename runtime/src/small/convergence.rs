@@ -97,6 +97,54 @@ pub fn in_n(ns: &[usize], lambda: f64, ly: f64) -> Result<Vec<ConvergenceRow>, E
         .collect()
 }
 
+/// One row of the dynamics' convergence in N: the run to $t_p$ from $v_{du}(0) = 0.01v_{cr}$,
+/// $\Delta = 0.01$, with the fluid sum converged.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct DynamicsRow {
+    /// $\lambda$.
+    pub lambda: f64,
+    /// N.
+    pub n: usize,
+    /// M (converged for $\sigma$, [`converged_fluid_modes`]).
+    pub m: usize,
+    /// The run's summary (its `integrator` names the method [`crate::small::stepper`] chose).
+    pub summary: crate::run::Summary,
+    /// Wall time of the run in seconds (not part of any comparison).
+    pub seconds: f64,
+}
+
+/// The dynamics to $t_p$ for each N in `ns` at $(\lambda, L_y)$ with the fluid sum converged;
+/// the rows run in parallel (rayon), each by one thread, so the results do not depend on the
+/// scheduling.
+pub fn dynamics_in_n(ns: &[usize], lambda: f64, ly: f64) -> Result<Vec<DynamicsRow>, Error> {
+    use rayon::prelude::*;
+    let v0 = crate::InitialVolume::from_ratio(Excess::new(0.01)?, 0.01)?;
+    // The largest N first: the longest runs start at once.
+    let mut rows: Vec<DynamicsRow> = ns
+        .par_iter()
+        .rev()
+        .map(|&n| {
+            let m = converged_fluid_modes(n, lambda, ly)?;
+            let mm = ModalMatrices::new(
+                Truncation::with_fluid_modes(n, m)?,
+                Chamber::new(lambda, ly)?,
+            );
+            let start = std::time::Instant::now();
+            let (summary, _) =
+                crate::small::dynamics::simulate(&mm, v0, crate::run::Options::default())?;
+            Ok(DynamicsRow {
+                lambda,
+                n,
+                m,
+                summary,
+                seconds: start.elapsed().as_secs_f64(),
+            })
+        })
+        .collect::<Result<_, Error>>()?;
+    rows.sort_by_key(|r| r.n);
+    Ok(rows)
+}
+
 /// What the cut $m \le N - 1$ changes at one $(\lambda, L_y)$ for a given N.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct TruncationEffect {
