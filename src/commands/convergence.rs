@@ -172,14 +172,13 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         ],
     )
     .named("dynamics");
-    for lambda in [0.01, 0.1, 100.0] {
-        if on_terminal {
-            eprint!(
-                "\rconvergence: the dynamics in N at lambda = {lambda}{:20}",
-                ""
-            );
-        }
-        let r = dynamics_in_n(&dyn_ns, lambda, args.ly)?;
+    if on_terminal {
+        eprint!("\rconvergence: the dynamics in N{:30}", "");
+    }
+    let lambdas = [0.01, 0.1, 100.0];
+    let all = dynamics_in_n(&dyn_ns, &lambdas, args.ly)?;
+    for lambda in lambdas {
+        let r: Vec<_> = all.iter().filter(|r| r.lambda == lambda).cloned().collect();
         let mut t = Table::new(
             format!(
                 "dynamics in N to t_p, lambda = {lambda}, L_y = {}, Delta = 0.01, v_du(0) = 0.01 v_cr, M converged",

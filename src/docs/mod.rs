@@ -76,11 +76,17 @@ pub fn generate(cli: pages::Cli) -> Result<Vec<(String, String)>, String> {
             eprint!("\rdocs: {what:40}");
         }
     };
-    say("figures (the model runs behind them)");
-    let figures = figures::all().map_err(|e| format!("figures: {e}"))?;
-    let extensions = figures::extension_figures().map_err(|e| format!("figures: {e}"))?;
-    say("pages (the claims registry, the guide's commands)");
-    let mut files = pages::pages(&figures, &extensions, cli)?;
+    say("figures, the claims registry and the convergence study");
+    // The figures' runs, the claims and the convergence study in parallel (rayon): each result
+    // is computed by one thread, so the pages do not depend on the scheduling.
+    let ((figures, extensions), computed) = rayon::join(
+        || rayon::join(figures::all, figures::extension_figures),
+        || pages::compute(cli),
+    );
+    let figures = figures.map_err(|e| format!("figures: {e}"))?;
+    let extensions = extensions.map_err(|e| format!("figures: {e}"))?;
+    say("pages (the guide's commands)");
+    let mut files = pages::pages(&figures, &extensions, cli, computed)?;
     say("");
     if on_terminal {
         eprint!("\r");

@@ -84,8 +84,11 @@ pub struct ConvergenceRow {
 
 /// $\sigma$, $\omega$, $\beta$ for each N in `ns` at $(\lambda, L_y)$, with M = N - 1 and with M
 /// converged.
+///
+/// The rows run in parallel (rayon; each by one thread, collected in the order of `ns`).
 pub fn in_n(ns: &[usize], lambda: f64, ly: f64) -> Result<Vec<ConvergenceRow>, Error> {
-    ns.iter()
+    use rayon::prelude::*;
+    ns.par_iter()
         .map(|&n| {
             let m = converged_fluid_modes(n, lambda, ly)?;
             Ok(ConvergenceRow {
@@ -113,17 +116,21 @@ pub struct DynamicsRow {
     pub seconds: f64,
 }
 
-/// The dynamics to $t_p$ for each N in `ns` at $(\lambda, L_y)$ with the fluid sum converged;
-/// the rows run in parallel (rayon), each by one thread, so the results do not depend on the
-/// scheduling.
-pub fn dynamics_in_n(ns: &[usize], lambda: f64, ly: f64) -> Result<Vec<DynamicsRow>, Error> {
+/// The dynamics to $t_p$ for each N in `ns` and each $\lambda$ in `lambdas` at $L_y$ with the
+/// fluid sum converged, ordered by $\lambda$ then N; the rows run in parallel (rayon), each by
+/// one thread, so the results do not depend on the scheduling.
+pub fn dynamics_in_n(ns: &[usize], lambdas: &[f64], ly: f64) -> Result<Vec<DynamicsRow>, Error> {
     use rayon::prelude::*;
     let v0 = crate::InitialVolume::from_ratio(Excess::new(0.01)?, 0.01)?;
     // The largest N first: the longest runs start at once.
-    let mut rows: Vec<DynamicsRow> = ns
+    let mut pairs: Vec<(usize, f64)> = ns
+        .iter()
+        .flat_map(|&n| lambdas.iter().map(move |&l| (n, l)))
+        .collect();
+    pairs.sort_by_key(|p| std::cmp::Reverse(p.0));
+    let mut rows: Vec<DynamicsRow> = pairs
         .par_iter()
-        .rev()
-        .map(|&n| {
+        .map(|&(n, lambda)| {
             let m = converged_fluid_modes(n, lambda, ly)?;
             let mm = ModalMatrices::new(
                 Truncation::with_fluid_modes(n, m)?,
@@ -141,7 +148,8 @@ pub fn dynamics_in_n(ns: &[usize], lambda: f64, ly: f64) -> Result<Vec<DynamicsR
             })
         })
         .collect::<Result<_, Error>>()?;
-    rows.sort_by_key(|r| r.n);
+    let rank = |l: f64| lambdas.iter().position(|&x| x == l).unwrap_or(0);
+    rows.sort_by_key(|r| (rank(r.lambda), r.n));
     Ok(rows)
 }
 
