@@ -10,7 +10,9 @@
 //! the nonlinear model: the figure-7 runs (Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr, to the
 //! first maximum of y(1/2, t)) at the default resolution (12 modes, 64 panels: sigma t_p
 //! converged to 4e-5), the time per right-hand side and where it goes (against the NumPy
-//! kernel assembly and LU of the baseline, the part a researcher would vectorize).
+//! kernel assembly and LU of the baseline, the part a researcher would vectorize); the
+//! small-amplitude dynamics to t_p at N = 64 with both integrators and at N = 128, 256 with
+//! the implicit one.
 
 use fluttering_runtime::dynamics::{simulate, Options};
 use fluttering_runtime::matrices::{AddedMass, ModalMatrices};
@@ -62,12 +64,24 @@ fn sims() -> f64 {
 }
 
 fn big() -> f64 {
-    let m = ModalMatrices::new(
-        Truncation::new(512).unwrap(),
-        Chamber::new(0.1, 2.0).unwrap(),
-    );
+    big_n(512)
+}
+
+fn big_n(n: usize) -> f64 {
+    let m = ModalMatrices::new(Truncation::new(n).unwrap(), Chamber::new(0.1, 2.0).unwrap());
     let s = Spectrum::new(&m, About::Second, Excess::new(0.01).unwrap()).unwrap();
     s.principal().unwrap().sigma.re
+}
+
+/// One run to t_p at lambda = 0.1 with `method` (the dynamics' two integrators).
+fn dynamics(n: usize, method: fluttering_runtime::small::stepper::Method) -> f64 {
+    let m = ModalMatrices::new(Truncation::new(n).unwrap(), Chamber::new(0.1, 2.0).unwrap());
+    let v0 = InitialVolume::from_ratio(Excess::new(0.01).unwrap(), 0.01).unwrap();
+    let opts = Options {
+        method,
+        ..Options::default()
+    };
+    simulate(&m, v0, opts).unwrap().0.t_peak.unwrap()
 }
 
 /// The finite-Delta resolution that converges sigma to ~1e-8 (48 cosines or Chebyshev
@@ -225,6 +239,28 @@ fn baseline() -> Option<serde_json::Value> {
 }
 
 fn main() {
+    // The Rust column on one core per solve, as the baseline's BLAS (faer's kernels
+    // sequential; the stability solve's two parity blocks still run on two rayon threads, which
+    // the `1 thread` row below turns off too).
+    fluttering_runtime::linalg::single_threaded(true);
+    let one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .map(|pool| {
+            median(
+                || {
+                    black_box(pool.install(big));
+                },
+                5,
+            )
+        })
+        .ok();
+    let n1024 = median(
+        || {
+            black_box(big_n(1024));
+        },
+        3,
+    );
     let rust = [
         (
             "sweep8",
@@ -307,6 +343,26 @@ fn main() {
         })
         .collect();
     let breakdown = rhs_breakdown();
+    use fluttering_runtime::small::stepper::Method;
+    let integrators: Vec<(String, f64)> = [
+        (64, Method::Explicit, 1),
+        (64, Method::Implicit, 5),
+        (128, Method::Implicit, 3),
+        (256, Method::Implicit, 1),
+    ]
+    .into_iter()
+    .map(|(n, method, repeat)| {
+        (
+            format!("N = {n:<3}, {}", method.name()),
+            median(
+                || {
+                    black_box(dynamics(n, method));
+                },
+                repeat,
+            ),
+        )
+    })
+    .collect();
     let base = baseline();
     println!(
         "{:<34} {:>12} {:>12} {:>9}",
@@ -318,6 +374,22 @@ fn main() {
             Some(p) => println!("{what:<34} {t:>12.3e} {p:>12.3e} {:>8.1}x", p / t),
             None => println!("{what:<34} {t:>12.3e} {:>12} {:>9}", "n/a", "n/a"),
         }
+    }
+    if let (Some(t1), Some(p)) = (one_thread, base.as_ref().and_then(|b| b["big"].as_f64())) {
+        println!(
+            "{:<34} {t1:>12.3e} {p:>12.3e} {:>8.1}x",
+            "  the same on 1 thread",
+            p / t1
+        );
+    }
+    println!(
+        "{:<34} {n1024:>12.3e} {:>12} {:>9}",
+        "one stability solve, N = 1024", "", ""
+    );
+    println!("\nsmall-amplitude dynamics to t_p, lambda = 0.1, rtol 1e-12 (no SciPy column: its");
+    println!("solve_ivp would need the N-mode static shape; DOP853 is the explicit reference):");
+    for (what, t) in &integrators {
+        println!("  {what:<30} {t:>9.3} s");
     }
     println!("\nnonlinear model, figure-7 runs to the first maximum (12 modes, 64 panels):");
     for (l, (t, evals)) in &nonlinear {

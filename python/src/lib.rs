@@ -399,6 +399,8 @@ fn claimed(id: String, value: f64) -> f64 {
 
 #[pymodule]
 fn _fluttering(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // As the CLI: faer on one thread, so results are the CLI's bits (src/main.rs).
+    fluttering_runtime::linalg::single_threaded(true);
     m.add("InputError", m.py().get_type::<InputError>())?;
     m.add("NumericalError", m.py().get_type::<NumericalError>())?;
     m.add_function(wrap_pyfunction!(run, m)?)?;

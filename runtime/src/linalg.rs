@@ -19,6 +19,17 @@
 use crate::Error;
 use nalgebra::{DMatrix, DVector};
 
+/// Run faer's dense kernels (products, eigen-solves) on one thread (`true`) or on rayon's
+/// pool (`false`, faer's default). One thread is what a fair benchmark against one-thread
+/// LAPACK needs, and what a caller that parallelizes over independent solves itself wants.
+pub fn single_threaded(on: bool) {
+    faer::set_global_parallelism(if on {
+        faer::Par::Seq
+    } else {
+        faer::Par::rayon(0)
+    });
+}
+
 /// Bound on the sweeps of every symmetric eigen-solve (nalgebra's `symmetric_eigen()` has
 /// none; a matrix with NaN in it would otherwise iterate for ever).
 pub const MAX_SWEEPS: usize = 10_000;

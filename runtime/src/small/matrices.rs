@@ -80,16 +80,34 @@ impl AddedMass {
     fn assemble(coefficients: Coefficients, ly: f64) -> AddedMass {
         let t = coefficients.truncation();
         let (n, m_max) = (t.sheet_modes(), t.fluid_modes());
-        // G = W diag(weight) W^T with W(n, m) the modal weights: one matrix product (faer's,
-        // at BLAS speed) instead of M + 1 rank-one updates. W(n, m) = 0 exactly for n + m even,
-        // so the odd-even entries come out exact zeros.
-        let w = faer::Mat::<f64>::from_fn(n, m_max + 1, |i, m| coefficients.w(i + 1, m));
+        // G = W diag(weight) W^T with W(n, m) the modal weights, by matrix products (faer's, at
+        // BLAS speed) instead of M + 1 rank-one updates. W(n, m) = 0 exactly for n + m even, so
+        // G is block-diagonal by the parity of n: one product per block over the fluid modes of
+        // the other parity (a quarter of the full product's work), the odd-even entries exact
+        // zeros.
         let weights: Vec<f64> = (0..=m_max)
             .map(|m| fluid_piece_weight(&coefficients, m, ly))
             .collect();
-        let wc = faer::Mat::<f64>::from_fn(n, m_max + 1, |i, m| w[(i, m)] * weights[m]);
-        let product = &wc * w.transpose();
-        let mut g = DMatrix::from_fn(n, n, |i, k| product[(i, k)]);
+        let mut g = DMatrix::zeros(n, n);
+        for first in [1usize, 2] {
+            let rows: Vec<usize> = (first..=n).step_by(2).collect();
+            let cols: Vec<usize> = (0..=m_max).filter(|m| (first + m) % 2 == 1).collect();
+            if rows.is_empty() || cols.is_empty() {
+                continue;
+            }
+            let w = faer::Mat::<f64>::from_fn(rows.len(), cols.len(), |i, j| {
+                coefficients.w(rows[i], cols[j])
+            });
+            let wc = faer::Mat::<f64>::from_fn(rows.len(), cols.len(), |i, j| {
+                w[(i, j)] * weights[cols[j]]
+            });
+            let product = &wc * w.transpose();
+            for (a, &r) in rows.iter().enumerate() {
+                for (b, &c) in rows.iter().enumerate() {
+                    g[(r - 1, c - 1)] = product[(a, b)];
+                }
+            }
+        }
         // Exactly symmetric: the lower triangle is the upper one.
         g.fill_lower_triangle_with_upper_triangle();
         AddedMass {

@@ -118,20 +118,61 @@ fn solve_block(
     k: &DVector<f64>,
     c: &DVector<f64>,
 ) -> Result<Vec<(f64, DVector<f64>)>, Error> {
-    let z = tangent_of(c);
-    if z.ncols() == 0 {
+    let n = c.len();
+    let norm = c.norm();
+    // The tangent space of c . x = 0: without a constraint the whole block; with one, the
+    // columns 2..n of the Householder reflector H = I - 2vv^T that maps c to a multiple of e_1.
+    // H's structure makes the reduced matrices (H D H)[1:, 1:] and (H T H)[1:, 1:] rank-two
+    // updates and the lift x = H [0; y] a rank-one one: O(n^2) where the dense basis took five
+    // n^3 matrix products (at N = 512, 4 of the 5 ms per block's 7 products).
+    let (kr, tr, v) = if norm == 0.0 {
+        (DMatrix::from_diagonal(k), t.clone(), None)
+    } else {
+        let mut v = c / norm;
+        v[0] += if v[0] >= 0.0 { 1.0 } else { -1.0 };
+        let vn = v.norm();
+        v /= vn;
+        // H A H = A - 2 v w^T - 2 w v^T with w = A v - (v^T A v) v (no product of the huge
+        // v^T A v with v_i v_j: T ~ 1/lambda reaches 1e308 in the massless limit).
+        let reduce = |a: &DMatrix<f64>| {
+            let av = a * &v;
+            let vav = v.dot(&av);
+            let w = &av - &v * vav;
+            DMatrix::from_fn(n - 1, n - 1, |i, j| {
+                let (i, j) = (i + 1, j + 1);
+                a[(i, j)] - 2.0 * (v[i] * w[j] + w[i] * v[j])
+            })
+        };
+        let d = DMatrix::from_diagonal(k);
+        (reduce(&d), reduce(t), Some(v))
+    };
+    if kr.ncols() == 0 {
         return Ok(Vec::new());
     }
-    let kr = z.transpose() * DMatrix::from_diagonal(k) * &z;
-    let tr = z.transpose() * t * &z;
     let eig = symmetric_pencil(&kr, &tr, "linear stability")?;
-    // All Rayleigh quotients and the lift to full coordinates by three matrix products.
-    let (kx, tx, x) = (&kr * &eig.vectors, &tr * &eig.vectors, &z * &eig.vectors);
-    Ok((0..eig.vectors.ncols())
+    // The lift to the block's coordinates, then every Rayleigh quotient by one matrix product.
+    let x = match &v {
+        None => eig.vectors.clone(),
+        Some(v) => {
+            let m = eig.vectors.ncols();
+            let mut x = DMatrix::zeros(n, m);
+            x.rows_mut(1, n - 1).copy_from(&eig.vectors);
+            for j in 0..m {
+                let proj: f64 = (1..n).map(|i| v[i] * x[(i, j)]).sum();
+                for i in 0..n {
+                    x[(i, j)] -= 2.0 * v[i] * proj;
+                }
+            }
+            x
+        }
+    };
+    let tx = t * &x;
+    Ok((0..x.ncols())
         .map(|j| {
-            let v = eig.vectors.column(j);
-            let mu = v.dot(&kx.column(j)) / v.dot(&tx.column(j));
-            (mu, x.column(j).into_owned())
+            let col = x.column(j);
+            let kxx: f64 = (0..n).map(|i| k[i] * col[i] * col[i]).sum();
+            let mu = kxx / col.dot(&tx.column(j));
+            (mu, col.into_owned())
         })
         .collect())
 }
@@ -150,11 +191,27 @@ impl Spectrum {
         let mut modes = Vec::with_capacity(n);
         let cc: f64 = c_full.iter().map(|c| c * c).sum();
         let tc = m.t() * DVector::from_column_slice(&c_full);
-        for (parity, idx) in blocks(&c_full) {
-            let t = m.t().select_rows(&idx).select_columns(&idx);
-            let k = DVector::from_iterator(idx.len(), idx.iter().map(|&i| k_full[i]));
-            let c = DVector::from_iterator(idx.len(), idx.iter().map(|&i| c_full[i]));
-            for (mu, x) in solve_block(&t, &k, &c)? {
+        let x0 = about.normalization_point();
+        let sines: Vec<f64> = (0..n)
+            .map(|i| (std::f64::consts::PI * (i + 1) as f64 * x0).sin())
+            .collect();
+        // The parity blocks are independent: solved in parallel (rayon), each by one thread and
+        // collected in block order, so the spectrum does not depend on the scheduling.
+        let parts = blocks(&c_full);
+        let solved: Vec<Vec<(f64, DVector<f64>)>> = {
+            use rayon::prelude::*;
+            parts
+                .par_iter()
+                .map(|(_, idx)| {
+                    let t = m.t().select_rows(idx).select_columns(idx);
+                    let k = DVector::from_iterator(idx.len(), idx.iter().map(|&i| k_full[i]));
+                    let c = DVector::from_iterator(idx.len(), idx.iter().map(|&i| c_full[i]));
+                    solve_block(&t, &k, &c)
+                })
+                .collect::<Result<_, Error>>()?
+        };
+        for ((parity, idx), pairs) in parts.into_iter().zip(solved) {
+            for (mu, x) in pairs {
                 let mut amplitudes = vec![0.0; n];
                 for (j, &i) in idx.iter().enumerate() {
                     amplitudes[i] = x[j];
@@ -168,8 +225,9 @@ impl Spectrum {
                         Parity::Even
                     }
                 });
-                // Normalize: y_hat(x0) = 1, else unit largest amplitude.
-                let at = fields::sheet_height(&amplitudes, about.normalization_point());
+                // Normalize: y_hat(x0) = 1, else unit largest amplitude (y_hat(x0) by the sines
+                // tabulated once, the terms and their order those of fields::sheet_height).
+                let at: f64 = amplitudes.iter().zip(&sines).map(|(a, s)| a * s).sum();
                 let largest = amplitudes.iter().fold(0.0f64, |a, b| a.max(b.abs()));
                 let scale = if at.abs() > 1e-9 * largest {
                     at
@@ -254,6 +312,9 @@ pub fn growth_rate(m: &ModalMatrices) -> Result<f64, Error> {
 #[derive(Clone, Debug)]
 struct UnstableBlock {
     n: usize,
+    /// With $K_r$ diagonal and one negative entry (the odd block about the second mode: no
+    /// constraint there), that entry's index: the secular equation then gives $\mu$.
+    secular: Option<usize>,
     k: Vec<f64>,
     g: Vec<f64>,
     x: Vec<f64>,
@@ -264,9 +325,28 @@ struct UnstableBlock {
 
 /// $y = A x$ for row-major $n\times n$ $A$.
 fn matvec(n: usize, a: &[f64], x: &[f64], y: &mut [f64]) {
-    for i in 0..n {
-        y[i] = (0..n).map(|j| a[i * n + j] * x[j]).sum();
+    for (i, yi) in y.iter_mut().enumerate().take(n) {
+        *yi = dot(&a[i * n..(i + 1) * n], &x[..n]);
     }
+}
+
+/// $a\cdot b$ with four partial sums, so the compiler can keep them in vector registers (a
+/// plain `sum()` is one serial chain: the sweep's factorizations ran 3x slower).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 /// Solve $A y = b$ in place (row-major, destroyed) by Gaussian elimination with partial
@@ -309,14 +389,15 @@ fn lu_solve(n: usize, a: &mut [f64], b: &mut [f64]) -> bool {
 /// Whether the row-major symmetric $A$ is positive definite (Cholesky in place).
 fn positive_definite(n: usize, a: &mut [f64]) -> bool {
     for j in 0..n {
-        let d = a[j * n + j] - (0..j).map(|k| a[j * n + k] * a[j * n + k]).sum::<f64>();
+        let row = &a[j * n..j * n + j];
+        let d = a[j * n + j] - dot(row, row);
         if d.is_nan() || d <= 0.0 {
             return false;
         }
         let d = d.sqrt();
         a[j * n + j] = d;
         for i in j + 1..n {
-            let s = a[i * n + j] - (0..j).map(|k| a[i * n + k] * a[j * n + k]).sum::<f64>();
+            let s = a[i * n + j] - dot(&a[i * n..i * n + j], &a[j * n..j * n + j]);
             a[i * n + j] = s / d;
         }
     }
@@ -324,6 +405,81 @@ fn positive_definite(n: usize, a: &mut [f64]) -> bool {
 }
 
 impl UnstableBlock {
+    /// $\mu < 0$ of $Kx = \mu Tx$ for diagonal $K$ whose only negative entry is
+    /// $k_{i_0} = -\kappa$: with $\tilde K = K + \kappa e_{i_0}e_{i_0}^T \succeq 0$,
+    /// $\det(K - \mu T) = \det(\tilde K - \mu T)(1 - \kappa g(\mu))$,
+    /// $g(\mu) = e_{i_0}^T(\tilde K - \mu T)^{-1}e_{i_0}$. On $\mu < 0$, $\tilde K - \mu T$ is
+    /// definite and $g$ rises from 0 (at $-\infty$) to $\infty$ (at $0^-$, $\tilde K$ being
+    /// singular along $e_{i_0}$), so $\varphi = 1/g - \kappa$ has exactly one root, the pencil's
+    /// only negative eigenvalue: Newton on $\varphi$ ($g' = u^TTu$, $u = (\tilde K - \mu
+    /// T)^{-1}e_{i_0}$) kept inside a bracket, from the Rayleigh quotient of $e_{i_0}$ (an upper
+    /// bound). Each iteration is one Cholesky factorization, which also certifies the
+    /// definiteness the argument needs; about 4 iterations against the Rayleigh-quotient
+    /// iteration's 4 LU factorizations and a certificate. `None` if a factorization fails (the
+    /// caller then takes the general route).
+    fn secular_root(&mut self, i0: usize) -> Option<f64> {
+        let n = self.n;
+        let kappa = -self.k[i0 * n + i0];
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, 0.0f64);
+        let mut mu = -kappa / self.t[i0 * n + i0];
+        for _ in 0..60 {
+            // The lower triangle of K~ - mu T (all the factorization reads).
+            for i in 0..n {
+                let (row, t) = (
+                    &mut self.a[i * n..i * n + i + 1],
+                    &self.t[i * n..i * n + i + 1],
+                );
+                for (a, t) in row.iter_mut().zip(t) {
+                    *a = -mu * t;
+                }
+                if i != i0 {
+                    self.a[i * n + i] += self.k[i * n + i];
+                }
+            }
+            if !positive_definite(n, &mut self.a) {
+                return None;
+            }
+            // u = A^-1 e_i0 by the two triangular solves of the factor (lower, row-major).
+            let l = &self.a;
+            let u = &mut self.x;
+            for i in 0..n {
+                let rhs = if i == i0 { 1.0 } else { 0.0 };
+                let s = dot(&l[i * n..i * n + i], &u[..i]);
+                u[i] = (rhs - s) / l[i * n + i];
+            }
+            for i in (0..n).rev() {
+                let s: f64 = (i + 1..n).map(|j| l[j * n + i] * u[j]).sum();
+                u[i] = (u[i] - s) / l[i * n + i];
+            }
+            let g = u[i0];
+            matvec(n, &self.t, u, &mut self.rhs);
+            let dg: f64 = u.iter().zip(&self.rhs).map(|(a, b)| a * b).sum();
+            let phi = 1.0 / g - kappa;
+            // Newton, phi' = -g'/g^2; converged when the step is at round-off.
+            let newton = mu + phi * g * g / dg;
+            // The iteration converges quadratically (phi is smooth and monotone near its simple
+            // root), so a step below 1e-9 leaves the next one near 1e-18: taken as converged
+            // without the factorization that would confirm it.
+            if phi == 0.0 || (newton - mu).abs() <= 1e-9 * mu.abs() {
+                return Some(newton);
+            }
+            if phi > 0.0 {
+                lo = mu;
+            } else {
+                hi = mu;
+            }
+            let next = if newton.is_finite() && newton > lo && newton < hi {
+                newton
+            } else if lo.is_finite() {
+                0.5 * (lo + hi)
+            } else {
+                2.0 * mu
+            };
+            mu = next;
+        }
+        None
+    }
+
     fn rayleigh(&mut self) -> f64 {
         let n = self.n;
         matvec(n, &self.k, &self.x, &mut self.rhs);
@@ -337,11 +493,14 @@ impl UnstableBlock {
     /// eigenvalue below $\mu - \delta$); a full eigen-solve when the certificate fails.
     fn smallest(&mut self, lambda: f64, sheet: f64) -> Result<f64, Error> {
         let n = self.n;
-        for i in 0..n * n {
-            self.t[i] = self.g[i] / lambda;
+        for (t, g) in self.t.iter_mut().zip(&self.g) {
+            *t = g / lambda;
         }
         for i in 0..n {
             self.t[i * n + i] += sheet;
+        }
+        if let Some(mu) = self.secular.and_then(|i0| self.secular_root(i0)) {
+            return Ok(mu);
         }
         // Start from the mode of the most negative diagonal entry of K_r, every time: the result
         // is then a function of lambda alone (bit-identical however a sweep is split or ordered).
@@ -452,8 +611,11 @@ impl GrowthRates {
                     .map(|(i, j)| m[(i, j)])
                     .collect::<Vec<f64>>()
             };
+            let negative: Vec<usize> = (0..nb).filter(|&i| kr[(i, i)] < 0.0).collect();
+            let diagonal = (0..nb).all(|i| (0..nb).all(|j| i == j || kr[(i, j)] == 0.0));
             out.push(UnstableBlock {
                 n: nb,
+                secular: (diagonal && negative.len() == 1).then(|| negative[0]),
                 k: row_major(&kr),
                 g: row_major(&gr),
                 x: vec![0.0; nb],
