@@ -342,6 +342,13 @@ fn main() {
             (l, (t[1], runs[0].1))
         })
         .collect();
+    // The pair as a user runs it on this machine: both runs at once, one per core.
+    let pair = median(
+        || {
+            black_box(rayon::join(|| nonlinear_run(100.0), || nonlinear_run(0.1)));
+        },
+        3,
+    );
     let breakdown = rhs_breakdown();
     use fluttering_runtime::small::stepper::Method;
     let integrators: Vec<(String, f64)> = [
@@ -398,6 +405,10 @@ fn main() {
             1e3 * t / *evals as f64
         );
     }
+    let sequential: f64 = nonlinear.iter().map(|(_, (t, _))| t).sum();
+    println!(
+        "  the pair: {sequential:.3} s one after the other, {pair:.3} s side by side (rayon::join)"
+    );
     println!("one right-hand side, where it goes:");
     let py = base.as_ref().and_then(|b| b["kernel_lu"].as_f64());
     for (what, t) in &breakdown {

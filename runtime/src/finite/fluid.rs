@@ -80,10 +80,21 @@ impl Green {
     /// $\cosh 2b = 1 + 2\sinh^2b$: three transcendental calls per evaluation instead of four per
     /// term; the kernel is the assembly's hot path.
     fn kernel<const GRAD: bool>(&self, rx: f64, ry: f64) -> (f64, [f64; 2]) {
-        let ry = ry - self.ly * (ry / self.ly).round();
+        let ry = self.wrap(ry);
+        let (sa, ca) = (PI * rx / self.p).sin_cos();
+        let shb = (PI * ry / self.p).sinh();
+        self.kernel_of::<GRAD>(sa, ca, shb, ry)
+    }
+
+    /// $r_y$ wrapped into $[-L_y/2, L_y/2]$.
+    fn wrap(&self, ry: f64) -> f64 {
+        ry - self.ly * (ry / self.ly).round()
+    }
+
+    /// The kernel from $(\sin a, \cos a)$, $\sinh b$ and the wrapped $r_y$ (so a pair's direct
+    /// and image terms share $\sinh b$, and the sines may come from the nodes' own).
+    fn kernel_of<const GRAD: bool>(&self, sa: f64, ca: f64, shb: f64, ry: f64) -> (f64, [f64; 2]) {
         let p = self.p;
-        let (sa, ca) = (PI * rx / p).sin_cos();
-        let shb = (PI * ry / p).sinh();
         let d = shb * shb + sa * sa;
         let mut g =
             (4.0 * d).ln() / (4.0 * PI) - ry * ry / (2.0 * p * self.ly) - self.ly / (12.0 * p);
@@ -335,18 +346,61 @@ impl Panels {
                 }
             }
         }
+        // (sin, cos)(pi x_i / P) of every node once: a pair's a = pi (x_i -+ x_j)/P then has its
+        // sine and cosine by the addition formulas, exact to ~2 ulp absolute, which is below
+        // 1e-13 relative wherever |sin a| >= 1e-2 (there the formulas are used; closer pairs,
+        // whose log D needs sin a to relative accuracy, call sin_cos). sinh b is shared by the
+        // direct and the image term. Measured: the assembly 1.5x faster, entries within 1e-14.
+        let p = self.green.p;
+        let trig: Vec<(f64, f64)> = x.iter().map(|xi| (PI * xi.0 / p).sin_cos()).collect();
+        let hyp: Vec<(f64, f64)> = x
+            .iter()
+            .map(|xi| {
+                let b = PI * xi.1 / p;
+                (b.sinh(), b.cosh())
+            })
+            .collect();
+        let pair = |i: usize, j: usize, plus: bool| -> (f64, f64) {
+            let ((si, ci), (sj, cj)) = (trig[i], trig[j]);
+            let (sa, ca) = if plus {
+                (si * cj + ci * sj, ci * cj - si * sj)
+            } else {
+                (si * cj - ci * sj, ci * cj + si * sj)
+            };
+            if sa.abs() >= 1e-2 {
+                (sa, ca)
+            } else {
+                let rx = if plus {
+                    x[i].0 + x[j].0
+                } else {
+                    x[i].0 - x[j].0
+                };
+                (PI * rx / p).sin_cos()
+            }
+        };
         for i in 0..m {
             for j in i..m {
                 let (xi, xj) = (x[i], x[j]);
-                let (ri, ry) = (xi.0 + xj.0, xi.1 - xj.1);
+                let ry = self.green.wrap(xi.1 - xj.1);
+                let (si, ci) = pair(i, j, true);
+                // sinh b likewise, where both sines are >= 1e-2: there D = sinh^2 b + sin^2 a
+                // is held by sin^2 a and sinh b's ~2 ulp absolute error moves it below 1e-14.
+                let far = si.abs() >= 1e-2 && (i == j || pair(i, j, false).0.abs() >= 1e-2);
+                let shb = if far && ry == xi.1 - xj.1 {
+                    let ((shi, chi), (shj, chj)) = (hyp[i], hyp[j]);
+                    shi * chj - chi * shj
+                } else {
+                    (PI * ry / p).sinh()
+                };
                 match gradients.as_deref_mut() {
                     None => {
                         let direct = if i == j {
                             0.0
                         } else {
-                            self.green.eval(xi.0 - xj.0, ry)
+                            let (sd, cd) = pair(i, j, false);
+                            self.green.kernel_of::<false>(sd, cd, shb, ry).0
                         };
-                        let v = h * (direct - self.green.eval(ri, ry));
+                        let v = h * (direct - self.green.kernel_of::<false>(si, ci, shb, ry).0);
                         a[(i, j)] += v;
                         if i != j {
                             a[(j, i)] += v;
@@ -356,9 +410,10 @@ impl Panels {
                         let (direct, gd) = if i == j {
                             (0.0, [0.0; 2])
                         } else {
-                            self.green.value_and_gradient(xi.0 - xj.0, ry)
+                            let (sd, cd) = pair(i, j, false);
+                            self.green.kernel_of::<true>(sd, cd, shb, ry)
                         };
-                        let (image, gi) = self.green.value_and_gradient(ri, ry);
+                        let (image, gi) = self.green.kernel_of::<true>(si, ci, shb, ry);
                         let v = h * (direct - image);
                         a[(i, j)] += v;
                         // g^d is odd under i <-> j; g^i_x even, g^i_y odd.
