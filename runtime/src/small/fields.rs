@@ -218,12 +218,32 @@ pub fn mean_pressure_difference(
     addot: &[f64],
 ) -> f64 {
     let flow = Flow::new(coefficients, ly, addot);
+    // On y = 0, phi_u - phi_d = a_0 (s_u - s_d) + sum_m 2 b_m cos(pi m x) (S_m(s_u) - S_m(s_d)),
+    // S_m the sinh ratio of Flow::potential: the y-factors are formed once per mode (not once
+    // per node and mode, which cost M^2 exponentials: 8 s at M = 2048), and cos(pi m x) by its
+    // three-term recurrence along m (error ~ m eps).
+    let (su, sd) = (flow.s(0.0, Side::Upper), flow.s(0.0, Side::Lower));
+    let factors: Vec<f64> = flow
+        .b
+        .iter()
+        .enumerate()
+        .map(|(j, b)| {
+            let m = j + 1;
+            2.0 * b * (hyperbolic_ratios(m, su, ly).0 - hyperbolic_ratios(m, sd, ly).0)
+        })
+        .collect();
+    let uniform = flow.a0 * (su - sd);
     unit_rule(nodes_for(coefficients.truncation().fluid_modes()))
         .iter()
         .map(|&(x, w)| {
-            let pu = -flow.potential(x, 0.0, Side::Upper) / lambda;
-            let pd = -flow.potential(x, 0.0, Side::Lower) / lambda;
-            w * (pu - pd)
+            let c1 = (PI * x).cos();
+            let (mut c, mut c_prev) = (c1, 1.0);
+            let mut jump = uniform;
+            for f in &factors {
+                jump += f * c;
+                (c, c_prev) = (2.0 * c1 * c - c_prev, c);
+            }
+            -w * jump / lambda
         })
         .sum()
 }
