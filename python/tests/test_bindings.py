@@ -105,7 +105,7 @@ def test_the_gil_is_released_two_threads_overlap():
     """Two long sweeps in two threads against one alone, best of three each: a call that held
     the GIL would make the pair take 2x; released, they overlap on two cores (measured 1.0x to
     1.8x on a loaded 2-core machine, hence the bound)."""
-    lam = np.logspace(-3, 3, 4000)
+    lam = np.logspace(-3, 3, 12000)
 
     def one():
         fluttering.sweep(lam=lam, n=64)
@@ -133,7 +133,7 @@ def test_the_gil_is_released_two_threads_overlap():
 def test_python_threads_run_during_a_call():
     """While one thread is inside a long call, a pure-Python thread keeps running: the GIL is
     released (held, the counter could advance only at the 50 ms signal checks)."""
-    lam = np.logspace(-3, 3, 20000)
+    lam = np.logspace(-3, 3, 80000)
     count = [0]
     stop = threading.Event()
 

@@ -125,6 +125,9 @@ pub mod ids {
     /// The colour-bar ranges of figure flow-pressures-2nd-mode: speed [0.98, 2.94], pressure
     /// [-78, 78].
     pub const PRINTED_COLOUR_BARS: &str = "printed: flow-pressures-2nd-mode colour bars";
+    /// The colour-bar ranges of figure flow-pressure-1st-mode: speed [5.3, 26.5], pressure
+    /// [-560, 560].
+    pub const PRINTED_COLOUR_BARS_FIRST: &str = "printed: flow-pressure-1st-mode colour bars";
     /// $v_{du}^{cr}$ (sec. recap-static).
     pub const V_CRITICAL: &str = "recap-static: v_cr";
     /// $\sqrt{2\Delta/3}$ (sec. recap-static).

@@ -162,21 +162,41 @@ fn field_fig(file: String, label: &'static str, caption: String, map: FieldMap) 
 }
 
 pub fn all() -> Result<Vec<Figure>, Error> {
-    let runs = NonlinearRuns::default();
-    let mut out = Vec::new();
-    out.extend(static_evolution()?);
-    out.push(sigma_second()?);
-    out.extend(eigenfunctions_second()?);
-    out.extend(fields_figure(About::Second)?);
-    out.extend(finite_fields_figure()?);
-    out.push(compressibility_figure()?);
-    out.extend(sigma_first()?);
-    out.extend(fields_figure(About::First)?);
-    out.extend(midpoint(&runs)?);
-    out.extend(energies(&runs)?);
-    out.extend(peak_time(&runs)?);
-    out.extend(pressure_volume(&runs)?);
-    out.push(sheet_pressure(&runs)?);
+    use rayon::prelude::*;
+    type Group = fn() -> Result<Vec<Figure>, Error>;
+    // The figures without nonlinear runs, each group on its own rayon task, beside the ones
+    // that share the nonlinear runs' cache (one thread, in order). Each figure is computed by
+    // one thread and the list keeps its order, so the output does not depend on scheduling.
+    let independent: [Group; 8] = [
+        static_evolution,
+        || Ok(vec![sigma_second()?]),
+        eigenfunctions_second,
+        || fields_figure(About::Second),
+        finite_fields_figure,
+        || Ok(vec![compressibility_figure()?]),
+        sigma_first,
+        || fields_figure(About::First),
+    ];
+    let (first, second) = rayon::join(
+        || {
+            independent
+                .par_iter()
+                .map(|g| g())
+                .collect::<Result<Vec<Vec<Figure>>, Error>>()
+        },
+        || -> Result<Vec<Figure>, Error> {
+            let runs = NonlinearRuns::default();
+            let mut out = Vec::new();
+            out.extend(midpoint(&runs)?);
+            out.extend(energies(&runs)?);
+            out.extend(peak_time(&runs)?);
+            out.extend(pressure_volume(&runs)?);
+            out.push(sheet_pressure(&runs)?);
+            Ok(out)
+        },
+    );
+    let mut out: Vec<Figure> = first?.into_iter().flatten().collect();
+    out.extend(second?);
     Ok(out)
 }
 
@@ -217,6 +237,12 @@ fn static_evolution() -> Result<Vec<Figure>, Error> {
                 Series::new("states 1-4", labels.to_vec(), Style::Squares, BLACK_),
             ],
             legend: Legend::LowerLeft,
+            // The paper's circled numbers: each state's number beside its square.
+            notes: labels
+                .iter()
+                .enumerate()
+                .map(|(k, &(p, v))| (p, v, format!("{}", k + 1)))
+                .collect(),
         },
     );
     let d = excess();
@@ -254,6 +280,7 @@ fn static_evolution() -> Result<Vec<Figure>, Error> {
             log_y: false,
             series,
             legend: Legend::LowerLeft,
+            notes: Vec::new(),
         },
     );
     Ok(vec![a, b])
@@ -305,12 +332,22 @@ fn sigma_second() -> Result<Figure, Error> {
             .chain(finite_symbols(About::Second)?)
             .collect(),
             legend: Legend::LowerRight,
+            notes: Vec::new(),
         },
     ))
 }
 
 /// Finite-Delta symbols: the rate at 13 log-spaced lambdas for each Delta of the paper's figures.
 fn finite_symbols(about: About) -> Result<Vec<Series>, Error> {
+    finite_symbols_of(about, |s| Some(s.rate))
+}
+
+/// One series per finite Delta (0.001, 0.01, 0.05, 0.1) of `pick` of the finite-Delta
+/// spectrum at 13 lambdas (points where `pick` is `None` are left out).
+fn finite_symbols_of(
+    about: About,
+    pick: impl Fn(&fluttering_runtime::finite::stability::FiniteSpectrum) -> Option<f64>,
+) -> Result<Vec<Series>, Error> {
     use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
     let colors = [PURPLE_, RED_, GREY_, BLACK_];
     let styles = [Style::Squares, Style::Points, Style::Squares, Style::Points];
@@ -325,8 +362,11 @@ fn finite_symbols(about: About) -> Result<Vec<Series>, Error> {
         )?;
         let pts = logspace(1e-3, 1e3, 13)
             .into_iter()
-            .map(|l| Ok((l, problem.at(l)?.rate)))
-            .collect::<Result<Vec<_>, Error>>()?;
+            .map(|l| Ok(pick(&problem.at(l)?).map(|v| (l, v))))
+            .collect::<Result<Vec<_>, Error>>()?
+            .into_iter()
+            .flatten()
+            .collect();
         out.push(Series::new(
             format!("finite Delta = {d}"),
             pts,
@@ -385,6 +425,25 @@ fn eigenfunctions_second() -> Result<Vec<Figure>, Error> {
                 ORANGE_,
             ),
         ];
+        // The paper's open circles: the finite-Delta linear stability (Delta = 0.01), y_hat at
+        // the arclength s (x = s to O(Delta)).
+        {
+            use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
+            let problem = FiniteProblem::new(
+                Excess::new(0.01)?,
+                LY,
+                About::Second,
+                Resolution::STABILITY,
+                Kinematics::Consistent,
+            )?;
+            let shape = problem.at(lambda)?.shape;
+            series.push(Series::new(
+                "finite Delta = 0.01",
+                shape.into_iter().step_by(2).collect(),
+                Style::Points,
+                BLACK_,
+            ));
+        }
         if lambda < 1.0 {
             let q = |x: f64| {
                 (2.0 * PI * PI * (1.0 - x) * x + 1.0 - (2.0 * PI * x).cos()) / (PI * PI / 2.0 + 2.0)
@@ -402,8 +461,8 @@ fn eigenfunctions_second() -> Result<Vec<Figure>, Error> {
         out.push(fig(
             &format!("eigenfunctions-2nd-mode-{tag}.svg"),
             "eigenfunctions-2nd-mode",
-            format!("Unstable eigenfunction about the second mode, lambda = {lambda}, L_y = 2, normalized y_hat(1/2) = 1{}.", if lambda < 1.0 { "; squares: the linear-in-p part of eq. asym-branch-static-1 (LIN-6)" } else { "" }),
-            Chart { title: format!("eigenfunction about mode 2, lambda = {lambda}"), x_label: "x".into(), y_label: "y_hat(x)".into(), log_x: false, log_y: false, series, legend: Legend::UpperRight },
+            format!("Unstable eigenfunction about the second mode, lambda = {lambda}, L_y = 2, normalized y_hat(1/2) = 1; circles: the finite-Delta model (Delta = 0.01, elastica base state, boundary-integral fluid, Rayleigh-Ritz), y_hat against the arclength s{}.", if lambda < 1.0 { "; squares: the linear-in-p part of eq. asym-branch-static-1 (LIN-6)" } else { "" }),
+            Chart { title: format!("eigenfunction about mode 2, lambda = {lambda}"), x_label: "x".into(), y_label: "y_hat(x)".into(), log_x: false, log_y: false, series, legend: Legend::UpperRight, notes: Vec::new() },
         ));
     }
     Ok(out)
@@ -472,13 +531,13 @@ fn fields_figure(about: About) -> Result<Vec<Figure>, Error> {
             format!("flow-{tag}.svg"),
             if about == About::Second { "flow-pressures-2nd-mode" } else { "flow-pressure-1st-mode" },
             format!("Flow of the {label}-mode eigenfunction, Delta = 0.01, lambda = 0.1, L_y = 2, N = 8, normalized {norm}: speed |grad phi| (colour, range [{vlo:.3}, {vhi:.3}]) and direction (arrows); black: the base shape{beta}."),
-            FieldMap { title: format!("{name}: flow"), bar_label: "|v|".into(), nx, ny, ly: LY, values: speed, arrows, curve: curve.clone(), symmetric: false },
+            FieldMap { title: format!("{name}: flow"), bar_label: "|v| (nondim.)".into(), nx, ny, ly: LY, values: speed, arrows, curve: curve.clone(), symmetric: false },
         ),
         field_fig(
             format!("pressure-{tag}.svg"),
             if about == About::Second { "flow-pressures-2nd-mode" } else { "flow-pressure-1st-mode" },
             format!("Pressure of the same eigenfunction, p_i = -d(phi_i)/dt/lambda (range [-{pmax:.1}, {pmax:.1}]); black: the base shape."),
-            FieldMap { title: format!("{name}: pressure"), bar_label: "p".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true },
+            FieldMap { title: format!("{name}: pressure"), bar_label: "p (nondim.)".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true },
         ),
     ])
 }
@@ -515,14 +574,44 @@ fn finite_fields_figure() -> Result<Vec<Figure>, Error> {
             })
         })
         .collect();
-    let inside =
-        |&(x, y): &(f64, f64)| x < lx && sheet.iter().all(|&(a, b)| (x - a).hypot(y - b) > 0.02);
-    let kept: Vec<(f64, f64)> = centers.iter().copied().filter(inside).collect();
+    // The boundary-integral field is not resolved within 0.02 of the sheet (the double layer's
+    // quadrature): a cell whose centre lies there shows the field at the point 0.021 off the
+    // sheet on the line from its nearest sheet point, on the cell's side, so the map reaches
+    // the sheet without a mask of blocks (each cell within one cell size of where it is drawn,
+    // as everywhere else in the raster).
+    const BAND: f64 = 0.02;
+    let nearest = |&(x, y): &(f64, f64)| {
+        sheet
+            .iter()
+            .map(|&(a, b)| ((x - a).hypot(y - b), (a, b)))
+            .fold(
+                (f64::INFINITY, (0.0, 0.0)),
+                |m, c| if c.0 < m.0 { c } else { m },
+            )
+    };
+    let probe = |c: &(f64, f64)| -> Option<(f64, f64)> {
+        if c.0 >= lx {
+            return None;
+        }
+        let (d, q) = nearest(c);
+        if d > BAND {
+            return Some(*c);
+        }
+        let (nx_, ny_) = if d > 1e-12 {
+            ((c.0 - q.0) / d, (c.1 - q.1) / d)
+        } else {
+            (0.0, if c.1 >= q.1 { 1.0 } else { -1.0 })
+        };
+        let p = (q.0 + 1.05 * BAND * nx_, q.1 + 1.05 * BAND * ny_);
+        (p.0 > 0.0 && p.0 < lx && nearest(&p).0 > BAND).then_some(p)
+    };
+    let probes: Vec<Option<(f64, f64)>> = centers.iter().map(probe).collect();
+    let kept: Vec<(f64, f64)> = probes.iter().flatten().copied().collect();
     let fields = problem.fields(&spec, lambda, &kept);
     let mut at = fields.iter();
     let (mut speed, mut pressure) = (Vec::with_capacity(nx * ny), Vec::with_capacity(nx * ny));
-    for c in &centers {
-        match inside(c).then(|| at.next()).flatten() {
+    for p in &probes {
+        match p.and_then(|_| at.next()) {
             // Velocity per unit e^(sigma t): sigma times the field per unit sigma.
             Some(f) => {
                 speed.push(spec.rate * f.u.hypot(f.v));
@@ -539,18 +628,38 @@ fn finite_fields_figure() -> Result<Vec<Figure>, Error> {
         .copied()
         .filter(|v| v.is_finite())
         .fold(0.0, f64::max);
+    let outside = |c: &(f64, f64)| c.0 < lx && nearest(c).0 > BAND;
+    // The sheet's height at x (the base shape is a graph over x), for the side of a point.
+    let sheet_y = |x: f64| {
+        sheet
+            .windows(2)
+            .find(|w| (w[0].0 - x) * (w[1].0 - x) <= 0.0)
+            .map_or(0.0, |w| {
+                let t = if w[1].0 == w[0].0 {
+                    0.0
+                } else {
+                    (x - w[0].0) / (w[1].0 - w[0].0)
+                };
+                w[0].1 + t * (w[1].1 - w[0].1)
+            })
+    };
     let arrow_pts: Vec<(f64, f64)> = (6..ny)
         .step_by(12)
         .flat_map(|j| (3..nx).step_by(6).map(move |i| (i, j)))
         .map(|(i, j)| centers[j * nx + i])
-        .filter(inside)
+        .filter(outside)
         .collect();
+    // Arrows whose tip would reach the band or cross the sheet are left out.
     let arrows = problem
         .fields(&spec, lambda, &arrow_pts)
         .iter()
         .map(|f| {
             let s = 0.07 / vmax * spec.rate;
             (f.x, f.y, f.u * s, f.v * s)
+        })
+        .filter(|&(x, y, u, v)| {
+            let tip = (x + u, y + v);
+            outside(&tip) && (y - sheet_y(x)) * (tip.1 - sheet_y(tip.0)) > 0.0
         })
         .collect();
     let curve: Vec<(f64, f64)> = sheet.to_vec();
@@ -567,14 +676,14 @@ fn finite_fields_figure() -> Result<Vec<Figure>, Error> {
         field_fig(
             "flow-2nd-mode-finite.svg".into(),
             "flow-pressures-2nd-mode",
-            format!("Flow of the second-mode eigenfunction at finite Delta = {delta} (elastica base state, boundary-integral fluid with 512 panels, Rayleigh-Ritz), lambda = {lambda}, L_y = 2, normalized y_hat(1/2) = 1: speed (colour, largest {vmax:.3}) and direction (arrows); sigma = {:.6}{beta}. Blank: beyond x = L_x = {lx} and within 0.02 of the sheet, where the double layer's quadrature is not resolved.", spec.rate),
-            FieldMap { title: format!("finite Delta = {delta}: flow"), bar_label: "|v|".into(), nx, ny, ly: LY, values: speed, arrows, curve: curve.clone(), symmetric: false },
+            format!("Flow of the second-mode eigenfunction at finite Delta = {delta} (elastica base state, boundary-integral fluid with 512 panels, Rayleigh-Ritz), lambda = {lambda}, L_y = 2, normalized y_hat(1/2) = 1: speed (colour, largest {vmax:.3}) and direction (arrows); sigma = {:.6}{beta}. Blank: beyond x = L_x = {lx}. Within 0.02 of the sheet, where the double layer's quadrature is not resolved, a cell shows the field 0.021 off the sheet on the line to its nearest sheet point (its own side); arrows that would reach that band or cross the sheet are left out.", spec.rate),
+            FieldMap { title: format!("finite Delta = {delta}: flow"), bar_label: "|v| (nondim.)".into(), nx, ny, ly: LY, values: speed, arrows, curve: curve.clone(), symmetric: false },
         ),
         field_fig(
             "pressure-2nd-mode-finite.svg".into(),
             "flow-pressures-2nd-mode",
             format!("Pressure of the same eigenfunction, p = -(sigma^2/lambda)[phi - phi(L_x/2, -L_y/2)] (range [-{pmax:.1}, {pmax:.1}])."),
-            FieldMap { title: format!("finite Delta = {delta}: pressure"), bar_label: "p".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true },
+            FieldMap { title: format!("finite Delta = {delta}: pressure"), bar_label: "p (nondim.)".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true },
         ),
     ])
 }
@@ -602,18 +711,20 @@ fn compressibility_figure() -> Result<Figure, Error> {
         let (solid, fluid, _) = stability::compressibility_limits(l, LY);
         (solid, fluid)
     });
+    let finite = finite_symbols_of(About::Second, |s| s.beta)?;
     Ok(fig(
         "compressibility-2nd-mode.svg",
         "compressibility-2nd-mode",
-        "Compressibility beta = v_du/pbar_ud of the unstable mode against lambda, L_y = 2: N = 2 (eq. compressibility-N2) and N = 8 from the fields; grey: the limits 2 lambda/(3 pi^4 L_y) and 16/(3 pi^6).".into(),
+        "Compressibility beta = v_du/pbar_ud of the unstable mode against lambda, L_y = 2: N = 2 (eq. compressibility-N2) and N = 8 from the fields; grey: the limits 2 lambda/(3 pi^4 L_y) and 16/(3 pi^6); symbols: the finite-Delta model at Delta = 0.001, 0.01, 0.05, 0.1 (the paper's symbols).".into(),
         Chart {
             title: "compressibility at the onset (L_y = 2)".into(),
             x_label: "lambda".into(),
             y_label: "beta".into(),
             log_x: true,
             log_y: true,
-            series: vec![Series::new("N = 2", n2, Style::Solid, BLUE_), Series::new("N = 8 (fields)", n8, Style::Points, ORANGE_), Series::new("limits", solid, Style::Dashed, GREY_), Series::new("", fluid, Style::Dashed, GREY_)],
+            series: vec![Series::new("N = 2", n2, Style::Solid, BLUE_), Series::new("N = 8 (fields)", n8, Style::Points, ORANGE_), Series::new("limits", solid, Style::Dashed, GREY_), Series::new("", fluid, Style::Dashed, GREY_)].into_iter().chain(finite).collect(),
             legend: Legend::UpperLeft,
+            notes: Vec::new(),
         },
     ))
 }
@@ -632,7 +743,7 @@ fn sigma_first() -> Result<Vec<Figure>, Error> {
         "sigma-1st-mode-a.svg",
         "sigma-1st-mode",
         "Lowest frequency about the first mode against lambda, L_y = 2: N = 2 (eq. omega-1st-mode-N2) and N = 8; symbols: the finite-Delta model at Delta = 0.001, 0.01, 0.05, 0.1 (FIN-2).".into(),
-        Chart { title: "frequency about the first mode (L_y = 2)".into(), x_label: "lambda".into(), y_label: "omega".into(), log_x: true, log_y: true, series: [Series::new("N = 2", n2, Style::Solid, BLUE_), Series::new("N = 8", n8, Style::Dashed, ORANGE_)].into_iter().chain(finite_symbols(About::First)?).collect(), legend: Legend::LowerRight },
+        Chart { title: "frequency about the first mode (L_y = 2)".into(), x_label: "lambda".into(), y_label: "omega".into(), log_x: true, log_y: true, series: [Series::new("N = 2", n2, Style::Solid, BLUE_), Series::new("N = 8", n8, Style::Dashed, ORANGE_)].into_iter().chain(finite_symbols(About::First)?).collect(), legend: Legend::LowerRight, notes: Vec::new() },
     );
     let b = fig(
         "sigma-1st-mode-b.svg",
@@ -649,9 +760,48 @@ fn sigma_first() -> Result<Vec<Figure>, Error> {
                 Series::new("lambda = 0.1", mode_curve(&principal(8, 0.1, About::First)?.amplitudes), Style::Dashed, ORANGE_),
             ],
             legend: Legend::UpperRight,
+            notes: Vec::new(),
         },
     );
-    Ok(vec![a, b])
+    // The paper's inset of (b): the sheet oscillating about the first mode, an illustration:
+    // the base shape (A_1 = 2 Delta^(1/2)/pi, so C A . A = Delta) and the base plus and minus
+    // the lambda = 0.1 eigenfunction, scaled to a quarter of the base's height.
+    let hat = principal(8, 0.1, About::First)?.amplitudes;
+    let base_height = 2.0 * DELTA.sqrt() / PI;
+    let hat_max = (0..=100)
+        .map(|i| fluttering_runtime::fields::sheet_height(&hat, i as f64 / 100.0).abs())
+        .fold(0.0, f64::max);
+    let scale = 0.25 * base_height / hat_max;
+    let shape = |sign: f64| -> Vec<(f64, f64)> {
+        (0..=100)
+            .map(|i| {
+                let x = i as f64 / 100.0;
+                let y = base_height * (PI * x).sin()
+                    + sign * scale * fluttering_runtime::fields::sheet_height(&hat, x);
+                (x, y)
+            })
+            .collect()
+    };
+    let inset = fig(
+        "sigma-1st-mode-inset.svg",
+        "sigma-1st-mode",
+        "The inset of panel (b): an illustration of the sheet's oscillation about the first mode (Delta = 0.01): solid, the base shape; dashed, the base plus and minus the lambda = 0.1 eigenfunction of panel (b) at a quarter of the base's height (the amplitude is arbitrary in the linear theory).".into(),
+        Chart {
+            title: "oscillation about the first mode (illustration)".into(),
+            x_label: "x".into(),
+            y_label: "y(x, t)".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![
+                Series::new("base shape", shape(0.0), Style::Solid, BLACK_),
+                Series::new("base + eigenfunction", shape(1.0), Style::Dashed, BLUE_),
+                Series::new("base - eigenfunction", shape(-1.0), Style::Dashed, ORANGE_),
+            ],
+            legend: Legend::LowerMiddle,
+            notes: Vec::new(),
+        },
+    );
+    Ok(vec![a, b, inset])
 }
 
 fn midpoint(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
@@ -659,19 +809,51 @@ fn midpoint(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
     for (tag, lambda) in [("a", 100.0), ("b", 0.1)] {
         let sigma = stability::growth_rate_n2(lambda, LY);
         let mut series = Vec::new();
+        let mut marked = Vec::new();
         for (n, style, color) in [
             (2, Style::Solid, BLUE_),
             (3, Style::Dashed, ORANGE_),
             (16, Style::Dashed, GREEN_),
         ] {
             let first = run(n, lambda, 0.01, Until::FirstMax)?;
-            let t_end = first.last().map(|s| s.t).unwrap_or(1.0) * 1.3;
-            let s = run(n, lambda, 0.01, Until::Time(t_end))?;
+            let t_max = first.last().map(|s| s.t).unwrap_or(1.0);
+            let s = run(n, lambda, 0.01, Until::Time(1.3 * t_max))?;
+            if n == 16 {
+                // The paper's states along the trajectory of panel (b): 1 the start, 2 the mid-point
+                // half-way up, 3 its first maximum, 4 the end (1.3 times the first maximum).
+                let (y0, y_max) = (s[0].y_mid, first.last().map_or(s[0].y_mid, |x| x.y_mid));
+                let half = s
+                    .iter()
+                    .position(|x| x.y_mid >= 0.5 * (y0 + y_max))
+                    .unwrap_or(0);
+                let top = s.iter().position(|x| x.t >= t_max).unwrap_or(s.len() - 1);
+                marked = [0, half, top, s.len() - 1]
+                    .into_iter()
+                    .map(|i| s[i].clone())
+                    .collect();
+            }
             series.push(Series::new(
                 format!("N = {n}"),
                 s.iter().map(|s| (sigma * s.t, s.y_mid)).collect(),
                 style,
                 color,
+            ));
+        }
+        let notes: Vec<(f64, f64, String)> = if tag == "b" {
+            marked
+                .iter()
+                .enumerate()
+                .map(|(k, x)| (sigma * x.t, x.y_mid, format!("{}", k + 1)))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        if tag == "b" {
+            series.push(Series::new(
+                "states 1-4 (N = 16)",
+                marked.iter().map(|x| (sigma * x.t, x.y_mid)).collect(),
+                Style::Squares,
+                BLACK_,
             ));
         }
         let fin = runs.past_first_max(lambda)?;
@@ -685,8 +867,35 @@ fn midpoint(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
             &format!("ysh-half-two-lambda-{tag}.svg"),
             "ysh-half-two-lambda",
             format!("Mid-point y(1/2, t) against sigma t (sigma of eq. growth-rate-2nd-app), lambda = {lambda}, Delta = 0.01, L_y = 2, v_du(0) = 0.01 v_cr, to 1.3 times the first maximum: N = 2, 3 and 16 (y at x = 1/2) and the nonlinear model (y at s = 1/2, FIN-4). {NONLINEAR_NOTE}"),
-            Chart { title: format!("y(1/2, t), lambda = {lambda}"), x_label: "sigma t".into(), y_label: "y(1/2, t)".into(), log_x: false, log_y: false, series, legend: Legend::LowerRight },
+            Chart { title: format!("y(1/2, t), lambda = {lambda}"), x_label: "sigma t".into(), y_label: "y(1/2, t)".into(), log_x: false, log_y: false, series, legend: Legend::UpperLeft, notes },
         ));
+        if tag == "b" {
+            let colors = [BLUE_, GREEN_, ORANGE_, RED_];
+            let shapes = marked
+                .iter()
+                .enumerate()
+                .map(|(k, x)| {
+                    let y: Vec<(f64, f64)> = (0..=100)
+                        .map(|i| {
+                            let xx = i as f64 / 100.0;
+                            (xx, fluttering_runtime::fields::sheet_height(&x.a, xx))
+                        })
+                        .collect();
+                    Series::new(
+                        format!("{}: sigma t = {:.2}", k + 1, sigma * x.t),
+                        y,
+                        Style::Solid,
+                        colors[k],
+                    )
+                })
+                .collect();
+            out.push(fig(
+                "ysh-half-two-lambda-c.svg",
+                "ysh-half-two-lambda",
+                format!("The sheet y(x, t) at the states 1-4 marked in panel (b) (lambda = {lambda}, N = 16): 1 the start (second mode), 2 the mid-point half-way up, 3 its first maximum (the sheet near the first mode), 4 at 1.3 times that time, when the mid-point has come down again."),
+                Chart { title: format!("sheet configurations, lambda = {lambda}"), x_label: "x".into(), y_label: "y(x, t)".into(), log_x: false, log_y: false, series: shapes, legend: Legend::LowerLeft, notes: Vec::new() },
+            ));
+        }
     }
     Ok(out)
 }
@@ -730,6 +939,7 @@ fn energies(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
                     Series::new("", pick_fin(&|x| x.energies.fluid), Style::Triangles, GREEN_),
                 ],
                 legend: Legend::MiddleLeft,
+                notes: Vec::new(),
             },
         ));
     }
@@ -773,6 +983,7 @@ fn energies(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
             log_y: false,
             series: vec![Series::new("E_sh^k, eq. energies-Ek-Ef-1", kin, Style::Solid, ORANGE_), Series::new("E_f, eq. energies-Ek-Ef-2", flu, Style::Dashed, GREEN_), Series::new("E_sh^k, N = 2", sk, Style::Points, ORANGE_), Series::new("E_f, N = 2", sf, Style::Squares, GREEN_), Series::new("E_sh^k, nonlinear", nk, Style::Triangles, ORANGE_), Series::new("E_f, nonlinear", nf, Style::Triangles, GREEN_)],
             legend: Legend::MiddleLeft,
+            notes: Vec::new(),
         },
     ));
     Ok(out)
@@ -834,7 +1045,7 @@ fn peak_time(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
             color,
         ));
     }
-    let a = fig("tp-vs-lambda-a.svg", "tp-vs-lambda", format!("sigma t_p against lambda, Delta = 0.01, L_y = 2: the integral of eq. sigma-tp-analytic (dashed), N = 2 simulations (circles) and the nonlinear model with its own finite-Delta sigma (triangles). {NONLINEAR_NOTE}"), Chart { title: "peak time against lambda".into(), x_label: "lambda".into(), y_label: "sigma t_p".into(), log_x: true, log_y: false, series, legend: Legend::MiddleRight });
+    let a = fig("tp-vs-lambda-a.svg", "tp-vs-lambda", format!("sigma t_p against lambda, Delta = 0.01, L_y = 2: the integral of eq. sigma-tp-analytic (dashed), N = 2 simulations (circles) and the nonlinear model with its own finite-Delta sigma (triangles). {NONLINEAR_NOTE}"), Chart { title: "peak time against lambda".into(), x_label: "lambda".into(), y_label: "sigma t_p".into(), log_x: true, log_y: false, series, legend: Legend::MiddleRight, notes: Vec::new() });
     let ratios = logspace(1e-4, 1e-1, 13);
     let (mut sims, mut fin) = (Vec::new(), Vec::new());
     for &r in &ratios {
@@ -876,6 +1087,7 @@ fn peak_time(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
                 Series::new("c exact (N = 2 dynamics)", law(moderate::peak_constant(100.0, LY)), Style::Solid, BLACK_),
             ],
             legend: Legend::UpperRight,
+            notes: Vec::new(),
         },
     );
     Ok(vec![a, b])
@@ -914,6 +1126,7 @@ fn pressure_volume(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
                 log_y: false,
                 series: vec![Series::new("dynamic (N = 2)", dynamic, Style::Solid, BLACK_), Series::new("nonlinear", fin, Style::Triangles, ORANGE_), Series::new("static", stat, Style::Dashed, GREY_), Series::new("t = 0, t_p", ends, Style::Points, BLUE_)],
                 legend: Legend::LowerLeft,
+                notes: Vec::new(),
             },
         ));
     }
@@ -941,7 +1154,7 @@ fn pressure_volume(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
         "pud-vs-vdu-moderate-c.svg",
         "pud-vs-vdu-moderate",
         format!("|pbar_ud(t_p)| against lambda, Delta = 0.01, L_y = 2: eq. maximum-ave-pud (line), N = 2 simulations (circles) and the nonlinear model (triangles, FIN-5). {NONLINEAR_NOTE}"),
-        Chart { title: "maximum backward pressure (L_y = 2)".into(), x_label: "lambda".into(), y_label: "|pbar_ud(t_p)|".into(), log_x: true, log_y: true, series: vec![Series::new("eq. maximum-ave-pud", closed, Style::Solid, BLUE_), Series::new("N = 2 simulation", sims, Style::Points, ORANGE_), Series::new("nonlinear", fin, Style::Triangles, BLACK_)], legend: Legend::UpperRight },
+        Chart { title: "maximum backward pressure (L_y = 2)".into(), x_label: "lambda".into(), y_label: "|pbar_ud(t_p)|".into(), log_x: true, log_y: true, series: vec![Series::new("eq. maximum-ave-pud", closed, Style::Solid, BLUE_), Series::new("N = 2 simulation", sims, Style::Points, ORANGE_), Series::new("nonlinear", fin, Style::Triangles, BLACK_)], legend: Legend::UpperRight, notes: Vec::new() },
     ));
     Ok(out)
 }
@@ -996,6 +1209,7 @@ fn sheet_pressure(runs: &NonlinearRuns) -> Result<Figure, Error> {
             log_y: false,
             series,
             legend: Legend::MiddleLeft,
+            notes: Vec::new(),
         },
     ))
 }
@@ -1079,6 +1293,7 @@ fn viscous_losses() -> Result<Figure, Error> {
             log_y: true,
             series,
             legend: Legend::LowerRight,
+            notes: Vec::new(),
         },
     ))
 }
@@ -1128,6 +1343,7 @@ fn viscous_validity() -> Result<Figure, Error> {
                 Series::new("PET in water", vec![(s.lambda, re_pet)], Style::Squares, BLACK_),
             ],
             legend: Legend::UpperRight,
+            notes: Vec::new(),
         },
     ))
 }
@@ -1166,6 +1382,7 @@ fn channel_sigma() -> Result<Figure, Error> {
             log_y: true,
             series,
             legend: Legend::LowerRight,
+            notes: Vec::new(),
         },
     ))
 }
@@ -1231,6 +1448,7 @@ fn channel_peak() -> Result<Figure, Error> {
             log_y: false,
             series,
             legend: Legend::UpperLeft,
+            notes: Vec::new(),
         },
     ))
 }

@@ -53,6 +53,14 @@ pub struct Chart {
     pub log_y: bool,
     pub series: Vec<Series>,
     pub legend: Legend,
+    /// Text at data coordinates (the paper's numbered states, for instance), drawn just above
+    /// and right of the point.
+    pub notes: Vec<(f64, f64, String)>,
+}
+
+/// Every axis of every figure is nondimensional (the paper's scalings): said on the axis.
+fn axis(label: &str) -> String {
+    format!("{} (nondimensional)", symbols(label))
 }
 
 pub const BLUE_: RGBColor = RGBColor(31, 119, 180);
@@ -251,8 +259,8 @@ pub fn render(chart: &Chart) -> String {
     let mut svg = String::new();
     let (title, x_label, y_label) = (
         symbols(&chart.title),
-        symbols(&chart.x_label),
-        symbols(&chart.y_label),
+        axis(&chart.x_label),
+        axis(&chart.y_label),
     );
     {
         let root = SVGBackend::with_string(&mut svg, (640 * S, 440 * S)).into_drawing_area();
@@ -316,8 +324,11 @@ pub fn render(chart: &Chart) -> String {
                 Style::Points => {
                     c.draw_series(data.into_iter().map(move |p| Circle::new(p, px(4), line())))
                 }
+                // A closed path, not a Rectangle: plotters' SVG backend writes rectangles without
+                // their stroke width, so on the 3x canvas they came out a third as thick (and
+                // looked empty beside the other markers).
                 Style::Squares => c.draw_series(data.into_iter().map(move |p| {
-                    EmptyElement::at(p) + Rectangle::new([(px(-4), px(-4)), (px(4), px(4))], line())
+                    EmptyElement::at(p) + PathElement::new(square((0, 0), px(4)), line())
                 })),
                 Style::Triangles => c.draw_series(data.into_iter().map(move |p| {
                     TriangleMarker::new(p, px(5), ShapeStyle::from(&color).filled())
@@ -330,11 +341,9 @@ pub fn render(chart: &Chart) -> String {
                     // curve, the marker for points.
                     d.label(symbols(&s.label)).legend(move |(x, y)| match st {
                         Style::Points => Circle::new((x + px(10), y), px(4), line()).into_dyn(),
-                        Style::Squares => Rectangle::new(
-                            [(x + px(6), y - px(4)), (x + px(14), y + px(4))],
-                            line(),
-                        )
-                        .into_dyn(),
+                        Style::Squares => {
+                            PathElement::new(square((x + px(10), y), px(4)), line()).into_dyn()
+                        }
                         Style::Triangles => TriangleMarker::new(
                             (x + px(10), y),
                             px(5),
@@ -355,6 +364,17 @@ pub fn render(chart: &Chart) -> String {
                 }
             }
         }
+        for (x, y, text) in &chart.notes {
+            let at = (tx(lx, *x), tx(ly, *y));
+            let _ = c.draw_series(std::iter::once(
+                EmptyElement::at(at)
+                    + Text::new(
+                        text.clone(),
+                        (px(7), px(-22)),
+                        ("sans-serif", pt(14.0)).into_font().color(&BLACK),
+                    ),
+            ));
+        }
         let _ = c
             .configure_series_labels()
             .position(chart.legend.clone())
@@ -367,6 +387,17 @@ pub fn render(chart: &Chart) -> String {
         let _ = root.present();
     }
     nominal(svg, 640, 440)
+}
+
+/// The closed outline of a square of half-side `h` about `c` (backend coordinates).
+fn square(c: (i32, i32), h: i32) -> Vec<(i32, i32)> {
+    vec![
+        (c.0 - h, c.1 - h),
+        (c.0 + h, c.1 - h),
+        (c.0 + h, c.1 + h),
+        (c.0 - h, c.1 + h),
+        (c.0 - h, c.1 - h),
+    ]
 }
 
 fn svg_placeholder(title: &str) -> String {
@@ -464,8 +495,8 @@ pub fn render_field(f: &FieldMap) -> String {
         };
         let _ = c
             .configure_mesh()
-            .x_desc("x")
-            .y_desc("y")
+            .x_desc("x (nondimensional)")
+            .y_desc("y (nondimensional)")
             .disable_mesh()
             .axis_style(BLACK.stroke_width(S))
             .label_style(("sans-serif", pt(13.0)))
@@ -521,8 +552,10 @@ pub fn render_field(f: &FieldMap) -> String {
         if let Ok(mut b) = ChartBuilder::on(&bar)
             .margin_top(px(top as i32))
             .margin_bottom(px(bottom as i32))
-            .margin_right(px(40))
-            .y_label_area_size(px(56))
+            .margin_left(px(4))
+            .margin_right(px(8))
+            // The tick labels right of the bar: on its left the bar covered their last digits.
+            .right_y_label_area_size(px(62))
             .caption(&bar_label, ("sans-serif", pt(13.0)))
             .build_cartesian_2d(0.0..1.0, lo..hi)
         {

@@ -32,6 +32,7 @@ pub(super) fn claims() -> Vec<Claim> {
         Claim { id: "LIN-14", labels: "flow-pressure-1st-mode", statement: "first mode: the flow's magnitude decreases monotonically towards the far walls, and is largest close to x = 1/2", scope: Scope::Global, run: std::sync::Arc::new(lin14) },
         Claim { id: "LIN-15", labels: "sigma-1st-mode", statement: "omega becomes independent of L_y as the chamber's height increases", scope: Scope::Global, run: std::sync::Arc::new(lin15) },
         Claim { id: "LIN-13", labels: "flow-pressures-2nd-mode", statement: "colour bars at Delta = 0.01, lambda = 0.1, L_y = 2: speed [0.98, 2.94], pressure [-78, 78]", scope: Scope::Global, run: std::sync::Arc::new(lin13) },
+        Claim { id: "LIN-16", labels: "flow-pressure-1st-mode", statement: "colour bars of the first-mode oscillation at Delta = 0.01, lambda = 0.1, L_y = 2: speed [5.3, 26.5], pressure [-560, 560]", scope: Scope::Global, run: std::sync::Arc::new(lin16) },
     ]
 }
 
@@ -759,27 +760,25 @@ fn lin12(_: &Case) -> Result<Vec<Entry>, Error> {
         .statement()])
 }
 
-/// The colour-bar ranges of figure flow-pressures-2nd-mode, from the finite-Delta linear
-/// stability (the caption's model) at Delta = 0.01: speed and pressure of the principal
-/// eigenmode (y_hat(1/2) = 1) on a 99 x 101 grid of the chamber, off the sheet by 0.04 (the
-/// boundary integral's field is not resolved closer).
-fn lin13(_: &Case) -> Result<Vec<Entry>, Error> {
+/// The extremes of the principal eigenmode's speed and pressure at finite Delta = 0.01,
+/// lambda = 0.1, L_y = 2 (the model of the paper's colour bars), on a 99 x 101 grid of the
+/// chamber off the base shape by 0.04 (the boundary integral's field is not resolved closer):
+/// (slowest, fastest, lowest pressure, highest pressure). About mode 2 the mode grows, about
+/// mode 1 it oscillates (the rate is omega); both as normalized by the paper.
+fn colour_bar_extremes(about: About) -> Result<(f64, f64, f64, f64), Error> {
     use crate::finite::stability::{FiniteProblem, Kinematics, Resolution};
     let d = Excess::new(0.01)?;
-    let problem = FiniteProblem::new(
-        d,
-        2.0,
-        About::Second,
-        Resolution::STABILITY,
-        Kinematics::Consistent,
-    )?;
+    let problem = FiniteProblem::new(d, 2.0, about, Resolution::STABILITY, Kinematics::Consistent)?;
     let s = problem.at(0.1)?;
     let lx = 1.0 - d.get();
     let mut pts = Vec::new();
     for i in 1..100 {
         for j in 0..=100 {
             let (x, y) = (lx * i as f64 / 100.0, -1.0 + j as f64 / 50.0);
-            let base = d.get().sqrt() / PI * (2.0 * PI * x / lx).sin();
+            let base = match about {
+                About::Second => d.get().sqrt() / PI * (2.0 * PI * x / lx).sin(),
+                About::First => 2.0 * d.get().sqrt() / PI * (PI * x / lx).sin(),
+            };
             if (y - base).abs() > 0.04 {
                 pts.push((x, y));
             }
@@ -795,6 +794,13 @@ fn lin13(_: &Case) -> Result<Vec<Entry>, Error> {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
             (a.min(q.p), b.max(q.p))
         });
+    Ok((lo, hi, plo, phi))
+}
+
+/// The colour-bar ranges of figure flow-pressures-2nd-mode, from the finite-Delta linear
+/// stability (the caption's model) at Delta = 0.01 ([`colour_bar_extremes`]).
+fn lin13(_: &Case) -> Result<Vec<Entry>, Error> {
+    let (lo, hi, plo, phi) = colour_bar_extremes(About::Second)?;
     let label = "Delta=0.01, lambda=0.1, L_y=2, finite-Delta Rayleigh-Ritz (32 modes, 160 panels), 9999-point grid off the sheet by 0.04";
     let route = "finite-Delta linear stability (elastica base state, boundary-integral fluid), the principal eigenmode's flow sigma grad phi and pressure -(sigma^2/lambda)(phi - phi_ref) on a grid";
     let printed = |v: f64| claimed(ids::PRINTED_COLOUR_BARS, v);
@@ -843,5 +849,58 @@ fn lin13(_: &Case) -> Result<Vec<Entry>, Error> {
         )
         .route(route)
         .cites(&[ids::PRINTED_COLOUR_BARS]),
+    ])
+}
+
+/// The colour-bar ranges of figure flow-pressure-1st-mode (speed [5.3, 26.5], pressure
+/// [-560, 560]) from the finite-Delta linear stability about the first mode at Delta = 0.01,
+/// normalized y_hat(1/4) = 1 as the caption says ([`colour_bar_extremes`]).
+fn lin16(_: &Case) -> Result<Vec<Entry>, Error> {
+    let (lo, hi, plo, phi) = colour_bar_extremes(About::First)?;
+    let label = "Delta=0.01, lambda=0.1, L_y=2, finite-Delta Rayleigh-Ritz about mode 1 (32 modes, 160 panels), 9999-point grid off the sheet by 0.04";
+    let route = "finite-Delta linear stability about the first mode (elastica base state, boundary-integral fluid), the lowest oscillation's flow omega grad phi and pressure (omega^2/lambda)(phi - phi_ref) on a grid";
+    let printed = |v: f64| claimed(ids::PRINTED_COLOUR_BARS_FIRST, v);
+    let bar = |id: &str, what: &str, unit: f64, paper: f64, ours: f64| {
+        entry(
+            id,
+            "flow-pressure-1st-mode",
+            label,
+            what,
+            Rule::Decimal { unit },
+            printed(paper),
+            ours,
+        )
+        .route(route)
+        .cites(&[ids::PRINTED_COLOUR_BARS_FIRST])
+    };
+    Ok(vec![
+        bar(
+            "LIN-16a",
+            "speed colour bar, Low: the paper's 5.3 vs the slowest point",
+            0.1,
+            5.3,
+            lo,
+        ),
+        bar(
+            "LIN-16b",
+            "speed colour bar, High: the paper's 26.5 vs the fastest point (off the sheet by 0.04)",
+            0.1,
+            26.5,
+            hi,
+        ),
+        bar(
+            "LIN-16c",
+            "pressure colour bar, High: the paper's 560 vs the largest pressure",
+            10.0,
+            560.0,
+            phi,
+        ),
+        bar(
+            "LIN-16d",
+            "pressure colour bar, Low: the paper's -560 vs the smallest pressure",
+            10.0,
+            -560.0,
+            plo,
+        ),
     ])
 }

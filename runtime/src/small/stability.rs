@@ -195,19 +195,32 @@ impl Spectrum {
         let sines: Vec<f64> = (0..n)
             .map(|i| (std::f64::consts::PI * (i + 1) as f64 * x0).sin())
             .collect();
-        // The parity blocks are independent: solved in parallel (rayon), each by one thread and
-        // collected in block order, so the spectrum does not depend on the scheduling.
+        // The parity blocks are independent: from N = 128 solved on two threads (each block by
+        // one, collected in block order, so the spectrum does not depend on the scheduling).
+        // Scoped OS threads, not rayon's pool: a solve may be called from a task that is itself
+        // on the pool and blocked (a Python callback of check_claim waiting for the GIL), where a
+        // nested par_iter would wait for ever for a free worker.
         let parts = blocks(&c_full);
-        let solved: Vec<Vec<(f64, DVector<f64>)>> = {
-            use rayon::prelude::*;
+        let solve = |idx: &[usize]| {
+            let t = m.t().select_rows(idx).select_columns(idx);
+            let k = DVector::from_iterator(idx.len(), idx.iter().map(|&i| k_full[i]));
+            let c = DVector::from_iterator(idx.len(), idx.iter().map(|&i| c_full[i]));
+            solve_block(&t, &k, &c)
+        };
+        let solved: Vec<Vec<(f64, DVector<f64>)>> = if n >= 128 && parts.len() == 2 {
+            let (a, b) = std::thread::scope(|scope| {
+                let other = scope.spawn(|| solve(&parts[1].1));
+                (solve(&parts[0].1), other.join())
+            });
+            let b = b.map_err(|_| Error::Numerical {
+                what: "linear stability",
+                why: "a block's solve panicked".into(),
+            })?;
+            vec![a?, b?]
+        } else {
             parts
-                .par_iter()
-                .map(|(_, idx)| {
-                    let t = m.t().select_rows(idx).select_columns(idx);
-                    let k = DVector::from_iterator(idx.len(), idx.iter().map(|&i| k_full[i]));
-                    let c = DVector::from_iterator(idx.len(), idx.iter().map(|&i| c_full[i]));
-                    solve_block(&t, &k, &c)
-                })
+                .iter()
+                .map(|(_, idx)| solve(idx))
                 .collect::<Result<_, Error>>()?
         };
         for ((parity, idx), pairs) in parts.into_iter().zip(solved) {
