@@ -105,7 +105,16 @@ pub fn run(args: &Args, format: Format) -> Result<(String, bool), String> {
             .iter()
             .any(|c| c.id == only || c.id.starts_with(&format!("{only}-")));
         if !known {
-            return Err(format!("--only: no claim or family {only:?} (ids look like MAT-1, LIN-2; families MAT, STA, LIN, DYN, DIM, FIN)"));
+            // The families from the registry itself, so the message cannot go stale.
+            let mut families: Vec<&str> = claims::registry()
+                .iter()
+                .filter_map(|c| c.id.split('-').next())
+                .collect();
+            families.dedup();
+            return Err(format!(
+                "--only: no claim or family {only:?} (ids look like MAT-1, LIN-2; families {})",
+                families.join(", ")
+            ));
         }
     }
     let report = progress_run(&cases, args.only.as_deref());

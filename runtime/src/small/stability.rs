@@ -207,7 +207,9 @@ impl Spectrum {
             let c = DVector::from_iterator(idx.len(), idx.iter().map(|&i| c_full[i]));
             solve_block(&t, &k, &c)
         };
-        let solved: Vec<Vec<(f64, DVector<f64>)>> = if n >= 128 && parts.len() == 2 {
+        // (A caller on a one-thread rayon pool, as the one-core benchmark, gets one thread.)
+        let two = rayon::current_num_threads() > 1;
+        let solved: Vec<Vec<(f64, DVector<f64>)>> = if two && n >= 128 && parts.len() == 2 {
             let (a, b) = std::thread::scope(|scope| {
                 let other = scope.spawn(|| solve(&parts[1].1));
                 (solve(&parts[0].1), other.join())

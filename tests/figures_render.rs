@@ -1,0 +1,56 @@
+//! Every generated figure renders (issue 15): each `docs/figures/*.svg` is parsed by usvg and
+//! drawn by resvg (pure Rust, no system libraries) into a pixmap at its nominal size, and the
+//! drawing must put ink on the page: enough non-white pixels that a figure whose data failed to
+//! draw (NaN coordinates, an empty series, a placeholder) is caught. Text needs fonts, which
+//! this test does not load: it checks the drawing, not the labels.
+
+fn figures() -> Vec<std::path::PathBuf> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/figures");
+    let mut out: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "svg"))
+        .collect();
+    out.sort();
+    out
+}
+
+#[test]
+fn every_figure_renders_with_ink() {
+    let files = figures();
+    assert!(files.len() >= 30, "only {} figures", files.len());
+    for path in files {
+        let data = std::fs::read(&path).unwrap();
+        let tree = resvg::usvg::Tree::from_data(&data, &resvg::usvg::Options::default())
+            .unwrap_or_else(|e| panic!("{}: does not parse: {e}", path.display()));
+        let size = tree.size().to_int_size();
+        assert!(
+            size.width() >= 300 && size.height() >= 200,
+            "{}: nominal size {}x{}",
+            path.display(),
+            size.width(),
+            size.height()
+        );
+        let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height()).unwrap();
+        pixmap.fill(resvg::tiny_skia::Color::WHITE);
+        resvg::render(
+            &tree,
+            resvg::tiny_skia::Transform::default(),
+            &mut pixmap.as_mut(),
+        );
+        let ink = pixmap
+            .pixels()
+            .iter()
+            .filter(|p| p.red() < 200 || p.green() < 200 || p.blue() < 200)
+            .count();
+        let share = ink as f64 / (size.width() * size.height()) as f64;
+        // Measured: the line charts put ink on 1.4% (sigma-1st-mode-b) and more of the page
+        // (axes, grid, curves), the field maps on up to 59%: the bound is a third of the sparsest.
+        assert!(
+            share > 0.005,
+            "{}: only {:.2}% of the pixels drawn",
+            path.display(),
+            100.0 * share
+        );
+    }
+}
