@@ -510,9 +510,9 @@ fn fields_figure(about: About) -> Result<Vec<Figure>, Error> {
     }
     let a0 = about.base_amplitudes(n, DELTA);
     let curve = mode_curve(&a0);
-    let (tag, name, label) = match about {
-        About::Second => ("2nd-mode", "flow-pressures-2nd-mode", "second"),
-        About::First => ("1st-mode", "flow-pressure-1st-mode", "first"),
+    let (tag, label) = match about {
+        About::Second => ("2nd-mode", "second"),
+        About::First => ("1st-mode", "first"),
     };
     let norm = if about == About::Second {
         "y_hat(1/2) = 1"
@@ -531,13 +531,13 @@ fn fields_figure(about: About) -> Result<Vec<Figure>, Error> {
             format!("flow-{tag}.svg"),
             if about == About::Second { "flow-pressures-2nd-mode" } else { "flow-pressure-1st-mode" },
             format!("Flow of the {label}-mode eigenfunction, Delta = 0.01, lambda = 0.1, L_y = 2, N = 8, normalized {norm}: speed |grad phi| (colour, range [{vlo:.3}, {vhi:.3}]) and direction (arrows); black: the base shape{beta}."),
-            FieldMap { title: format!("{name}: flow"), bar_label: "|v| (nondim.)".into(), nx, ny, ly: LY, values: speed, arrows, curve: curve.clone(), symmetric: false },
+            FieldMap { title: format!("{label}-mode eigenfunction: flow (N = 8)"), bar_label: "|v| (nondim.)".into(), nx, ny, ly: LY, values: speed, arrows, curve: curve.clone(), symmetric: false },
         ),
         field_fig(
             format!("pressure-{tag}.svg"),
             if about == About::Second { "flow-pressures-2nd-mode" } else { "flow-pressure-1st-mode" },
-            format!("Pressure of the same eigenfunction, p_i = -d(phi_i)/dt/lambda (range [-{pmax:.1}, {pmax:.1}]); black: the base shape."),
-            FieldMap { title: format!("{name}: pressure"), bar_label: "p (nondim.)".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true },
+            format!("Pressure of the same eigenfunction, p_i = -d(phi_i)/dt/lambda (range [-{pmax:.1}, {pmax:.1}]); black: the base shape. The small-amplitude fields are those of the linearization about the flat sheet (upper and lower strips meeting at y = 0), so the pressure jump sits on y = 0, not on the drawn base shape: the finite-Delta maps put it on the sheet."),
+            FieldMap { title: format!("{label}-mode eigenfunction: pressure (N = 8)"), bar_label: "p (nondim.)".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true },
         ),
     ])
 }
@@ -1125,7 +1125,7 @@ fn pressure_volume(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
                 log_x: false,
                 log_y: false,
                 series: vec![Series::new("dynamic (N = 2)", dynamic, Style::Solid, BLACK_), Series::new("nonlinear", fin, Style::Triangles, ORANGE_), Series::new("static", stat, Style::Dashed, GREY_), Series::new("t = 0, t_p", ends, Style::Points, BLUE_)],
-                legend: Legend::LowerLeft,
+                legend: if tag == "a" { Legend::LowerRight } else { Legend::LowerLeft },
                 notes: Vec::new(),
             },
         ));

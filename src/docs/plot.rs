@@ -131,23 +131,29 @@ pub fn symbols(text: &str) -> String {
     ];
     let mut out = String::new();
     let mut word = String::new();
-    let flush = |word: &mut String, out: &mut String| {
+    // A word joined to another by a hyphen is part of an equation label (eq.
+    // sigma-tp-analytic, omega-1st-mode-N2) and keeps its letters.
+    let flush = |word: &mut String, out: &mut String, hyphenated: bool| {
         let w = MAP
             .iter()
-            .find(|(a, _)| *a == word.as_str())
+            .find(|(a, _)| !hyphenated && *a == word.as_str())
             .map_or(word.as_str(), |(_, b)| b);
         out.push_str(w);
         word.clear();
     };
+    let mut before = ' ';
     for ch in text.chars() {
         if ch.is_ascii_alphabetic() {
+            if word.is_empty() {
+                before = out.chars().last().unwrap_or(' ');
+            }
             word.push(ch);
         } else {
-            flush(&mut word, &mut out);
+            flush(&mut word, &mut out, before == '-' || ch == '-');
             out.push(ch);
         }
     }
-    flush(&mut word, &mut out);
+    flush(&mut word, &mut out, before == '-');
     out.replace("L_y", "Lᵧ")
 }
 
@@ -581,4 +587,21 @@ pub fn render_field(f: &FieldMap) -> String {
         let _ = root.present();
     }
     nominal(svg, w, h)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::symbols;
+
+    #[test]
+    fn symbols_replace_whole_words_but_not_equation_labels() {
+        assert_eq!(symbols("sigma t_p against lambda"), "σ t_p against λ");
+        assert_eq!(symbols("E / (pi^2 Delta), L_y = 2"), "E / (π^2 Δ), Lᵧ = 2");
+        assert_eq!(
+            symbols("eq. sigma-tp-analytic, v0 = 0.01"),
+            "eq. sigma-tp-analytic, v0 = 0.01"
+        );
+        assert_eq!(symbols("eq. omega-1st-mode-N2"), "eq. omega-1st-mode-N2");
+        assert_eq!(symbols("lambdas"), "lambdas");
+    }
 }

@@ -9,8 +9,8 @@
 //!   [`crate::gauss_legendre`]), with the constant step $h = \kappa\,\mathrm{rtol}^{1/8}/\sigma$
 //!   set by the accuracy of the growth at rate $\sigma$ (the slowest time scale of the run, which
 //!   also sets the snap-through's). $\kappa = 0.25$ is calibrated so that $t_p$ and
-//!   $\bar p(t_p)$ match DOP853's at the same rtol (`tests/integrators.rs` measures it for
-//!   N = 2..64 and $\lambda$ = 0.01..100).
+//!   $\bar p(t_p)$ match DOP853's at the same rtol as far as the high modes allow (below;
+//!   `tests/integrators.rs` measures it for N = 2..32 and $\lambda$ = 0.01..100).
 //! * [`Method::Auto`] (the default) takes the implicit method when its estimated cost is below
 //!   half the explicit one's: explicit $\approx 1.15\,\omega_{max}$ steps per unit time
 //!   (measured at rtol $10^{-12}$) of 12 right-hand sides, each $\sum_b 4m_b^2$ flops over the
@@ -132,7 +132,7 @@ pub(crate) enum Stepper {
     Implicit(Box<Implicit>),
 }
 
-/// The implicit method with its constant step and the last polished event.
+/// The implicit method with its constant step.
 pub(crate) struct Implicit {
     gl: GaussLegendre,
     h: f64,
