@@ -123,7 +123,8 @@ def simulate(lam: float, n: int = 8, ly: float = 2.0, delta: float = 0.01, v0: O
     ``series``: a dict of arrays ready for ``pandas.DataFrame`` (``t``, ``fx``, the energies,
     ``p_bar``, ``v_du``, ``y_mid``; ``a`` and ``da`` as 2-D arrays, one column per mode).
     Small-amplitude keywords: ``fluid_modes``, ``rtol``, ``sample_dt``, ``channel_*``,
-    ``viscous_eps``, ``viscous_span``. ``finite=True`` runs the nonlinear model (keywords
+    ``viscous_eps``, ``viscous_span``, ``integrator`` (``"auto"``, ``"dop853"``,
+    ``"gauss-legendre"``; the summary's ``integrator`` names the one that ran). ``finite=True`` runs the nonlinear model (keywords
     ``modes``, ``panels``, ``grid``, ``dt``) and returns its summary and, with
     ``series=True``, its series."""
     if finite:

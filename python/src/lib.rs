@@ -180,7 +180,7 @@ fn sweep<'py>(
 /// recorded series as arrays: `t`, `a` and `da` (rows: times, columns: modes), `fx`,
 /// `e_sheet_kinetic`, `e_sheet_potential`, `e_fluid`, `p_bar`, `v_du`, `y_mid`.
 #[pyfunction]
-#[pyo3(signature = (lam, n = 8, ly = 2.0, delta = 0.01, v0 = None, v0_ratio = None, until = "peak", rtol = 1e-12, sample_dt = None, fluid_modes = None, channel_inertance = 0.0, channel_resistance = 0.0, channel_loss = 0.0, viscous_eps = 0.0, viscous_span = None))]
+#[pyo3(signature = (lam, n = 8, ly = 2.0, delta = 0.01, v0 = None, v0_ratio = None, until = "peak", rtol = 1e-12, sample_dt = None, fluid_modes = None, channel_inertance = 0.0, channel_resistance = 0.0, channel_loss = 0.0, viscous_eps = 0.0, viscous_span = None, integrator = "auto"))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -199,7 +199,20 @@ fn simulate<'py>(
     channel_loss: f64,
     viscous_eps: f64,
     viscous_span: Option<f64>,
+    integrator: &str,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
+    use fluttering_runtime::small::stepper::Method;
+    // The CLI's names (`simulate --integrator`).
+    let method = match integrator {
+        "auto" => Method::Auto,
+        "dop853" => Method::Explicit,
+        "gauss-legendre" => Method::Implicit,
+        other => {
+            return Err(InputError::new_err(format!(
+                "integrator = {other:?} is out of range: auto, dop853 or gauss-legendre"
+            )))
+        }
+    };
     let until = match until {
         "peak" => Until::Both,
         "first-max" => Until::FirstMax,
@@ -243,6 +256,7 @@ fn simulate<'py>(
             record: true,
             sample_dt,
             rtol,
+            method,
             ..Options::default()
         };
         simulate_with_losses(&m, losses, v0, options, &mut |_, _| {})

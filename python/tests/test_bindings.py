@@ -183,3 +183,15 @@ def test_own_claim_with_the_guard():
 
     r = fluttering.check_claim("PY-2", "a check that cannot fail", formula, cheat, "the formula itself", 1e-5, [dict(lam=2e-3)])
     assert len(r["survived"]) == 1
+
+
+def test_simulate_integrators_agree_and_bad_names_are_input_errors():
+    """The implicit integrator against DOP853 at N = 32 (tests/integrators.rs measures 1.7e-8
+    for t_p there) and the summary naming the method that ran."""
+    e = fluttering.simulate(lam=0.1, n=32, integrator="dop853")
+    i = fluttering.simulate(lam=0.1, n=32, integrator="gauss-legendre")
+    assert (e["integrator"], i["integrator"]) == ("dop853", "gauss-legendre-8")
+    assert abs(i["t_peak"] / e["t_peak"] - 1) < 5e-8
+    assert i["steps"] * 5 < e["steps"]
+    with pytest.raises(fluttering.InputError, match="integrator"):
+        fluttering.simulate(lam=0.1, n=4, integrator="rk45")
