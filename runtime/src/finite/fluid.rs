@@ -142,12 +142,17 @@ impl Green {
         let ry = ry - self.ly * (ry / self.ly).round();
         let p = self.p;
         let (a, b) = (PI * rx / p, PI * ry / p);
-        let d = b.sinh().powi(2) + a.sin().powi(2);
+        // Two transcendental calls: the double angles from sin a, cos a, sinh b (as in the
+        // kernel), and every series term from three-term recurrences in q (k_q r = q (2a, 2b)),
+        // where each term took three calls (the field evaluation's hot path).
+        let (sa, ca) = a.sin_cos();
+        let shb = b.sinh();
+        let d = shb * shb + sa * sa;
         let (s2a, c2a, sh2b, ch2b) = (
-            (2.0 * a).sin(),
-            (2.0 * a).cos(),
-            (2.0 * b).sinh(),
-            (2.0 * b).cosh(),
+            2.0 * sa * ca,
+            1.0 - 2.0 * sa * sa,
+            2.0 * shb * (1.0 + shb * shb).sqrt(),
+            1.0 + 2.0 * shb * shb,
         );
         let h = PI / (4.0 * p * p * d * d);
         let mut grad = [
@@ -159,15 +164,20 @@ impl Green {
             -h * s2a * sh2b,
             h * (2.0 * d * ch2b - sh2b * sh2b) - 1.0 / (p * self.ly),
         ];
+        // (cos, sin)(q 2a) and (cosh, sinh)(q 2b) at q and q - 1.
+        let (mut cx, mut cx_prev, mut sx, mut sx_prev) = (c2a, 1.0, s2a, 0.0);
+        let (mut chy, mut chy_prev, mut shy, mut shy_prev) = (ch2b, 1.0, sh2b, 0.0);
         for &(k, c) in &self.series {
-            let (sx, cx) = (k * rx).sin_cos();
-            let (shy, chy) = ((k * ry).sinh(), (k * ry).cosh());
             let f = 2.0 / p * c;
             grad[0] += f * k * sx * chy;
             grad[1] -= f * k * cx * shy;
             hess[0] += f * k * k * cx * chy;
             hess[1] += f * k * k * sx * shy;
             hess[2] -= f * k * k * cx * chy;
+            (cx, cx_prev) = (2.0 * c2a * cx - cx_prev, cx);
+            (sx, sx_prev) = (2.0 * c2a * sx - sx_prev, sx);
+            (chy, chy_prev) = (2.0 * ch2b * chy - chy_prev, chy);
+            (shy, shy_prev) = (2.0 * ch2b * shy - shy_prev, shy);
         }
         (grad, hess)
     }
