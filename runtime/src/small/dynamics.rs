@@ -19,7 +19,10 @@
 //! ($A \to A\sqrt{\Delta/CA\cdot A}$, then $\dot A$ projected in the $T$-metric onto
 //! $(CA)^T\dot A = 0$); the drifts reported are measured before each projection.
 //!
-//! Events, located on the 7th-order dense output by Brent's method:
+//! The integrator is DOP853 or, at large N, the Gauss-Legendre collocation, chosen by
+//! [`crate::small::stepper`]. Events, located by Brent's method on the integrator's dense output
+//! (DOP853's of order 7; for Gauss-Legendre its quintic Hermite interpolant, then polished by
+//! exact steps to the root):
 //! * $t_p$: the first local minimum of $E^p_{sh} = V A\cdot A$ after $E^p_{sh}$ has fallen below
 //!   $(E(0) + \pi^2\Delta)/2$ (so round-off wiggles at the start never count);
 //! * the first maximum of $y(1/2, t)$ with $y(1/2, t) > y(1/2, 0)$.

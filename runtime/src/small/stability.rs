@@ -197,9 +197,9 @@ impl Spectrum {
             .collect();
         // The parity blocks are independent: from N = 128 solved on two threads (each block by
         // one, collected in block order, so the spectrum does not depend on the scheduling).
-        // Scoped OS threads, not rayon's pool: a solve may be called from a task that is itself
-        // on the pool and blocked (a Python callback of check_claim waiting for the GIL), where a
-        // nested par_iter would wait for ever for a free worker.
+        // Scoped OS threads, not rayon's pool: with a par_iter here, CI's pytest hung in
+        // check_claim, whose Python callbacks call the stability solve from the registry's
+        // rayon tasks; with scoped threads it passes.
         let parts = blocks(&c_full);
         let solve = |idx: &[usize]| {
             let t = m.t().select_rows(idx).select_columns(idx);
