@@ -348,6 +348,7 @@ fn report(
     rows.extend([
         ("constraint drift", num(summary.constraint_drift)),
         ("steps", summary.steps.to_string()),
+        ("integrator", summary.integrator.to_string()),
     ]);
     for (k, v) in rows {
         t.push(vec![k.into(), v]);
