@@ -95,18 +95,12 @@ struct Tableau {
 }
 
 impl Tableau {
-    /// The nodes are those of the $s$-point Gauss-Legendre rule (`gauss_quad`), and
+    /// The nodes are those of the $s$-point Gauss-Legendre rule on $[0, 1]$ (the project's
+    /// `fields::unit_rule`), and
     /// $a_{ij} = \int_0^{c_i}\ell_j$ with $\ell_j$ the Lagrange basis on the nodes, integrated
     /// exactly by the same rule on $[0, c_i]$.
     fn new(s: usize) -> Tableau {
-        let rule = gauss_quad::GaussLegendre::new(
-            std::num::NonZeroUsize::new(s).unwrap_or(std::num::NonZeroUsize::MIN),
-        )
-        .as_node_weight_pairs()
-        .iter()
-        .map(|&(t, w)| (0.5 * (t + 1.0), 0.5 * w))
-        .collect::<Vec<_>>();
-        let mut rule = rule;
+        let mut rule = crate::small::fields::unit_rule(s);
         rule.sort_by(|x, y| x.0.total_cmp(&y.0));
         let c: Vec<f64> = rule.iter().map(|r| r.0).collect();
         let b: Vec<f64> = rule.iter().map(|r| r.1).collect();
@@ -116,31 +110,24 @@ impl Tableau {
                 .map(|m| (t - c[m]) / (c[j] - c[m]))
                 .product::<f64>()
         };
-        let mut a = vec![0.0; s * s];
-        for i in 0..s {
-            for j in 0..s {
-                a[i * s + j] = rule
-                    .iter()
-                    .map(|&(t, w)| c[i] * w * lagrange(j, c[i] * t))
-                    .sum();
-            }
-        }
-        let mut aa = vec![0.0; s * s];
-        for i in 0..s {
-            for j in 0..s {
-                aa[i * s + j] = (0..s).map(|m| a[i * s + m] * a[m * s + j]).sum();
-            }
-        }
-        let ainv = nalgebra::DMatrix::from_row_slice(s, s, &a)
+        let am = nalgebra::DMatrix::from_fn(s, s, |i, j| {
+            rule.iter()
+                .map(|&(t, w)| c[i] * w * lagrange(j, c[i] * t))
+                .sum::<f64>()
+        });
+        let ainv = am
+            .clone()
             .try_inverse()
-            .map(|m| (0..s * s).map(|x| m[(x / s, x % s)]).collect())
-            .unwrap_or_else(|| vec![f64::NAN; s * s]);
-        let d: Vec<f64> = (0..s)
-            .map(|j| (0..s).map(|i| b[i] * ainv[i * s + j]).sum())
-            .collect();
-        let e: Vec<f64> = (0..s)
-            .map(|j| (0..s).map(|i| d[i] * ainv[i * s + j]).sum())
-            .collect();
+            .unwrap_or_else(|| nalgebra::DMatrix::from_element(s, s, f64::NAN));
+        let bt = nalgebra::RowDVector::from_row_slice(&b);
+        let (dt, aa) = (&bt * &ainv, &am * &am);
+        let et = &dt * &ainv;
+        let row_major = |m: &nalgebra::DMatrix<f64>| -> Vec<f64> {
+            (0..s * s).map(|x| m[(x / s, x % s)]).collect()
+        };
+        let (a, aa, ainv) = (row_major(&am), row_major(&aa), row_major(&ainv));
+        let d: Vec<f64> = dt.iter().copied().collect();
+        let e: Vec<f64> = et.iter().copied().collect();
         Tableau {
             s,
             c,

@@ -98,31 +98,19 @@ impl Green {
         let d = shb * shb + sa * sa;
         let mut g =
             (4.0 * d).ln() / (4.0 * PI) - ry * ry / (2.0 * p * self.ly) - self.ly / (12.0 * p);
-        let (c1, h1) = (1.0 - 2.0 * sa * sa, 1.0 + 2.0 * shb * shb);
-        let (s1, sh1) = if GRAD {
-            (2.0 * sa * ca, 2.0 * shb * (1.0 + shb * shb).sqrt())
-        } else {
-            (0.0, 0.0)
-        };
+        let [c1, s1, h1, sh1] = double_angles(sa, ca, shb);
         let mut grad = if GRAD {
             [s1 / (4.0 * p * d), sh1 / (4.0 * p * d) - ry / (p * self.ly)]
         } else {
             [0.0; 2]
         };
-        // (cos, sin)(q 2a) and (cosh, sinh)(q 2b) at q and q - 1.
-        let (mut c, mut c_prev, mut s, mut s_prev) = (c1, 1.0, s1, 0.0);
-        let (mut h, mut h_prev, mut sh, mut sh_prev) = (h1, 1.0, sh1, 0.0);
         let (mut sum, mut gx, mut gy) = (0.0, 0.0, 0.0);
-        for &(k, coef) in &self.series {
+        for (&(k, coef), [c, s, h, sh]) in self.series.iter().zip(harmonics([c1, s1, h1, sh1])) {
             sum += coef * c * h;
             if GRAD {
                 gx += coef * k * s * h;
                 gy += coef * k * c * sh;
-                (s, s_prev) = (2.0 * c1 * s - s_prev, s);
-                (sh, sh_prev) = (2.0 * h1 * sh - sh_prev, sh);
             }
-            (c, c_prev) = (2.0 * c1 * c - c_prev, c);
-            (h, h_prev) = (2.0 * h1 * h - h_prev, h);
         }
         g -= 2.0 / p * sum;
         if GRAD {
@@ -148,12 +136,7 @@ impl Green {
         let (sa, ca) = a.sin_cos();
         let shb = b.sinh();
         let d = shb * shb + sa * sa;
-        let (s2a, c2a, sh2b, ch2b) = (
-            2.0 * sa * ca,
-            1.0 - 2.0 * sa * sa,
-            2.0 * shb * (1.0 + shb * shb).sqrt(),
-            1.0 + 2.0 * shb * shb,
-        );
+        let [c2a, s2a, ch2b, sh2b] = double_angles(sa, ca, shb);
         let h = PI / (4.0 * p * p * d * d);
         let mut grad = [
             s2a / (4.0 * p * d),
@@ -164,23 +147,45 @@ impl Green {
             -h * s2a * sh2b,
             h * (2.0 * d * ch2b - sh2b * sh2b) - 1.0 / (p * self.ly),
         ];
-        // (cos, sin)(q 2a) and (cosh, sinh)(q 2b) at q and q - 1.
-        let (mut cx, mut cx_prev, mut sx, mut sx_prev) = (c2a, 1.0, s2a, 0.0);
-        let (mut chy, mut chy_prev, mut shy, mut shy_prev) = (ch2b, 1.0, sh2b, 0.0);
-        for &(k, c) in &self.series {
+        for (&(k, c), [cx, sx, chy, shy]) in
+            self.series.iter().zip(harmonics([c2a, s2a, ch2b, sh2b]))
+        {
             let f = 2.0 / p * c;
             grad[0] += f * k * sx * chy;
             grad[1] -= f * k * cx * shy;
             hess[0] += f * k * k * cx * chy;
             hess[1] += f * k * k * sx * shy;
             hess[2] -= f * k * k * cx * chy;
-            (cx, cx_prev) = (2.0 * c2a * cx - cx_prev, cx);
-            (sx, sx_prev) = (2.0 * c2a * sx - sx_prev, sx);
-            (chy, chy_prev) = (2.0 * ch2b * chy - chy_prev, chy);
-            (shy, shy_prev) = (2.0 * ch2b * shy - shy_prev, shy);
         }
         (grad, hess)
     }
+}
+
+/// $(\cos 2a, \sin 2a, \cosh 2b, \sinh 2b)$ from $\sin a$, $\cos a$, $\sinh b$, without the
+/// cancellation of $\cosh 2b - \cos 2a$ for the close node pairs.
+fn double_angles(sa: f64, ca: f64, shb: f64) -> [f64; 4] {
+    [
+        1.0 - 2.0 * sa * sa,
+        2.0 * sa * ca,
+        1.0 + 2.0 * shb * shb,
+        2.0 * shb * (1.0 + shb * shb).sqrt(),
+    ]
+}
+
+/// $(\cos, \sin)(2qa)$ and $(\cosh, \sinh)(2qb)$ for $q = 1, 2, \dots$ from their values at
+/// $q = 1$ by the three-term recurrences $f_{q+1} = 2f_1f_q - f_{q-1}$ (cos, cosh of $2a$, $2b$
+/// as the factor): the series terms $k_q r = q\,(2a, 2b)$ of the kernel and its derivatives
+/// without a transcendental call each.
+fn harmonics(first: [f64; 4]) -> impl Iterator<Item = [f64; 4]> {
+    let [c1, _, h1, _] = first;
+    let (mut now, mut prev) = (first, [1.0, 0.0, 1.0, 0.0]);
+    std::iter::from_fn(move || {
+        let out = now;
+        let factor = [c1, c1, h1, h1];
+        let next: [f64; 4] = std::array::from_fn(|i| 2.0 * factor[i] * now[i] - prev[i]);
+        (prev, now) = (now, next);
+        Some(out)
+    })
 }
 
 /// Kress' sigmoid grading of order `p` on $[0, 2\pi]$ and its derivative.
@@ -393,9 +398,11 @@ impl Panels {
                 let (xi, xj) = (x[i], x[j]);
                 let ry = self.green.wrap(xi.1 - xj.1);
                 let (si, ci) = pair(i, j, true);
+                // The direct term's (sin a, cos a), once per pair (none on the diagonal).
+                let direct_sc = (i != j).then(|| pair(i, j, false));
                 // sinh b likewise, where both sines are >= 1e-2: there D = sinh^2 b + sin^2 a
                 // is held by sin^2 a and sinh b's ~2 ulp absolute error moves it below 1e-14.
-                let far = si.abs() >= 1e-2 && (i == j || pair(i, j, false).0.abs() >= 1e-2);
+                let far = si.abs() >= 1e-2 && direct_sc.is_none_or(|(sd, _)| sd.abs() >= 1e-2);
                 let shb = if far && ry == xi.1 - xj.1 {
                     let ((shi, chi), (shj, chj)) = (hyp[i], hyp[j]);
                     shi * chj - chi * shj
@@ -404,12 +411,9 @@ impl Panels {
                 };
                 match gradients.as_deref_mut() {
                     None => {
-                        let direct = if i == j {
-                            0.0
-                        } else {
-                            let (sd, cd) = pair(i, j, false);
+                        let direct = direct_sc.map_or(0.0, |(sd, cd)| {
                             self.green.kernel_of::<false>(sd, cd, shb, ry).0
-                        };
+                        });
                         let v = h * (direct - self.green.kernel_of::<false>(si, ci, shb, ry).0);
                         a[(i, j)] += v;
                         if i != j {
@@ -417,12 +421,9 @@ impl Panels {
                         }
                     }
                     Some(g) => {
-                        let (direct, gd) = if i == j {
-                            (0.0, [0.0; 2])
-                        } else {
-                            let (sd, cd) = pair(i, j, false);
+                        let (direct, gd) = direct_sc.map_or((0.0, [0.0; 2]), |(sd, cd)| {
                             self.green.kernel_of::<true>(sd, cd, shb, ry)
-                        };
+                        });
                         let (image, gi) = self.green.kernel_of::<true>(si, ci, shb, ry);
                         let v = h * (direct - image);
                         a[(i, j)] += v;

@@ -598,8 +598,10 @@ pub fn simulate_with_losses(
             _ => Method::Explicit,
         }
     } else {
-        let f0 = model.fx(&y[..n], &y[n..2 * n]);
-        stepper::choose(options.method, &model.stiffness_at(f0), sigma, options.rtol)
+        // The stiffness the implicit method would factor first (its Jacobian at the start).
+        let blocks =
+            crate::gauss_legendre::SecondOrder::stiffness(&mut model, &y[..n], &y[n..2 * n]);
+        stepper::choose(options.method, &blocks, sigma, options.rtol)
     };
     let mut solver = Stepper::new(
         method,
