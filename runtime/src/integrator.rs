@@ -53,6 +53,9 @@ pub struct Dop853 {
     y: Vec<f64>,
     ynew: Vec<f64>,
     ytmp: Vec<f64>,
+    /// Scratch for the stage combinations.
+    acc: Vec<f64>,
+    acc2: Vec<f64>,
     k: Vec<Vec<f64>>,
     cont: Vec<Vec<f64>>,
     fac_old: f64,
@@ -96,6 +99,8 @@ impl Dop853 {
             y: y0.to_vec(),
             ynew: vec![0.0; n],
             ytmp: vec![0.0; n],
+            acc: vec![0.0; n],
+            acc2: vec![0.0; n],
             k: vec![vec![0.0; n]; 16],
             cont: vec![vec![0.0; n]; 8],
             fac_old: 1e-4,
@@ -173,13 +178,9 @@ impl Dop853 {
 
     /// Stage `s` (0-based, `s >= 1`): $k_s = f(y + h\sum_j a_{s+1,j}k_j)$.
     fn stage(&mut self, f: &mut impl System, s: usize, h: f64) {
-        let row = A[s - 1];
-        for i in 0..self.n {
-            let mut acc = 0.0;
-            for (j, a) in row.iter().enumerate() {
-                acc += a * self.k[j][i];
-            }
-            self.ytmp[i] = self.y[i] + h * acc;
+        combine(&mut self.acc, &self.k, A[s - 1]);
+        for ((t, y), a) in self.ytmp.iter_mut().zip(&self.y).zip(&self.acc) {
+            *t = y + h * a;
         }
         f.rhs(&self.ytmp, &mut self.k[s]);
     }
@@ -214,13 +215,10 @@ impl Dop853 {
             self.evaluations += 11;
             // 8th-order solution and the two error estimates.
             let (mut err, mut err2) = (0.0, 0.0);
+            combine(&mut self.acc, &self.k, &B);
+            combine(&mut self.acc2, &self.k, &E);
             for i in 0..n {
-                let mut bsum = 0.0;
-                let mut e5 = 0.0;
-                for j in 0..12 {
-                    bsum += B[j] * self.k[j][i];
-                    e5 += E[j] * self.k[j][i];
-                }
+                let (bsum, e5) = (self.acc[i], self.acc2[i]);
                 let e3 =
                     bsum - BHH[0] * self.k[0][i] - BHH[1] * self.k[8][i] - BHH[2] * self.k[11][i];
                 self.ynew[i] = self.y[i] + h * bsum;
@@ -268,12 +266,9 @@ impl Dop853 {
                 }
                 self.evaluations += 3;
                 for (r, d) in D.iter().enumerate() {
-                    for i in 0..n {
-                        let mut acc = 0.0;
-                        for (j, dj) in d.iter().enumerate() {
-                            acc += dj * self.k[j][i];
-                        }
-                        self.cont[4 + r][i] = h * acc;
+                    combine(&mut self.acc, &self.k, d);
+                    for (c, a) in self.cont[4 + r].iter_mut().zip(&self.acc) {
+                        *c = h * a;
                     }
                 }
                 self.k.swap(0, 12);
@@ -311,6 +306,19 @@ impl Dop853 {
         self.y.copy_from_slice(y);
         f.rhs(&self.y, &mut self.k[0]);
         self.evaluations += 1;
+    }
+}
+
+/// `out[i] = sum_j coef[j] k[j][i]`, summed in j order from 0.0 for every i (the order of
+/// dop853.f's loops, so bit for bit the same), one stage vector at a time: the j-inner loop
+/// over i read the stages with a stride and did not vectorize (it was 60% of a run with the
+/// 760 states of the Stokes layers' memory).
+fn combine(out: &mut [f64], k: &[Vec<f64>], coef: &[f64]) {
+    out.fill(0.0);
+    for (kj, c) in k.iter().zip(coef) {
+        for (o, v) in out.iter_mut().zip(kj) {
+            *o += c * v;
+        }
     }
 }
 
