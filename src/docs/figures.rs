@@ -55,16 +55,10 @@ fn run(n: usize, lambda: f64, ratio: f64, until: Until) -> Result<Vec<Sample>, E
 }
 
 /// The nonlinear runs at Delta = 0.01, L_y = 2 that several figures show, each computed once
-/// per `docs` run: owned by [`all`] and passed to the figures that need them (no global state),
-/// keyed by the run's parameters.
-#[derive(Default)]
-struct NonlinearRuns {
-    runs: std::cell::RefCell<Vec<(RunKey, finite::dynamics::Run)>>,
-}
-
-/// (lambda, v_du(0)/v_cr, stop rule, recorded): the parameters that decide a run.
-#[derive(Clone, Copy, PartialEq)]
-struct RunKey(f64, f64, Until, bool);
+/// per process by [`finite::dynamics::simulate_once`] (so the figures share them with each
+/// other and with the claims registry's FIN-3..5, which `docs` runs beside them: the first
+/// caller of a run computes it on its own thread, a concurrent one waits for it).
+struct NonlinearRuns;
 
 impl NonlinearRuns {
     /// The run at v_du(0) = `ratio` v_cr (recorded with `record`), at the coarse resolution.
@@ -75,23 +69,26 @@ impl NonlinearRuns {
         until: Until,
         record: bool,
     ) -> Result<finite::dynamics::Run, Error> {
-        let key = RunKey(lambda, ratio, until, record);
-        if let Some((_, r)) = self.runs.borrow().iter().find(|(k, _)| *k == key) {
-            return Ok(r.clone());
-        }
         let options = finite::dynamics::Options {
             until,
             record,
             ..finite::dynamics::Options::default()
         };
-        let run = finite::dynamics::simulate(
+        finite::dynamics::simulate_once(
             Chamber::new(lambda, LY)?,
             InitialVolume::from_ratio(excess(), ratio)?,
             finite::dynamics::Resolution::COARSE,
             options,
-        )?;
-        self.runs.borrow_mut().push((key, run.clone()));
-        Ok(run)
+        )
+    }
+
+    /// Compute these runs `(lambda, ratio, until, record)` on rayon's threads (each whole on one
+    /// thread) before a figure reads them in its own order; errors surface at the reading.
+    fn prefetch(&self, runs: &[(f64, f64, Until, bool)]) {
+        use rayon::prelude::*;
+        runs.par_iter().with_max_len(1).for_each(|&(l, r, u, rec)| {
+            let _ = self.get(l, r, u, rec);
+        });
     }
 
     /// The run to 1.3 times its first maximum of y(1/2, t), recorded.
@@ -99,6 +96,15 @@ impl NonlinearRuns {
         let first = self.get(lambda, 0.01, Until::FirstMax, false)?.summary;
         let t = first.midpoint_max_t.unwrap_or(first.t_end) * 1.3;
         Ok(self.get(lambda, 0.01, Until::Time(t), true)?.samples)
+    }
+
+    /// [`NonlinearRuns::past_first_max`] for these `lambdas` on rayon's threads, each whole on
+    /// one thread (errors surface at the reading).
+    fn prefetch_past_first_max(&self, lambdas: &[f64]) {
+        use rayon::prelude::*;
+        lambdas.par_iter().with_max_len(1).for_each(|&l| {
+            let _ = self.past_first_max(l);
+        });
     }
 }
 
@@ -164,10 +170,10 @@ fn field_fig(file: String, label: &'static str, caption: String, map: FieldMap) 
 pub fn all() -> Result<Vec<Figure>, Error> {
     use rayon::prelude::*;
     type Group = fn() -> Result<Vec<Figure>, Error>;
-    // The figures without nonlinear runs, each group on its own rayon task, beside the ones
-    // that share the nonlinear runs' cache (one thread, in order). Each figure is computed by
-    // one thread and the list keeps its order, so the output does not depend on scheduling.
-    let independent: [Group; 8] = [
+    // Every group on its own rayon task, those with nonlinear runs too (they share the runs
+    // through NonlinearRuns). Each figure is computed by one thread and the list keeps its
+    // order, so the output does not depend on the scheduling.
+    let groups: [Group; 13] = [
         static_evolution,
         || Ok(vec![sigma_second()?]),
         eigenfunctions_second,
@@ -176,28 +182,20 @@ pub fn all() -> Result<Vec<Figure>, Error> {
         || Ok(vec![compressibility_figure()?]),
         sigma_first,
         || fields_figure(About::First),
+        || midpoint(&NonlinearRuns),
+        || energies(&NonlinearRuns),
+        || peak_time(&NonlinearRuns),
+        || pressure_volume(&NonlinearRuns),
+        || Ok(vec![sheet_pressure(&NonlinearRuns)?]),
     ];
-    let (first, second) = rayon::join(
-        || {
-            independent
-                .par_iter()
-                .map(|g| g())
-                .collect::<Result<Vec<Vec<Figure>>, Error>>()
-        },
-        || -> Result<Vec<Figure>, Error> {
-            let runs = NonlinearRuns::default();
-            let mut out = Vec::new();
-            out.extend(midpoint(&runs)?);
-            out.extend(energies(&runs)?);
-            out.extend(peak_time(&runs)?);
-            out.extend(pressure_volume(&runs)?);
-            out.push(sheet_pressure(&runs)?);
-            Ok(out)
-        },
-    );
-    let mut out: Vec<Figure> = first?.into_iter().flatten().collect();
-    out.extend(second?);
-    Ok(out)
+    Ok(groups
+        .par_iter()
+        .with_max_len(1)
+        .map(|g| g())
+        .collect::<Result<Vec<Vec<Figure>>, Error>>()?
+        .into_iter()
+        .flatten()
+        .collect())
 }
 
 fn static_evolution() -> Result<Vec<Figure>, Error> {
@@ -806,6 +804,7 @@ fn sigma_first() -> Result<Vec<Figure>, Error> {
 
 fn midpoint(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
     let mut out = Vec::new();
+    runs.prefetch_past_first_max(&[100.0, 0.1]);
     for (tag, lambda) in [("a", 100.0), ("b", 0.1)] {
         let sigma = stability::growth_rate_n2(lambda, LY);
         let mut series = Vec::new();
@@ -902,6 +901,7 @@ fn midpoint(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
 
 fn energies(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
     let mut out = Vec::new();
+    runs.prefetch_past_first_max(&[10.0, 0.1]);
     for (tag, lambda) in [("a", 10.0), ("b", 0.1)] {
         let sigma = stability::growth_rate_n2(lambda, LY);
         let first = run(2, lambda, 0.01, Until::FirstMax)?;
@@ -954,6 +954,12 @@ fn energies(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
         .collect();
     let (mut sk, mut sf, mut nk, mut nf) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let scale = 3.0 * PI * PI * DELTA;
+    let wanted: Vec<_> = lambdas
+        .iter()
+        .step_by(5)
+        .map(|&l| (l, 0.01, Until::Peak, false))
+        .collect();
+    runs.prefetch(&wanted);
     for &l in lambdas.iter().step_by(5) {
         let m = mm(2, 1, l, LY)?;
         let (s, _) = simulate(
@@ -992,6 +998,18 @@ fn energies(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
 fn peak_time(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
     let lambdas = logspace(1e-3, 1e3, 25);
     let vcr = statics::v_critical(DELTA);
+    let ratios = logspace(1e-4, 1e-1, 13);
+    let mut wanted: Vec<_> = [1e-2, 1e-4]
+        .iter()
+        .flat_map(|&r| {
+            lambdas
+                .iter()
+                .step_by(4)
+                .map(move |&l| (l, r, Until::Peak, false))
+        })
+        .collect();
+    wanted.extend(ratios.iter().map(|&r| (100.0, r, Until::Peak, false)));
+    runs.prefetch(&wanted);
     let mut series = Vec::new();
     for (ratio, color) in [(1e-2, BLUE_), (1e-4, ORANGE_)] {
         let integral: Vec<(f64, f64)> = lambdas
@@ -1046,7 +1064,6 @@ fn peak_time(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
         ));
     }
     let a = fig("tp-vs-lambda-a.svg", "tp-vs-lambda", format!("sigma t_p against lambda, Delta = 0.01, L_y = 2: the integral of eq. sigma-tp-analytic (dashed), N = 2 simulations (circles) and the nonlinear model with its own finite-Delta sigma (triangles). {NONLINEAR_NOTE}"), Chart { title: "peak time against lambda".into(), x_label: "lambda".into(), y_label: "sigma t_p".into(), log_x: true, log_y: false, series, legend: Legend::MiddleRight, notes: Vec::new() });
-    let ratios = logspace(1e-4, 1e-1, 13);
     let (mut sims, mut fin) = (Vec::new(), Vec::new());
     for &r in &ratios {
         let m = mm(2, 1, 100.0, LY)?;
@@ -1096,6 +1113,18 @@ fn peak_time(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
 fn pressure_volume(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
     let mut out = Vec::new();
     let d = excess();
+    let lambdas = logspace(1e-3, 1e3, 61);
+    let mut wanted = vec![
+        (100.0, 0.01, Until::Peak, true),
+        (0.01, 0.01, Until::Peak, true),
+    ];
+    wanted.extend(
+        lambdas
+            .iter()
+            .step_by(5)
+            .map(|&l| (l, 0.01, Until::Peak, false)),
+    );
+    runs.prefetch(&wanted);
     for (tag, lambda) in [("a", 100.0), ("b", 0.01)] {
         let s = run(2, lambda, 0.01, Until::Peak)?;
         let dynamic: Vec<(f64, f64)> = s.iter().map(|x| (x.p_bar, x.v_du)).collect();
@@ -1130,7 +1159,6 @@ fn pressure_volume(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
             },
         ));
     }
-    let lambdas = logspace(1e-3, 1e3, 61);
     let closed: Vec<(f64, f64)> = lambdas
         .iter()
         .map(|&l| (l, -moderate::peak_pressure(DELTA, l, LY)))

@@ -48,12 +48,25 @@ fn nonlinear_run(
         record,
         ..dynamics::Options::default()
     };
-    dynamics::simulate(
+    dynamics::simulate_once(
         Chamber::new(lambda, 2.0)?,
         v0,
         dynamics::Resolution::COARSE,
         options,
     )
+}
+
+/// Compute these runs `(lambda, v_du(0)/v_cr, until, record)` on rayon's threads, each whole
+/// on one thread, into the cache of [`dynamics::simulate_once`] (which the figures share); the
+/// claim then reads them in its own order, so its entries do not depend on the scheduling.
+/// A run's error is cached too and surfaces where the claim reads it.
+fn prefetch(runs: &[(f64, f64, Until, bool)]) {
+    use rayon::prelude::*;
+    runs.par_iter()
+        .with_max_len(1)
+        .for_each(|&(lambda, ratio, until, record)| {
+            let _ = nonlinear_run(lambda, ratio, until, record);
+        });
 }
 
 /// c of eq. scaling-sigma-tp fitted with slope 1 (least squares in ln c) to nonlinear
@@ -65,6 +78,11 @@ fn fin3(_: &Case) -> Result<Vec<Entry>, Error> {
     // the finite-Delta rate of the same basis (FIN-3) and with eq. growth-rate-2nd-app (FIN-3b,
     // the sigma of panel (a)).
     let sigma_n2 = crate::small::stability::growth_rate_n2(100.0, 2.0);
+    let runs: Vec<_> = ratios
+        .iter()
+        .map(|&r| (100.0, r, Until::Peak, false))
+        .collect();
+    prefetch(&runs);
     let (mut fin, mut n2) = (Vec::new(), Vec::new());
     for &r in &ratios {
         let s = nonlinear(100.0, r, Until::Peak)?;
@@ -94,6 +112,10 @@ fn fin3(_: &Case) -> Result<Vec<Entry>, Error> {
 /// the nonlinear model, lambda = 100 and 0.1, v_du(0) = 0.01 v_cr.
 fn fin4(_: &Case) -> Result<Vec<Entry>, Error> {
     let mut out = Vec::new();
+    prefetch(&[
+        (100.0, 0.01, Until::FirstMax, false),
+        (0.1, 0.01, Until::FirstMax, false),
+    ]);
     for lambda in [100.0, 0.1] {
         let fin = nonlinear(lambda, 0.01, Until::FirstMax)?;
         let two = sim(
@@ -126,6 +148,11 @@ fn fin4(_: &Case) -> Result<Vec<Entry>, Error> {
 fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
     let mut out = Vec::new();
     let scale = 3.0 * PI * PI * NONLINEAR_DELTA;
+    let runs: Vec<_> = LAMBDAS
+        .iter()
+        .map(|&l| (l, 0.01, Until::Peak, true))
+        .collect();
+    prefetch(&runs);
     for &lambda in &LAMBDAS {
         let run = nonlinear_run(lambda, 0.01, Until::Peak, true)?;
         let s = &run.summary;

@@ -62,10 +62,12 @@
 
 mod equilibrium;
 mod model;
+mod once;
 mod stepper;
 
 pub use crate::finite::resolution::Resolution;
 pub use model::{Evaluation, FluidTerms, Model};
+pub use once::simulate_once;
 use stepper::{hermite, locate, rk4, sample, Point};
 
 use super::statics::Elastica;

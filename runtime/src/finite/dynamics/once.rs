@@ -1,0 +1,110 @@
+//! Nonlinear runs computed once per process: [`simulate_once`].
+//!
+//! The claims registry (FIN-3..5) and the documentation's figures run the same nonlinear runs
+//! (Delta = 0.01, L_y = 2, the coarse resolution), a second each; `fluttering docs` computes
+//! both side by side. A run is a deterministic function of its parameters, so a cache keyed by
+//! all of them is invisible in the results: the first caller computes the run on its own thread
+//! (bit for bit what [`super::simulate`] returns) and a concurrent caller with the same key
+//! waits for it instead of computing it again. Errors are cached like results.
+//!
+//! Only callers that name this function use the cache (the registry's fixed runs and the
+//! figures: a few dozen runs, each a summary and at most a few thousand samples); a key with a
+//! NaN never equals itself and is computed each time.
+
+use super::{simulate, Resolution, Run};
+use crate::run::Options;
+use crate::{Chamber, Error, InitialVolume};
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// Everything that decides a run.
+#[derive(Clone, Copy, PartialEq)]
+struct Key {
+    chamber: Chamber,
+    v0: InitialVolume,
+    res: Resolution,
+    options: Options,
+}
+
+type Cell = Arc<OnceLock<Result<Run, Error>>>;
+
+static RUNS: Mutex<Vec<(Key, Cell)>> = Mutex::new(Vec::new());
+
+/// [`simulate`], computed at most once per process for each set of parameters.
+pub fn simulate_once(
+    chamber: Chamber,
+    v0: InitialVolume,
+    res: Resolution,
+    options: Options,
+) -> Result<Run, Error> {
+    let key = Key {
+        chamber,
+        v0,
+        res,
+        options,
+    };
+    let cell = {
+        // A poisoned lock only means another caller panicked while holding it; the list
+        // itself is always whole (one push), so it is used as it is.
+        let mut runs = RUNS.lock().unwrap_or_else(|p| p.into_inner());
+        match runs.iter().find(|(k, _)| *k == key) {
+            Some((_, cell)) => Arc::clone(cell),
+            None => {
+                let cell = Cell::default();
+                runs.push((key, Arc::clone(&cell)));
+                cell
+            }
+        }
+    };
+    cell.get_or_init(|| simulate(chamber, v0, res, options))
+        .clone()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Excess;
+
+    #[test]
+    fn the_cached_run_is_the_run() {
+        let res = Resolution {
+            modes: 6,
+            panels: 32,
+            grid: 32,
+        };
+        let chamber = Chamber::new(100.0, 2.0).unwrap();
+        let v0 = InitialVolume::from_ratio(Excess::new(0.01).unwrap(), 0.01).unwrap();
+        let options = Options {
+            until: crate::run::Until::Time(0.05),
+            ..Options::default()
+        };
+        let direct = simulate(chamber, v0, res, options).unwrap();
+        // Two threads at once: one computes, the other waits; both get the same bits.
+        let (a, b) = std::thread::scope(|s| {
+            let a = s.spawn(|| simulate_once(chamber, v0, res, options).unwrap());
+            let b = s.spawn(|| simulate_once(chamber, v0, res, options).unwrap());
+            (a.join().unwrap(), b.join().unwrap())
+        });
+        for run in [&a, &b] {
+            assert_eq!(run.summary.steps, direct.summary.steps);
+            assert_eq!(
+                run.summary.energy_drift.to_bits(),
+                direct.summary.energy_drift.to_bits()
+            );
+            assert_eq!(run.summary.t_end.to_bits(), direct.summary.t_end.to_bits());
+        }
+        // Other parameters are another run.
+        let later = Options {
+            until: crate::run::Until::Time(0.06),
+            ..options
+        };
+        let c = simulate_once(chamber, v0, res, later).unwrap();
+        assert!(c.summary.steps > direct.summary.steps);
+        // Errors are returned (and cached) as errors.
+        let bad = Options {
+            dt: Some(-1.0),
+            ..options
+        };
+        assert!(simulate_once(chamber, v0, res, bad).is_err());
+        assert!(simulate_once(chamber, v0, res, bad).is_err());
+    }
+}
