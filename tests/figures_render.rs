@@ -2,7 +2,9 @@
 //! drawn by resvg (pure Rust, no system libraries) into a pixmap at its nominal size, and the
 //! drawing must put ink on the page: enough non-white pixels that a figure whose data failed to
 //! draw (NaN coordinates, an empty series, a placeholder) is caught. Text needs fonts, which
-//! this test does not load: it checks the drawing, not the labels.
+//! this test does not load: it checks the drawing, not the labels. The field maps' colours are
+//! one embedded PNG image (two where the field jumps at y = 0): resvg must decode and draw it,
+//! so their coloured share of the page is bounded below too.
 
 fn figures() -> Vec<std::path::PathBuf> {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/figures");
@@ -52,5 +54,26 @@ fn every_figure_renders_with_ink() {
             path.display(),
             100.0 * share
         );
+        if String::from_utf8_lossy(&data).contains("<image ") {
+            // Coloured, not grey: the colour maps' pixels (axes, text, arrows are grey, black
+            // or white; the diverging map's centre is grey and not counted).
+            let coloured = pixmap
+                .pixels()
+                .iter()
+                .filter(|p| {
+                    let (r, g, b) = (p.red() as i32, p.green() as i32, p.blue() as i32);
+                    (r - g).abs() + (g - b).abs() + (r - b).abs() > 60
+                })
+                .count();
+            let share = coloured as f64 / (size.width() * size.height()) as f64;
+            // Measured: 24% (pressure-1st-mode, the most grey) to 58% of the page; without the
+            // image (a renderer that skipped it) only the colour bar, 7%.
+            assert!(
+                share > 0.15,
+                "{}: the field's image drew only {:.2}% of the page in colour",
+                path.display(),
+                100.0 * share
+            );
+        }
     }
 }

@@ -460,7 +460,7 @@ fn eigenfunctions_second() -> Result<Vec<Figure>, Error> {
             &format!("eigenfunctions-2nd-mode-{tag}.svg"),
             "eigenfunctions-2nd-mode",
             format!("Unstable eigenfunction about the second mode, lambda = {lambda}, L_y = 2, normalized y_hat(1/2) = 1; circles: the finite-Delta model (Delta = 0.01, elastica base state, boundary-integral fluid, Rayleigh-Ritz), y_hat against the arclength s{}.", if lambda < 1.0 { "; squares: the linear-in-p part of eq. asym-branch-static-1 (LIN-6)" } else { "" }),
-            Chart { title: format!("eigenfunction about mode 2, lambda = {lambda}"), x_label: "x".into(), y_label: "y_hat(x)".into(), log_x: false, log_y: false, series, legend: Legend::UpperRight, notes: Vec::new() },
+            Chart { title: format!("eigenfunction about mode 2, lambda = {lambda}"), x_label: "x".into(), y_label: "y_hat(x)".into(), log_x: false, log_y: false, series, legend: Legend::LowerMiddle, notes: Vec::new() },
         ));
     }
     Ok(out)
@@ -480,28 +480,25 @@ fn fields_figure(about: About) -> Result<Vec<Figure>, Error> {
     let vel: Vec<f64> = mode.amplitudes.iter().map(|a| sigma * a).collect();
     let acc: Vec<f64> = mode.amplitudes.iter().map(|a| -mode.mu * a).collect();
     let (nx, ny) = (60, 120);
-    let pts = fields::grid(&c, LY, lambda, &vel, &acc, nx + 1, ny + 1);
-    let at = |i: usize, j: usize| &pts[j * (nx + 1) + i];
+    // The grid at half the cell size: the cells' centres are its odd points, never on y = 0
+    // (ny even), so every cell shows the field of its own strip (the average of a cell's
+    // corners mixed the two strips' values in the rows along the jump at y = 0).
+    let pts = fields::grid(&c, LY, lambda, &vel, &acc, 2 * nx + 1, 2 * ny + 1);
+    let at = |i: usize, j: usize| &pts[j * (2 * nx + 1) + i];
     let mut speed = Vec::with_capacity(nx * ny);
     let mut pressure = Vec::with_capacity(nx * ny);
     for j in 0..ny {
         for i in 0..nx {
-            let cells = [at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)];
-            speed.push(
-                cells
-                    .iter()
-                    .map(|p| (p.u * p.u + p.v * p.v).sqrt())
-                    .sum::<f64>()
-                    / 4.0,
-            );
-            pressure.push(cells.iter().map(|p| p.p).sum::<f64>() / 4.0);
+            let p = at(2 * i + 1, 2 * j + 1);
+            speed.push(p.u.hypot(p.v));
+            pressure.push(p.p);
         }
     }
     let vmax = speed.iter().cloned().fold(0.0, f64::max);
     let mut arrows = Vec::new();
     for j in (6..ny).step_by(12) {
         for i in (3..nx).step_by(6) {
-            let p = at(i, j);
+            let p = at(2 * i, 2 * j);
             let s = 0.07 / vmax;
             arrows.push((p.x, p.y, p.u * s, p.v * s));
         }
@@ -529,21 +526,21 @@ fn fields_figure(about: About) -> Result<Vec<Figure>, Error> {
             format!("flow-{tag}.svg"),
             if about == About::Second { "flow-pressures-2nd-mode" } else { "flow-pressure-1st-mode" },
             format!("Flow of the {label}-mode eigenfunction, Delta = 0.01, lambda = 0.1, L_y = 2, N = 8, normalized {norm}: speed |grad phi| (colour, range [{vlo:.3}, {vhi:.3}]) and direction (arrows); black: the base shape{beta}."),
-            FieldMap { title: format!("{label}-mode eigenfunction: flow (N = 8)"), bar_label: "|v| (nondim.)".into(), nx, ny, ly: LY, values: speed, arrows, curve: curve.clone(), symmetric: false },
+            FieldMap { title: format!("{label}-mode eigenfunction: flow (N = 8)"), bar_label: "|v| (nondim.)".into(), nx, ny, lx: 1.0, ly: LY, jump_at_zero: true, values: speed, arrows, curve: curve.clone(), symmetric: false },
         ),
         field_fig(
             format!("pressure-{tag}.svg"),
             if about == About::Second { "flow-pressures-2nd-mode" } else { "flow-pressure-1st-mode" },
             format!("Pressure of the same eigenfunction, p_i = -d(phi_i)/dt/lambda (range [-{pmax:.1}, {pmax:.1}]); black: the base shape. The small-amplitude fields are those of the linearization about the flat sheet (upper and lower strips meeting at y = 0), so the pressure jump sits on y = 0, not on the drawn base shape: the finite-Delta maps put it on the sheet."),
-            FieldMap { title: format!("{label}-mode eigenfunction: pressure (N = 8)"), bar_label: "p (nondim.)".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true },
+            FieldMap { title: format!("{label}-mode eigenfunction: pressure (N = 8)"), bar_label: "p (nondim.)".into(), nx, ny, lx: 1.0, ly: LY, jump_at_zero: true, values: pressure, arrows: Vec::new(), curve, symmetric: true },
         ),
     ])
 }
 
 /// The second-mode eigenfunction's flow and pressure at finite Delta = 0.1 (lambda = 0.1), from
 /// the boundary-integral fluid: cells within 0.02 of the sheet (about five panel lengths at 512
-/// panels, where the nodes' quadrature of the double layer is not resolved) and beyond
-/// x = L_x are blank.
+/// panels, where the nodes' quadrature of the double layer is not resolved) show the field
+/// just outside that band; the map covers the chamber [0, L_x].
 fn finite_fields_figure() -> Result<Vec<Figure>, Error> {
     use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
     let (delta, lambda) = (0.1, 0.1);
@@ -560,13 +557,14 @@ fn finite_fields_figure() -> Result<Vec<Figure>, Error> {
     )?;
     let spec = problem.at(lambda)?;
     let lx = 1.0 - delta;
-    let (nx, ny) = (60, 120);
+    // The chamber [0, L_x] in cells of the small-amplitude maps' size, 1/60.
+    let (nx, ny) = ((60.0 * lx).round() as usize, 120);
     let sheet = problem.sheet();
     let centers: Vec<(f64, f64)> = (0..ny)
         .flat_map(|j| {
             (0..nx).map(move |i| {
                 (
-                    (i as f64 + 0.5) / nx as f64,
+                    lx * (i as f64 + 0.5) / nx as f64,
                     -LY / 2.0 + LY * (j as f64 + 0.5) / ny as f64,
                 )
             })
@@ -674,14 +672,14 @@ fn finite_fields_figure() -> Result<Vec<Figure>, Error> {
         field_fig(
             "flow-2nd-mode-finite.svg".into(),
             "flow-pressures-2nd-mode",
-            format!("Flow of the second-mode eigenfunction at finite Delta = {delta} (elastica base state, boundary-integral fluid with 512 panels, Rayleigh-Ritz), lambda = {lambda}, L_y = 2, normalized y_hat(1/2) = 1: speed (colour, largest {vmax:.3}) and direction (arrows); sigma = {:.6}{beta}. Blank: beyond x = L_x = {lx}. Within 0.02 of the sheet, where the double layer's quadrature is not resolved, a cell shows the field 0.021 off the sheet on the line to its nearest sheet point (its own side); arrows that would reach that band or cross the sheet are left out.", spec.rate),
-            FieldMap { title: format!("finite Delta = {delta}: flow"), bar_label: "|v| (nondim.)".into(), nx, ny, ly: LY, values: speed, arrows, curve: curve.clone(), symmetric: false },
+            format!("Flow of the second-mode eigenfunction at finite Delta = {delta} (elastica base state, boundary-integral fluid with 512 panels, Rayleigh-Ritz), lambda = {lambda}, L_y = 2, normalized y_hat(1/2) = 1: speed (colour, largest {vmax:.3}) and direction (arrows); sigma = {:.6}{beta}. The chamber is [0, L_x = {lx}]. Within 0.02 of the sheet, where the double layer's quadrature is not resolved, a cell shows the field 0.021 off the sheet on the line to its nearest sheet point (its own side); arrows that would reach that band or cross the sheet are left out.", spec.rate),
+            FieldMap { title: format!("finite Delta = {delta}: flow"), bar_label: "|v| (nondim.)".into(), nx, ny, lx, ly: LY, jump_at_zero: false, values: speed, arrows, curve: curve.clone(), symmetric: false },
         ),
         field_fig(
             "pressure-2nd-mode-finite.svg".into(),
             "flow-pressures-2nd-mode",
             format!("Pressure of the same eigenfunction, p = -(sigma^2/lambda)[phi - phi(L_x/2, -L_y/2)] (range [-{pmax:.1}, {pmax:.1}])."),
-            FieldMap { title: format!("finite Delta = {delta}: pressure"), bar_label: "p (nondim.)".into(), nx, ny, ly: LY, values: pressure, arrows: Vec::new(), curve, symmetric: true },
+            FieldMap { title: format!("finite Delta = {delta}: pressure"), bar_label: "p (nondim.)".into(), nx, ny, lx, ly: LY, jump_at_zero: false, values: pressure, arrows: Vec::new(), curve, symmetric: true },
         ),
     ])
 }
@@ -930,13 +928,13 @@ fn energies(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
                 log_x: false,
                 log_y: false,
                 series: vec![
-                    Series::new("E_sh^p", pick(&|x| x.energies.sheet_potential), Style::Solid, BLUE_),
-                    Series::new("E_sh^k", pick(&|x| x.energies.sheet_kinetic), Style::Solid, ORANGE_),
-                    Series::new("E_f", pick(&|x| x.energies.fluid), Style::Solid, GREEN_),
-                    Series::new("E", pick(&|x| x.energies.total), Style::Dashed, BLACK_),
-                    Series::new("", pick_fin(&|x| x.energies.sheet_potential), Style::Triangles, BLUE_),
-                    Series::new("", pick_fin(&|x| x.energies.sheet_kinetic), Style::Triangles, ORANGE_),
-                    Series::new("", pick_fin(&|x| x.energies.fluid), Style::Triangles, GREEN_),
+                    Series::new("E_sh^p, N = 2", pick(&|x| x.energies.sheet_potential), Style::Solid, BLUE_),
+                    Series::new("E_sh^k, N = 2", pick(&|x| x.energies.sheet_kinetic), Style::Solid, ORANGE_),
+                    Series::new("E_f, N = 2", pick(&|x| x.energies.fluid), Style::Solid, GREEN_),
+                    Series::new("E, N = 2", pick(&|x| x.energies.total), Style::Dashed, BLACK_),
+                    Series::new("E_sh^p, nonlinear", pick_fin(&|x| x.energies.sheet_potential), Style::Triangles, BLUE_),
+                    Series::new("E_sh^k, nonlinear", pick_fin(&|x| x.energies.sheet_kinetic), Style::Triangles, ORANGE_),
+                    Series::new("E_f, nonlinear", pick_fin(&|x| x.energies.fluid), Style::Triangles, GREEN_),
                 ],
                 legend: Legend::MiddleLeft,
                 notes: Vec::new(),

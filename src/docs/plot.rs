@@ -109,12 +109,125 @@ fn nominal(svg: String, w: u32, h: u32) -> String {
         w * S,
         h * S
     );
-    svg.replacen(&big, &small, 1)
+    typeset(&svg.replacen(&big, &small, 1))
+}
+
+/// Subscripts and superscripts in the SVG's text as the paper writes them, from the ASCII of
+/// the labels: `t_p`, `p̄_ud`, `Re_*`, `E_sh^k` (a run of letters, digits or `*` after `_`),
+/// `σ^(-1/2)`, `ε^-2`, `π^2` (after `^` a parenthesized group, parentheses dropped, or a signed
+/// run), `v0` as v with a subscript 0 and `y_hat` as ŷ. Plotters writes each label as plain
+/// text; the scripts are `<tspan>`s smaller by 0.7 and moved by `dy` in user units (every
+/// renderer honours `dy`; `baseline-shift` is not supported everywhere), and the text after
+/// a script is a `<tspan>` moved back, so the rest of the label stays on its baseline.
+fn typeset(svg: &str) -> String {
+    let mut out = String::with_capacity(svg.len() + svg.len() / 8);
+    let mut rest = svg;
+    while let Some(start) = rest.find("<text") {
+        let Some(open_end) = rest[start..].find('>').map(|i| start + i + 1) else {
+            break;
+        };
+        let Some(close) = rest[open_end..].find("</text>").map(|i| open_end + i) else {
+            break;
+        };
+        let tag = &rest[start..open_end];
+        let size = tag
+            .split("font-size=\"")
+            .nth(1)
+            .and_then(|v| v.split('"').next())
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(16.0);
+        out.push_str(&rest[..open_end]);
+        // Plotters puts the label between newlines: they stay outside the tspans (inside a
+        // preserved one a newline would be a space and move the centred label).
+        let text = &rest[open_end..close];
+        let body = text.trim();
+        let lead = &text[..text.len() - text.trim_start().len()];
+        let trail = &text[text.trim_end().len()..];
+        out.push_str(lead);
+        out.push_str(&scripts(body, size));
+        out.push_str(trail);
+        rest = &rest[close..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// The text of one label with its scripts as `<tspan>`s (see [`typeset`]), at font size `size`.
+fn scripts(text: &str, size: f64) -> String {
+    let text = text.replace("y_hat", "\u{177}").replace("v0", "v_0");
+    let chars: Vec<char> = text.chars().collect();
+    // The label as pieces at their heights: 0 the baseline, then down (sub) or up (sup).
+    let (sub, sup) = (0.25 * size, -0.4 * size);
+    let mut pieces: Vec<(String, f64)> = vec![(String::new(), 0.0)];
+    let is_run = |c: char| c.is_ascii_alphanumeric() || c == '*';
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        let after_symbol = i > 0 && !chars[i - 1].is_whitespace();
+        let script = if c == '_' && after_symbol && chars.get(i + 1).is_some_and(|&n| is_run(n)) {
+            let end = (i + 1..chars.len())
+                .find(|&k| !is_run(chars[k]))
+                .unwrap_or(chars.len());
+            Some((chars[i + 1..end].iter().collect::<String>(), end, sub))
+        } else if c == '^' && after_symbol && chars.get(i + 1) == Some(&'(') {
+            (i + 2..chars.len())
+                .find(|&k| chars[k] == ')')
+                .map(|k| (chars[i + 2..k].iter().collect::<String>(), k + 1, sup))
+        } else if c == '^' && after_symbol {
+            let from = if matches!(chars.get(i + 1), Some('-' | '+')) {
+                i + 2
+            } else {
+                i + 1
+            };
+            let end = (from..chars.len())
+                .find(|&k| !is_run(chars[k]))
+                .unwrap_or(chars.len());
+            (end > from).then(|| (chars[i + 1..end].iter().collect::<String>(), end, sup))
+        } else {
+            None
+        };
+        match script {
+            Some((body, end, height)) => {
+                pieces.push((body.replace('-', "\u{2212}"), height));
+                pieces.push((String::new(), 0.0));
+                i = end;
+            }
+            None => {
+                pieces.last_mut().expect("one piece").0.push(c);
+                i += 1;
+            }
+        }
+    }
+    let mut out = String::new();
+    let mut at = 0.0;
+    for (k, (body, height)) in pieces.iter().enumerate() {
+        if body.is_empty() {
+            continue;
+        }
+        if k == 0 {
+            out.push_str(body);
+        } else {
+            let size_attr = if *height == 0.0 {
+                String::new()
+            } else {
+                format!(" font-size=\"{:.2}\"", 0.7 * size)
+            };
+            // xml:space="preserve": renderers strip a space at the start of a tspan (rsvg
+            // read "t_p (L_y = 2)" as "tp(Ly= 2)", and collapsed a no-break space too).
+            out.push_str(&format!(
+                "<tspan xml:space=\"preserve\" dy=\"{:.2}\"{size_attr}>{body}</tspan>",
+                height - at
+            ));
+        }
+        at = *height;
+    }
+    out
 }
 
 /// The paper's symbols for the ASCII names used in titles, axes and legends: Greek letters
 /// and the overbar of the mean pressure (`lambda` -> λ, `sigma` -> σ, `omega` -> ω, `Delta` ->
-/// Δ, `pbar` -> p̄, `pi` -> π, `iota` -> ι, `eps` -> ε, `L_y` -> Lᵧ), whole words only.
+/// Δ, `pbar` -> p̄, `pi` -> π, `iota` -> ι, `eps` -> ε), whole words only; subscripts such as
+/// `L_y` are set by [`typeset`].
 pub fn symbols(text: &str) -> String {
     const MAP: [(&str, &str); 11] = [
         ("lambda", "λ"),
@@ -154,7 +267,7 @@ pub fn symbols(text: &str) -> String {
         }
     }
     flush(&mut word, &mut out, before == '-');
-    out.replace("L_y", "Lᵧ")
+    out
 }
 
 /// A chart's data as one tidy CSV table: `series,x,y`, one row per point.
@@ -182,7 +295,7 @@ pub fn csv(chart: &Chart) -> String {
 /// outside the fluid).
 pub fn field_csv(f: &FieldMap) -> String {
     let mut out = String::from("x,y,value\n");
-    let (dx, dy) = (1.0 / f.nx as f64, f.ly / f.ny as f64);
+    let (dx, dy) = (f.lx / f.nx as f64, f.ly / f.ny as f64);
     for j in 0..f.ny {
         for i in 0..f.nx {
             let v = f.values[j * f.nx + i];
@@ -410,15 +523,21 @@ fn svg_placeholder(title: &str) -> String {
     format!("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"640\" height=\"60\"><text x=\"10\" y=\"30\">{title}: no data</text></svg>\n")
 }
 
-/// A scalar field over the unit-by-L_y chamber as a colour map, with optional arrows and the
-/// sheet's base shape, and a colour bar. `cells` are (x, y, value, arrow) on a regular grid of
-/// `nx` x `ny` cell centres.
+/// A scalar field over the chamber [0, L_x] x [-L_y/2, L_y/2] as a colour map, with optional
+/// arrows and the sheet's base shape, and a colour bar: `values` on the regular grid of `nx` x
+/// `ny` cells (row j from the bottom, cell centres at ((i + 1/2) L_x/nx, ...)); NaN where the
+/// field is not known.
 pub struct FieldMap {
     pub title: String,
     pub bar_label: String,
     pub nx: usize,
     pub ny: usize,
+    /// The chamber's length (1 in the small-amplitude model, 1 - Delta at finite Delta).
+    pub lx: f64,
     pub ly: f64,
+    /// The field jumps across y = 0 (the linearized fields: upper and lower strips meeting
+    /// there): the picture does not interpolate across it.
+    pub jump_at_zero: bool,
     pub values: Vec<f64>,
     pub arrows: Vec<(f64, f64, f64, f64)>,
     pub curve: Vec<(f64, f64)>,
@@ -448,20 +567,57 @@ fn diverging(t: f64) -> RGBColor {
     }
 }
 
-/// Render a field map as SVG, the chamber to scale (x in [0, 1], y in [-L_y/2, L_y/2]): a
+/// Render a field map as SVG, the chamber to scale (x in [0, L_x], y in [-L_y/2, L_y/2]): a
 /// sequential map (viridis) for magnitudes, a diverging one centred on 0 for signed fields
 /// (`symmetric`), the colour bar beside the plot with its label; drawn on a canvas S times
-/// larger and shown through the viewBox. Cells overlap their neighbours by 15% (drawn in order,
-/// so the overlap takes the next cell's colour) and renderers leave no seams between them.
+/// larger and shown through the viewBox. The cells are one raster image ([`raster`]): smooth,
+/// without seams, and the arrows and the sheet drawn over it.
 pub fn render_field(f: &FieldMap) -> String {
     register_font();
+    // The data area is 260 px wide and 260 L_y high: x and y to the same scale. Plotters sizes
+    // the data area from the canvas less the title, margins and label areas, so the canvas
+    // height is measured: drawn once, then again taller or shorter by what the data area
+    // missed (it was 3% too tall with the title's height guessed).
+    let first = render_field_at(f, 0, 52);
+    let Some((y, w, h)) = data_area(&first) else {
+        return first;
+    };
+    let missing = ((w * f.ly / f.lx - h) / S as f64).round() as i32;
+    render_field_at(f, missing, (y / S as f64).round() as u32)
+}
+
+/// (top, width, height) of the field's image (or images) in an SVG of [`render_field_at`].
+fn data_area(svg: &str) -> Option<(f64, f64, f64)> {
+    let (mut top, mut bottom, mut width) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    for tag in svg.split("<image ").skip(1) {
+        let attr = |name: &str| -> Option<f64> {
+            tag.split(&format!(" {name}=\""))
+                .nth(1)?
+                .split('"')
+                .next()?
+                .parse()
+                .ok()
+        };
+        let (y, h) = (attr("y")?, attr("height")?);
+        top = top.min(y);
+        bottom = bottom.max(y + h);
+        width = width.max(attr("width")?);
+    }
+    top.is_finite().then_some((top, width, bottom - top))
+}
+
+/// [`render_field`] on a canvas `extra` nominal pixels taller than the first guess, the colour
+/// bar from `bar_top` (the data area's top, measured) down to the x axis.
+fn render_field_at(f: &FieldMap, extra: i32, bar_top: u32) -> String {
     let mut svg = String::new();
-    // The data area is 260 px wide and 260 L_y high: x and y to the same scale.
-    let (data_w, data_h) = (260.0, 260.0 * f.ly);
-    let (left, bottom, top, bar_w) = (56u32, 44u32, 40u32, 110u32);
+    let (data_w, data_h) = (260.0 * f.lx, 260.0 * f.ly);
+    // top: the title and 12 px between it and the top tick label of the y axis (which reaches
+    // above the data area by half its height: with plotters' caption they overlapped).
+    let (left, bottom, top, bar_w) = (56u32, 44u32, 52u32, 110u32);
     let w = left + data_w as u32 + 16 + bar_w;
-    let h = top + data_h as u32 + bottom;
+    let h = (top as i32 + data_h as i32 + bottom as i32 + extra).max(1) as u32;
     let (title, bar_label) = (symbols(&f.title), symbols(&f.bar_label));
+    let cells: Vec<Option<RGBColor>>;
     {
         let root = SVGBackend::with_string(&mut svg, (w * S, h * S)).into_drawing_area();
         let _ = root.fill(&WHITE);
@@ -488,13 +644,19 @@ pub fn render_field(f: &FieldMap) -> String {
                 ViridisRGB::get_color_normalized(v, lo, hi)
             }
         };
+        let main = match main
+            .margin(px(8), 0, 0, 0)
+            .titled(&title, ("sans-serif", pt(16.0)))
+        {
+            Ok(m) => m,
+            Err(_) => return svg_placeholder(&f.title),
+        };
         let mut c = match ChartBuilder::on(&main)
-            .caption(&title, ("sans-serif", pt(16.0)))
-            .margin_top(px(8))
+            .margin_top(px(12))
             .margin_right(px(16))
             .x_label_area_size(px(bottom as i32))
             .y_label_area_size(px(left as i32))
-            .build_cartesian_2d(0.0..1.0, -f.ly / 2.0..f.ly / 2.0)
+            .build_cartesian_2d(0.0..f.lx, -f.ly / 2.0..f.ly / 2.0)
         {
             Ok(c) => c,
             Err(_) => return svg_placeholder(&f.title),
@@ -508,23 +670,12 @@ pub fn render_field(f: &FieldMap) -> String {
             .label_style(("sans-serif", pt(13.0)))
             .axis_desc_style(("sans-serif", pt(15.0)))
             .draw();
-        let (dx, dy) = (1.0 / f.nx as f64, f.ly / f.ny as f64);
-        let (ox, oy) = (0.15 * dx, 0.15 * dy);
-        // Non-finite values (outside the chamber, or masked) are left blank.
-        let _ = c.draw_series(
-            (0..f.ny)
-                .flat_map(|j| (0..f.nx).map(move |i| (i, j)))
-                .filter(|&(i, j)| f.values[j * f.nx + i].is_finite())
-                .map(|(i, j)| {
-                    let v = f.values[j * f.nx + i];
-                    let x = i as f64 * dx;
-                    let y = -f.ly / 2.0 + j as f64 * dy;
-                    Rectangle::new(
-                        [(x - ox, y - oy), (x + dx + ox, y + dy + oy)],
-                        color(v).filled(),
-                    )
-                }),
-        );
+        // The field itself: a placeholder rectangle over the data area, replaced below by one
+        // raster image of the cells (see `raster`).
+        let _ = c.draw_series(std::iter::once(Rectangle::new(
+            [(0.0, -f.ly / 2.0), (f.lx, f.ly / 2.0)],
+            PLACEHOLDER.filled(),
+        )));
         let arrow = if f.symmetric { BLACK } else { WHITE };
         for &(x, y, u, v) in &f.arrows {
             let (x1, y1) = (x + u, y + v);
@@ -554,15 +705,26 @@ pub fn render_field(f: &FieldMap) -> String {
         if !f.curve.is_empty() {
             let _ = c.draw_series(LineSeries::new(f.curve.clone(), BLACK.stroke_width(3 * S)));
         }
-        // Colour bar, with its label above it.
+        // Colour bar from the data area's top to its bottom, with its label above it (drawn
+        // here: as plotters' caption it pushed the bar below the data area's top).
+        let label_style = TextStyle::from(("sans-serif", pt(13.0)).into_font()).pos(
+            plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Center,
+                plotters::style::text_anchor::VPos::Bottom,
+            ),
+        );
+        let _ = bar.draw_text(
+            &bar_label,
+            &label_style,
+            (px(bar_w as i32 / 2), px(bar_top as i32 - 6)),
+        );
         if let Ok(mut b) = ChartBuilder::on(&bar)
-            .margin_top(px(top as i32))
+            .margin_top(px(bar_top as i32))
             .margin_bottom(px(bottom as i32))
             .margin_left(px(4))
             .margin_right(px(8))
             // The tick labels right of the bar: on its left the bar covered their last digits.
             .right_y_label_area_size(px(62))
-            .caption(&bar_label, ("sans-serif", pt(13.0)))
             .build_cartesian_2d(0.0..1.0, lo..hi)
         {
             let _ = b
@@ -584,19 +746,143 @@ pub fn render_field(f: &FieldMap) -> String {
                 )
             }));
         }
+        cells = f
+            .values
+            .iter()
+            .map(|&v| v.is_finite().then(|| color(v)))
+            .collect();
         let _ = root.present();
     }
-    nominal(svg, w, h)
+    nominal(raster(&svg, f.nx, f.ny, &cells, f.jump_at_zero), w, h)
+}
+
+/// The colour of the placeholder that [`raster`] replaces (no colour map produces it).
+const PLACEHOLDER: RGBColor = RGBColor(1, 2, 3);
+
+/// Replace the placeholder rectangle of `svg` by the cells as one image: an `nx` x `ny` PNG
+/// (rows from the bottom, as the field's j) stretched over the rectangle.
+/// One image, not a rectangle per cell: renderers draw it without seams between cells,
+/// interpolate between the cell centres (a smooth field, not blocks), and the file is a tenth of
+/// the size. Plotters' SVG backend has no bitmap without the `image` crate; the png crate
+/// encodes it.
+///
+/// With `split` (a field that jumps across y = 0, as the linearized fields do) the lower and
+/// upper halves are two images, so that no renderer interpolates across the jump.
+fn raster(svg: &str, nx: usize, ny: usize, cells: &[Option<RGBColor>], split: bool) -> String {
+    let mark = format!(
+        "fill=\"#{:02X}{:02X}{:02X}\"",
+        PLACEHOLDER.0, PLACEHOLDER.1, PLACEHOLDER.2
+    );
+    let Some(at) = svg.find(&mark) else {
+        return svg.to_string();
+    };
+    let start = svg[..at].rfind("<rect").unwrap_or(at);
+    let end = svg[at..].find("/>").map_or(at, |k| at + k + 2);
+    let attr = |name: &str| -> f64 {
+        svg[start..end]
+            .split(&format!(" {name}=\""))
+            .nth(1)
+            .and_then(|v| v.split('"').next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(0.0)
+    };
+    // A cell without a value takes a known neighbour's colour (first left, right, below, above;
+    // repeated while any is filled): transparent cells showed as white specks where the
+    // image's interpolation blended them in. Only the picture: the CSV keeps them NaN.
+    let mut cells = cells.to_vec();
+    loop {
+        let before = cells.iter().filter(|c| c.is_none()).count();
+        let last = cells.clone();
+        for j in 0..ny {
+            for i in 0..nx {
+                if last[j * nx + i].is_some() {
+                    continue;
+                }
+                let near = [
+                    (i > 0).then(|| j * nx + i - 1),
+                    (i + 1 < nx).then(|| j * nx + i + 1),
+                    (j > 0).then(|| (j - 1) * nx + i),
+                    (j + 1 < ny).then(|| (j + 1) * nx + i),
+                ];
+                cells[j * nx + i] = near.iter().flatten().find_map(|&k| last[k]);
+            }
+        }
+        let after = cells.iter().filter(|c| c.is_none()).count();
+        if after == 0 || after == before {
+            break;
+        }
+    }
+    // Rows [from, to) as one image over its share of the rectangle.
+    let (x, y, width, height) = (attr("x"), attr("y"), attr("width"), attr("height"));
+    let image = |from: usize, to: usize| -> Option<String> {
+        let mut rgba = Vec::with_capacity(4 * nx * (to - from));
+        for j in (from..to).rev() {
+            for i in 0..nx {
+                match cells[j * nx + i] {
+                    Some(RGBColor(r, g, b)) => rgba.extend_from_slice(&[r, g, b, 255]),
+                    None => rgba.extend_from_slice(&[255, 255, 255, 0]),
+                }
+            }
+        }
+        let mut png_bytes = Vec::new();
+        {
+            let mut encoder = png::Encoder::new(&mut png_bytes, nx as u32, (to - from) as u32);
+            encoder.set_color(png::ColorType::Rgba);
+            encoder.set_depth(png::BitDepth::Eight);
+            let mut writer = encoder.write_header().ok()?;
+            writer.write_image_data(&rgba).ok()?;
+        }
+        use base64::Engine;
+        let (top, h) = (
+            y + height * (ny - to) as f64 / ny as f64,
+            height * (to - from) as f64 / ny as f64,
+        );
+        Some(format!(
+            "<image x=\"{x}\" y=\"{top}\" width=\"{width}\" height=\"{h}\" preserveAspectRatio=\"none\" href=\"data:image/png;base64,{}\"/>",
+            base64::engine::general_purpose::STANDARD.encode(&png_bytes)
+        ))
+    };
+    let images = if split && ny % 2 == 0 {
+        image(ny / 2, ny).and_then(|up| Some(up + &image(0, ny / 2)?))
+    } else {
+        image(0, ny)
+    };
+    match images {
+        Some(images) => format!("{}{images}{}", &svg[..start], &svg[end..]),
+        None => svg.to_string(),
+    }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::symbols;
+    use super::{scripts, symbols};
+
+    #[test]
+    fn scripts_are_tspans_and_the_rest_returns_to_the_baseline() {
+        assert_eq!(
+            scripts("t_p (nondimensional)", 10.0),
+            "t<tspan xml:space=\"preserve\" dy=\"2.50\" font-size=\"7.00\">p</tspan><tspan xml:space=\"preserve\" dy=\"-2.50\"> (nondimensional)</tspan>"
+        );
+        // A subscript then a superscript: the second moves from the first's height.
+        assert_eq!(
+            scripts("E_sh^k", 10.0),
+            "E<tspan xml:space=\"preserve\" dy=\"2.50\" font-size=\"7.00\">sh</tspan><tspan xml:space=\"preserve\" dy=\"-6.50\" font-size=\"7.00\">k</tspan>"
+        );
+        assert_eq!(
+            scripts("σ^(-1/2) &lt; 0.1", 10.0),
+            "σ<tspan xml:space=\"preserve\" dy=\"-4.00\" font-size=\"7.00\">\u{2212}1/2</tspan><tspan xml:space=\"preserve\" dy=\"4.00\"> &lt; 0.1</tspan>"
+        );
+        assert_eq!(scripts("v0 = 0.01 v_cr", 10.0).matches("<tspan").count(), 3);
+        assert_eq!(scripts("y_hat(x)", 10.0), "\u{177}(x)");
+        // No script after a space or at the end, and text without scripts is left alone.
+        assert_eq!(scripts("a _b c^", 10.0), "a _b c^");
+        assert_eq!(scripts("peak time against λ", 10.0), "peak time against λ");
+    }
 
     #[test]
     fn symbols_replace_whole_words_but_not_equation_labels() {
         assert_eq!(symbols("sigma t_p against lambda"), "σ t_p against λ");
-        assert_eq!(symbols("E / (pi^2 Delta), L_y = 2"), "E / (π^2 Δ), Lᵧ = 2");
+        assert_eq!(symbols("E / (pi^2 Delta), L_y = 2"), "E / (π^2 Δ), L_y = 2");
         assert_eq!(
             symbols("eq. sigma-tp-analytic, v0 = 0.01"),
             "eq. sigma-tp-analytic, v0 = 0.01"
