@@ -1,6 +1,14 @@
 //! SVG figures with plotters (SVG backend, DejaVu Sans bundled through the `dejavu` crate, so
 //! no system font library is needed). Log axes are drawn as linear axes in log10 coordinates with
-//! `1e k` tick labels, so one chart routine serves every combination.
+//! `10ᵏ` tick labels, so one chart routine serves every combination.
+//!
+//! Why plotters and not Matplotlib drawing the exported CSVs: `docs --check` must reproduce
+//! every figure byte for byte from the Rust build alone on a fresh machine (Matplotlib's SVG
+//! changes with its version, its fonts and its backend settings, and would put a Python plotting
+//! stack into the docs check), and what the figures needed beyond plotters is small and local
+//! here: a canvas three times larger shown through the viewBox (sub-pixel curves), labels'
+//! sub- and superscripts as `<tspan>`s ([`typeset`]), a field as one raster image ([`raster`]).
+//! Every figure's data is written beside it as a tidy CSV for anyone who prefers to replot.
 
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
