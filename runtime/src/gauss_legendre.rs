@@ -12,10 +12,14 @@
 //! frozen, $M$ supplied by the system in its own blocks (the small-amplitude model: the parity
 //! blocks of $T^{-1}(V - F_xC)$). The iteration matrix $I + h^2A^2\otimes M$ is factored once
 //! per block (faer's partial-pivoting LU) and kept while the iteration contracts fast; it is
-//! refactored at the current state when it contracts slowly or the step changes. The parts of
-//! the Jacobian left out (the dependence of $F_x$ on $q$ and $\dot q$, of rank one) only slow the
-//! contraction. The iteration stops when the increment is at round-off (so the invariants hold
-//! to about $10^{-15}$), and the predictor is the previous step's stage polynomial extrapolated.
+//! refactored at the current state when it contracts slowly or the step changes. A system may
+//! add the rank-one rest of its Jacobians ([`RankOne`]; the small-amplitude model: the
+//! dependence of $F_x$ on $q$ and $\dot q$, which couples the parity blocks), applied by the
+//! Woodbury identity: the iteration then contracts quadratically (measured at N = 256: the
+//! increments 1e-7, 1e-11, 1e-16, three iterations for most steps, 4.7 on average; with the
+//! blocks alone a linear rate of 0.02 and 6.3 a step: the run 1.56 -> 1.19 s). The iteration
+//! stops when the increment is at round-off (so the invariants hold to about $10^{-15}$), and
+//! the predictor is the previous step's stage polynomial extrapolated.
 //!
 //! Written here because no crate offers a Gauss collocation integrator with a second-order
 //! structure, block Jacobians and a step interface: `diffsol` (the Rust anchor for implicit
@@ -64,6 +68,18 @@ pub struct StiffnessBlock {
     pub matrix: Vec<f64>,
 }
 
+/// A rank-one part of the Jacobians that the blocks leave out (it may couple them):
+/// $\partial F/\partial q = -M + w\,g^T$ and $\partial F/\partial\dot q = w\,d^T$.
+#[derive(Clone, Debug)]
+pub struct RankOne {
+    /// $w$.
+    pub w: Vec<f64>,
+    /// $g$.
+    pub dq: Vec<f64>,
+    /// $d$.
+    pub dv: Vec<f64>,
+}
+
 /// A second-order system $\ddot q = F(q, \dot q)$ with a block-diagonal stiffness.
 pub trait SecondOrder {
     /// Writes $F(q, \dot q)$ into `out`.
@@ -71,6 +87,12 @@ pub trait SecondOrder {
     /// The blocks of $M \approx -\partial F/\partial q$ at $(q, \dot q)$; together they cover
     /// every coordinate once.
     fn stiffness(&mut self, q: &[f64], qdot: &[f64]) -> Vec<StiffnessBlock>;
+    /// The rank-one rest of the Jacobians at $(q, \dot q)$, if the system has one (the Newton
+    /// iteration then uses the whole Jacobian: it contracts quadratically, not at the rate of
+    /// what the blocks miss).
+    fn rank_one(&mut self, _q: &[f64], _qdot: &[f64]) -> Option<RankOne> {
+        None
+    }
 }
 
 /// The Butcher tableau of the $s$-stage Gauss method.
@@ -82,8 +104,7 @@ struct Tableau {
     /// Weights $b_i$ (read by the tests; the steps use $d$, $e$).
     #[cfg_attr(not(test), allow(dead_code))]
     b: Vec<f64>,
-    /// $a_{ij}$, row-major (read by the tests; the steps use $A^2$, $A^{-1}$).
-    #[cfg_attr(not(test), allow(dead_code))]
+    /// $a_{ij}$, row-major (the velocity part of the iteration matrix).
     a: Vec<f64>,
     /// $(A^2)_{ij}$, row-major.
     aa: Vec<f64>,
@@ -147,6 +168,42 @@ struct Factored {
     lu: PartialPivLu<f64>,
 }
 
+/// The iteration matrix with a system's [`RankOne`]: $J = B - UV^T$, $B$ the blocks' matrix
+/// $I + h^2A^2\otimes M$, $U = [h^2A^2\otimes w,\ hA\otimes w]$ and $V = [I\otimes g,\ I\otimes d]$
+/// ($2s$ columns), so that $J^{-1} = B^{-1} + Y S^{-1} V^TB^{-1}$ with $Y = B^{-1}U$ and
+/// $S = I - V^TY$ (Woodbury): $2s$ more block solves per factorization, $2s$ dot products and a
+/// $2s\times2s$ solve per iteration.
+struct Woodbury {
+    /// $Y$, column by column (stage-major, as the residual).
+    y: Vec<Vec<f64>>,
+    g: Vec<f64>,
+    d: Vec<f64>,
+    s_lu: PartialPivLu<f64>,
+}
+
+impl std::fmt::Debug for Woodbury {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Woodbury({} columns)", self.y.len())
+    }
+}
+
+impl Woodbury {
+    /// $V^T x$: $g\cdot x_k$ then $d\cdot x_k$ for every stage $k$.
+    fn project(&self, x: &[f64], s: usize) -> Vec<f64> {
+        let n = self.g.len();
+        let dot = |u: &[f64], k: usize| -> f64 {
+            u.iter()
+                .zip(&x[k * n..(k + 1) * n])
+                .map(|(a, b)| a * b)
+                .sum()
+        };
+        (0..s)
+            .map(|k| dot(&self.g, k))
+            .chain((0..s).map(|k| dot(&self.d, k)))
+            .collect()
+    }
+}
+
 impl std::fmt::Debug for Factored {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "Factored({} coordinates)", self.indices.len())
@@ -176,6 +233,8 @@ pub struct GaussLegendre {
     z: Vec<f64>,
     z_h: f64,
     factored: Vec<Factored>,
+    /// The rank-one rest of the iteration matrix, when the system has one.
+    woodbury: Option<Woodbury>,
     /// The step the factorization belongs to (0 when none).
     h_factored: f64,
     /// Accepted steps.
@@ -258,6 +317,7 @@ impl GaussLegendre {
             z: vec![0.0; s * n],
             z_h: 0.0,
             factored: Vec::new(),
+            woodbury: None,
             h_factored: 0.0,
             steps: 0,
             evaluations: 1,
@@ -311,9 +371,77 @@ impl GaussLegendre {
                 lu: mat.partial_piv_lu(),
             });
         }
+        self.woodbury = None;
+        if let Some(r1) = f.rank_one(&at.q, &at.v) {
+            let (n, a, aa) = (self.n, self.tab.a.clone(), self.tab.aa.clone());
+            let mut y: Vec<Vec<f64>> = Vec::with_capacity(2 * s);
+            for (scale, coef) in [(h * h, &aa), (h, &a)] {
+                for k in 0..s {
+                    let mut col = vec![0.0; s * n];
+                    for i in 0..s {
+                        let f = scale * coef[i * s + k];
+                        for (c, w) in col[i * n..(i + 1) * n].iter_mut().zip(&r1.w) {
+                            *c = f * w;
+                        }
+                    }
+                    self.solve_blocks(&mut col);
+                    y.push(col);
+                }
+            }
+            let mut w = Woodbury {
+                y,
+                g: r1.dq,
+                d: r1.dv,
+                s_lu: Mat::<f64>::identity(1, 1).partial_piv_lu(),
+            };
+            let vty: Vec<Vec<f64>> = w.y.iter().map(|col| w.project(col, s)).collect();
+            let m = Mat::<f64>::from_fn(2 * s, 2 * s, |r, c| {
+                (if r == c { 1.0 } else { 0.0 }) - vty[c][r]
+            });
+            if m.col_iter().all(|col| col.iter().all(|x| x.is_finite())) {
+                w.s_lu = m.partial_piv_lu();
+                self.woodbury = Some(w);
+            }
+        }
         self.h_factored = h;
         self.factorizations += 1;
         Ok(())
+    }
+
+    /// $x \leftarrow B^{-1}x$, block by block (`x` stage-major).
+    fn solve_blocks(&self, r: &mut [f64]) {
+        let (s, n) = (self.tab.s, self.n);
+        for b in &self.factored {
+            let m = b.indices.len();
+            let mut x = vec![0.0; s * m];
+            for i in 0..s {
+                for (p, &g) in b.indices.iter().enumerate() {
+                    x[i * m + p] = r[i * n + g];
+                }
+            }
+            b.lu.solve_in_place(MatMut::from_column_major_slice_mut(&mut x, s * m, 1));
+            for i in 0..s {
+                for (p, &g) in b.indices.iter().enumerate() {
+                    r[i * n + g] = x[i * m + p];
+                }
+            }
+        }
+    }
+
+    /// $x \leftarrow J^{-1}x$: the blocks, then the rank-one rest (see [`Woodbury`]).
+    fn solve_iteration(&self, r: &mut [f64]) {
+        self.solve_blocks(r);
+        if let Some(w) = &self.woodbury {
+            let mut t = w.project(r, self.tab.s);
+            w.s_lu.solve_in_place(MatMut::from_column_major_slice_mut(
+                &mut t,
+                2 * self.tab.s,
+                1,
+            ));
+            for (col, c) in w.y.iter().zip(&t) {
+                r.iter_mut().zip(col).for_each(|(x, y)| *x += c * y);
+            }
+        }
     }
 
     /// The predictor: the last step's collocation polynomial (through its start and its stage
@@ -469,22 +597,8 @@ impl GaussLegendre {
                     why: format!("non-finite stage at t = {}", p.t),
                 });
             }
-            // delta = (I + h^2 A^2 (x) M)^-1 (-G), block by block.
-            for b in &self.factored {
-                let m = b.indices.len();
-                let mut x = vec![0.0; s * m];
-                for i in 0..s {
-                    for (p, &g) in b.indices.iter().enumerate() {
-                        x[i * m + p] = r[i * n + g];
-                    }
-                }
-                b.lu.solve_in_place(MatMut::from_column_major_slice_mut(&mut x, s * m, 1));
-                for i in 0..s {
-                    for (p, &g) in b.indices.iter().enumerate() {
-                        r[i * n + g] = x[i * m + p];
-                    }
-                }
-            }
+            // delta = J^-1 (-G): the blocks' (I + h^2 A^2 (x) M)^-1 and the rank-one rest.
+            self.solve_iteration(&mut r);
             let size = r.iter().fold(0.0f64, |m, x| m.max(x.abs())) / scale;
             z.iter_mut().zip(&r).for_each(|(z, d)| *z += d);
             // Converged: the increment is at the tolerance, or at round-off (it stopped falling

@@ -366,6 +366,32 @@ impl ModalSystem {
             .collect()
     }
 
+    /// The rank-one rest of the acceleration's Jacobians beyond [`ModalSystem::stiffness_at`]
+    /// (the paper's model, without losses): $F_x = \mathrm{num}/\mathrm{den}$ with
+    /// $\mathrm{num} = A^TCT^{-1}VA - \dot A^TC\dot A$, $\mathrm{den} = A^TCT^{-1}CA$, so
+    /// $\ddot A = -T^{-1}(V - F_xC)A$ has $\partial\ddot A/\partial A = -M + w\,(\partial F_x/\partial A)^T$
+    /// and $\partial\ddot A/\partial\dot A = w\,(\partial F_x/\partial\dot A)^T$, $w = T^{-1}CA$, with
+    /// $\partial F_x/\partial A = (Cu + Vw - 2F_xCw)/\mathrm{den}$ ($u = T^{-1}VA$; $V$, $C$
+    /// diagonal, $T$ symmetric) and $\partial F_x/\partial\dot A = -2C\dot A/\mathrm{den}$.
+    pub(crate) fn rank_one(&mut self, a: &[f64], adot: &[f64]) -> crate::gauss_legendre::RankOne {
+        self.products(a);
+        let f = self.fx_from_products(a, adot);
+        let den: f64 = (0..self.n).map(|i| self.c[i] * a[i] * self.w[i]).sum();
+        crate::gauss_legendre::RankOne {
+            w: self.w.clone(),
+            dq: (0..self.n)
+                .map(|i| {
+                    (self.c[i] * self.u[i] + self.v[i] * self.w[i]
+                        - 2.0 * f * self.c[i] * self.w[i])
+                        / den
+                })
+                .collect(),
+            dv: (0..self.n)
+                .map(|i| -2.0 * self.c[i] * adot[i] / den)
+                .collect(),
+        }
+    }
+
     /// $C A\cdot A$.
     pub fn constraint(&self, a: &[f64]) -> f64 {
         (0..self.n).map(|i| self.c[i] * a[i] * a[i]).sum()

@@ -75,7 +75,11 @@ pub fn implicit_step(sigma: f64, rtol: f64) -> f64 {
 /// DOP853's accepted steps per unit time over $\omega_{max}$ at rtol $10^{-12}$ (measured:
 /// 1.14 at N = 32, $\lambda$ = 0.1; 1.20 at N = 64, $\lambda$ = 100).
 const EXPLICIT_STEPS: f64 = 1.15;
-/// Newton iterations per implicit step (measured: 5.6 to 5.9 for N = 32 to 256).
+/// Newton iterations per implicit step (measured: 5.6 to 5.9 for N = 32 to 256 with the block
+/// Jacobians alone; 4.5 to 4.7 since the rank-one rest is in the iteration matrix). Kept at 6:
+/// the choice, and so the runs that Auto makes from N ~ 24 up, stay where they were calibrated
+/// and tested; at 4.6 the crossover would move to about N = 20, where either method takes a
+/// few hundredths of a second.
 const ITERATIONS: f64 = 6.0;
 
 /// The largest eigenvalue of $T^{-1}(V - 4\pi^2C)$ over the blocks, by power iteration
@@ -145,6 +149,9 @@ impl SecondOrder for ModalSystem {
     fn stiffness(&mut self, q: &[f64], qdot: &[f64]) -> Vec<StiffnessBlock> {
         let f = self.fx(q, qdot);
         self.stiffness_at(f)
+    }
+    fn rank_one(&mut self, q: &[f64], qdot: &[f64]) -> Option<crate::gauss_legendre::RankOne> {
+        Some(ModalSystem::rank_one(self, q, qdot))
     }
 }
 
