@@ -438,8 +438,12 @@ impl GaussLegendre {
                 2 * self.tab.s,
                 1,
             ));
-            for (col, c) in w.y.iter().zip(&t) {
-                r.iter_mut().zip(col).for_each(|(x, y)| *x += c * y);
+            // A singular S (no system here has one) would give a non-finite correction: the
+            // iteration then goes on with the blocks alone.
+            if t.iter().all(|c| c.is_finite()) {
+                for (col, c) in w.y.iter().zip(&t) {
+                    r.iter_mut().zip(col).for_each(|(x, y)| *x += c * y);
+                }
             }
         }
     }
@@ -788,6 +792,68 @@ mod tests {
             let e = w2[i] * g.position()[i].powi(2) + g.velocity()[i].powi(2);
             let e0 = w2[i] * q0[i] * q0[i];
             assert!(((e - e0) / e0).abs() < 1e-12, "mode {i}: {e} vs {e0}");
+        }
+    }
+
+    /// $\ddot q = -Kq + w(g\cdot q + d\cdot\dot q)$ with a diagonal $K$ in two 1x1 blocks and a
+    /// rank-one rest that couples them (linear: with the whole Jacobian one Newton step solves
+    /// the stage equations exactly).
+    struct Coupled {
+        with_rest: bool,
+    }
+    const W: [f64; 2] = [0.3, -0.2];
+    const G: [f64; 2] = [2.0, 1.5];
+    const D: [f64; 2] = [0.4, -0.7];
+    impl SecondOrder for Coupled {
+        fn acceleration(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) {
+            let s = G[0] * q[0] + G[1] * q[1] + D[0] * v[0] + D[1] * v[1];
+            out[0] = -4.0 * q[0] + W[0] * s;
+            out[1] = -9.0 * q[1] + W[1] * s;
+        }
+        fn stiffness(&mut self, _: &[f64], _: &[f64]) -> Vec<StiffnessBlock> {
+            vec![
+                StiffnessBlock {
+                    indices: vec![0],
+                    matrix: vec![4.0],
+                },
+                StiffnessBlock {
+                    indices: vec![1],
+                    matrix: vec![9.0],
+                },
+            ]
+        }
+        fn rank_one(&mut self, _: &[f64], _: &[f64]) -> Option<RankOne> {
+            self.with_rest.then(|| RankOne {
+                w: W.to_vec(),
+                dq: G.to_vec(),
+                dv: D.to_vec(),
+            })
+        }
+    }
+
+    #[test]
+    fn the_rank_one_rest_makes_newton_exact_on_a_linear_system() {
+        let run = |with_rest: bool| {
+            let mut f = Coupled { with_rest };
+            let mut g =
+                GaussLegendre::new(&mut f, 4, 0.0, &[1.0, 0.5], &[0.0, 0.2], 1e-15).unwrap();
+            for _ in 0..20 {
+                g.step(&mut f, 0.05).unwrap();
+            }
+            (g.iterations as f64 / g.steps as f64, g.position().to_vec())
+        };
+        let (with, q1) = run(true);
+        let (without, q2) = run(false);
+        // One iteration solves the linear stage equations, the second sees an increment at
+        // round-off; the blocks alone contract at the rate of the coupling (measured: 2 and 5).
+        assert!(
+            with <= 2.0,
+            "{with} iterations a step with the rank-one rest"
+        );
+        assert!(without >= 3.0, "{without} iterations a step without it");
+        // The same solution either way (the iteration matrix changes the path, not the limit).
+        for (a, b) in q1.iter().zip(&q2) {
+            assert!((a - b).abs() < 1e-13, "{a} vs {b}");
         }
     }
 
