@@ -312,10 +312,15 @@ impl Dop853 {
 /// `out[i] = sum_j coef[j] k[j][i]`, summed in j order from 0.0 for every i (the order of
 /// dop853.f's loops, so bit for bit the same), one stage vector at a time: the j-inner loop
 /// over i read the stages with a stride and did not vectorize (it was 60% of a run with the
-/// 760 states of the Stokes layers' memory).
+/// 760 states of the Stokes layers' memory). The tableau's zero coefficients are skipped (a
+/// fifth of them): adding $0\cdot k$ leaves every finite sum as it was (verify's numbers are
+/// unchanged to the bit), and a viscous run takes 0.30 s instead of 0.35.
 fn combine(out: &mut [f64], k: &[Vec<f64>], coef: &[f64]) {
     out.fill(0.0);
     for (kj, c) in k.iter().zip(coef) {
+        if *c == 0.0 {
+            continue;
+        }
         for (o, v) in out.iter_mut().zip(kj) {
             *o += c * v;
         }
