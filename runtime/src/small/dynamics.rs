@@ -251,9 +251,9 @@ impl ModalSystem {
         }
         let (n, off) = (self.n, self.memory_offset());
         self.zeta.fill(0.0);
-        for (j, w) in self.kernel.weights.iter().enumerate() {
-            let z = &y[off + j * n..off + (j + 1) * n];
-            for (o, zi) in self.zeta.iter_mut().zip(z) {
+        let zeta = self.zeta.as_mut_slice();
+        for (z, w) in y[off..].chunks_exact(n).zip(&self.kernel.weights) {
+            for (o, zi) in zeta.iter_mut().zip(z) {
                 *o += w * zi;
             }
         }
@@ -509,10 +509,14 @@ impl System for ModalSystem {
             0.0
         };
         let off = 3;
-        for (j, beta) in self.kernel.rates.iter().enumerate() {
-            let base = 2 * n + off + j * n;
-            for i in 0..n {
-                tail[off + j * n + i] = acc[i] - beta * y[base + i];
+        let memory = &y[2 * n + off..];
+        for ((rate, z), beta) in tail[off..]
+            .chunks_exact_mut(n)
+            .zip(memory.chunks_exact(n))
+            .zip(&self.kernel.rates)
+        {
+            for ((r, zi), a) in rate.iter_mut().zip(z).zip(acc.iter()) {
+                *r = a - beta * zi;
             }
         }
     }
