@@ -3,8 +3,10 @@
 //! Ordinary Differential Equations I, sec. II.10, code `dop853.f`).
 //!
 //! Written here rather than taken from a crate because the dynamics need all of: the dense
-//! interpolant of every step (to locate events exactly), a state that can be projected back onto
-//! the constraint manifold between steps, and no allocation per step. `ode_solvers` 0.6 gives its
+//! interpolant of any step (to locate events exactly; its three extra stages are evaluated
+//! only for the steps that ask, [`Dop853::prepare_dense`]: 13 right-hand sides a step, not 16),
+//! a state that can be projected back onto the constraint manifold between steps, and no
+//! allocation per step. `ode_solvers` 0.6 gives its
 //! Dop853 neither a continuous output nor a step-by-step interface and allocates per stage;
 //! `differential-equations` allocates with run-time-sized states. The tableau is in
 //! `dop853_tableau.rs`; the tests check the order and compare against `ode_solvers`' Dop853
@@ -58,6 +60,11 @@ pub struct Dop853 {
     acc2: Vec<f64>,
     k: Vec<Vec<f64>>,
     cont: Vec<Vec<f64>>,
+    /// The last step's dense output is computed (its stages 14-16 are evaluated only when
+    /// asked for: most steps never are).
+    dense_ready: bool,
+    /// The state was replaced since the last step: its dense output is gone.
+    dense_stale: bool,
     fac_old: f64,
     reject: bool,
     /// Accepted steps.
@@ -103,6 +110,8 @@ impl Dop853 {
             acc2: vec![0.0; n],
             k: vec![vec![0.0; n]; 16],
             cont: vec![vec![0.0; n]; 8],
+            dense_ready: true,
+            dense_stale: false,
             fac_old: 1e-4,
             reject: false,
             steps: 0,
@@ -260,17 +269,9 @@ impl Dop853 {
                     self.cont[2][i] = bspl;
                     self.cont[3][i] = ydiff - h * self.k[12][i] - bspl;
                 }
-                // Stages 14, 15, 16 for the dense output.
-                for s in 13..16 {
-                    self.stage(f, s, h);
-                }
-                self.evaluations += 3;
-                for (r, d) in D.iter().enumerate() {
-                    combine(&mut self.acc, &self.k, d);
-                    for (c, a) in self.cont[4 + r].iter_mut().zip(&self.acc) {
-                        *c = h * a;
-                    }
-                }
+                // Stages 14, 15, 16 of the dense output wait for `prepare_dense`.
+                self.dense_ready = false;
+                self.dense_stale = false;
                 self.k.swap(0, 12);
                 std::mem::swap(&mut self.y, &mut self.ynew);
                 self.x_old = self.x;
@@ -286,8 +287,43 @@ impl Dop853 {
         }
     }
 
-    /// The dense output of the last step at `x` in `[x_old, x]` (order 7).
+    /// Evaluate the last step's dense output (its stages 14, 15, 16: three right-hand sides)
+    /// unless done; [`Dop853::dense`] needs it. The step's stages are kept until the next
+    /// step or [`Dop853::replace_state`], after which its dense output is gone (an error).
+    pub fn prepare_dense(&mut self, f: &mut impl System) -> Result<(), Error> {
+        if self.dense_ready {
+            return Ok(());
+        }
+        if self.dense_stale {
+            return Err(Error::Numerical {
+                what: "DOP853",
+                why: "the dense output of a step is asked for after its state was replaced".into(),
+            });
+        }
+        // Back to the step's own stages (k_1 = f(y_start), k_13 = f(y_end)) and start.
+        self.k.swap(0, 12);
+        std::mem::swap(&mut self.y, &mut self.ynew);
+        let h = self.h_old;
+        for s in 13..16 {
+            self.stage(f, s, h);
+        }
+        self.evaluations += 3;
+        for (r, d) in D.iter().enumerate() {
+            combine(&mut self.acc, &self.k, d);
+            for (c, a) in self.cont[4 + r].iter_mut().zip(&self.acc) {
+                *c = h * a;
+            }
+        }
+        self.k.swap(0, 12);
+        std::mem::swap(&mut self.y, &mut self.ynew);
+        self.dense_ready = true;
+        Ok(())
+    }
+
+    /// The dense output of the last step at `x` in `[x_old, x]` (order 7), after
+    /// [`Dop853::prepare_dense`].
     pub fn dense(&self, x: f64, out: &mut [f64]) {
+        debug_assert!(self.dense_ready, "Dop853::dense before prepare_dense");
         let s = if self.h_old == 0.0 {
             0.0
         } else {
@@ -301,8 +337,10 @@ impl Dop853 {
         }
     }
 
-    /// Replace the current state (after a projection) and re-evaluate the first stage.
+    /// Replace the current state (after a projection) and re-evaluate the first stage (the
+    /// last step's dense output is then gone unless it was prepared).
     pub fn replace_state(&mut self, f: &mut impl System, y: &[f64]) {
+        self.dense_stale = !self.dense_ready;
         self.y.copy_from_slice(y);
         f.rhs(&self.y, &mut self.k[0]);
         self.evaluations += 1;
@@ -347,6 +385,7 @@ mod tests {
         while s.x() < until {
             s.step(&mut f, until).unwrap();
             let xm = 0.5 * (s.x_old() + s.x());
+            s.prepare_dense(&mut f).unwrap();
             s.dense(xm, &mut buf);
             worst_dense = worst_dense.max((buf[0] - xm.cos()).abs());
         }

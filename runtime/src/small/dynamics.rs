@@ -710,13 +710,18 @@ pub fn simulate_with_losses(
         }
         run::in_time_order(&mut events, |e| (e.0, e.1));
         // Dense samples at k sample_dt up to `upto` (inclusive), from the step's interpolant.
-        let mut flush = |model: &mut ModalSystem, upto: f64, samples: &mut Vec<Sample>| {
+        let mut flush = |solver: &mut Stepper,
+                         model: &mut ModalSystem,
+                         upto: f64,
+                         samples: &mut Vec<Sample>|
+         -> Result<(), Error> {
             let Some(dt) = options.sample_dt.filter(|_| options.record) else {
-                return;
+                return Ok(());
             };
             if (next_sample as f64) * dt <= upto {
                 // Allocated only in the steps that hold a sample.
                 let mut b = vec![0.0; len];
+                solver.prepare_dense(model)?;
                 while (next_sample as f64) * dt <= upto {
                     let t = next_sample as f64 * dt;
                     solver.dense(t, &mut b);
@@ -724,9 +729,15 @@ pub fn simulate_with_losses(
                     next_sample += 1;
                 }
             }
+            Ok(())
         };
         for (t, event, state) in events {
-            flush(&mut model, t * (1.0 - 4.0 * f64::EPSILON), &mut samples);
+            flush(
+                &mut solver,
+                &mut model,
+                t * (1.0 - 4.0 * f64::EPSILON),
+                &mut samples,
+            )?;
             buf.copy_from_slice(&state);
             model.set_memory(&buf);
             let (a, da) = buf[..2 * n].split_at(n);
@@ -769,7 +780,8 @@ pub fn simulate_with_losses(
         if done {
             break;
         }
-        flush(&mut model, solver.x(), &mut samples);
+        let step_end = solver.x();
+        flush(&mut solver, &mut model, step_end, &mut samples)?;
         let mut projected = end;
         model.project(&mut projected);
         solver.replace_state(&mut model, &projected);

@@ -233,7 +233,17 @@ impl Stepper {
         }
     }
 
-    /// The state at `t` in the last step from the dense output.
+    /// Make the last step's dense output available ([`Stepper::dense`] needs it; DOP853
+    /// evaluates its last three stages only for the steps that are asked).
+    pub fn prepare_dense(&mut self, model: &mut ModalSystem) -> Result<(), Error> {
+        match self {
+            Stepper::Explicit(s) => s.prepare_dense(model),
+            Stepper::Implicit(_) => Ok(()),
+        }
+    }
+
+    /// The state at `t` in the last step from the dense output (after
+    /// [`Stepper::prepare_dense`]).
     pub fn dense(&self, t: f64, out: &mut [f64]) {
         match self {
             Stepper::Explicit(s) => s.dense(t, out),
@@ -260,6 +270,7 @@ impl Stepper {
             Stepper::Explicit(s) => (s.x_old(), s.x()),
             Stepper::Implicit(s) => (s.gl.t_before(), s.gl.t()),
         };
+        self.prepare_dense(model)?;
         let t = run::locate(a, b, |t| {
             self.dense(t, &mut buf);
             g(model, &buf)
