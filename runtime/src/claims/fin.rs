@@ -257,19 +257,22 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
 }
 
 fn rates(about: About, lambda: f64, kin: Kinematics) -> Result<Vec<f64>, Error> {
-    DELTAS
-        .iter()
-        .map(|&d| {
-            Ok(rayleigh_ritz(
-                Excess::new(d)?,
-                Chamber::new(lambda, 2.0)?,
-                about,
-                Resolution::STABILITY,
-                kin,
-            )?
-            .rate)
-        })
-        .collect()
+    Ok(rate_table(about, &[lambda], kin)?.remove(0))
+}
+
+/// The rates at every Delta of [`DELTAS`] for each of `lambdas` (row per lambda): one
+/// problem per Delta (its base state and fluid operator do not depend on lambda), solved at
+/// each lambda, as [`rayleigh_ritz`] would one by one.
+fn rate_table(about: About, lambdas: &[f64], kin: Kinematics) -> Result<Vec<Vec<f64>>, Error> {
+    use crate::finite::stability::FiniteProblem;
+    let mut table = vec![Vec::with_capacity(DELTAS.len()); lambdas.len()];
+    for &d in &DELTAS {
+        let problem = FiniteProblem::new(Excess::new(d)?, 2.0, about, Resolution::STABILITY, kin)?;
+        for (row, &lambda) in table.iter_mut().zip(lambdas) {
+            row.push(problem.at(lambda)?.rate);
+        }
+    }
+    Ok(table)
 }
 
 /// The smallest step of `v` along increasing Delta (negative if not increasing).
@@ -280,10 +283,11 @@ fn min_increment(v: &[f64]) -> f64 {
 }
 
 fn fin1(_: &Case) -> Result<Vec<Entry>, Error> {
+    let table = rate_table(About::Second, &LAMBDAS, Kinematics::Consistent)?;
     LAMBDAS
         .iter()
-        .map(|&lambda| {
-            let r = rates(About::Second, lambda, Kinematics::Consistent)?;
+        .zip(table)
+        .map(|(&lambda, r)| {
             Ok(entry("FIN-1", "sigma-2nd-mode", &format!("lambda={lambda}, L_y=2, Delta in {DELTAS:?}"), &format!("sigma increases with Delta: -(smallest increment) <= 0 (sigma = {:.5} .. {:.5})", r[0], r[3]), Rule::Bound, 0.0, -min_increment(&r))
                 .route("finite-Delta Rayleigh-Ritz (elastica base state, boundary-integral fluid; 32 cosines, 160 panels) at four Delta")
                 .statement())
@@ -294,8 +298,8 @@ fn fin1(_: &Case) -> Result<Vec<Entry>, Error> {
 fn fin2(_: &Case) -> Result<Vec<Entry>, Error> {
     let mut out = Vec::new();
     let mut drops = Vec::new();
-    for &lambda in &LAMBDAS {
-        let r = rates(About::First, lambda, Kinematics::Consistent)?;
+    let table = rate_table(About::First, &LAMBDAS, Kinematics::Consistent)?;
+    for (&lambda, r) in LAMBDAS.iter().zip(table) {
         let neg: Vec<f64> = r.iter().map(|x| -x).collect();
         drops.push((r[0] - r[3]) / r[0]);
         out.push(entry(
