@@ -87,6 +87,15 @@ pub trait SecondOrder {
     /// The blocks of $M \approx -\partial F/\partial q$ at $(q, \dot q)$; together they cover
     /// every coordinate once.
     fn stiffness(&mut self, q: &[f64], qdot: &[f64]) -> Vec<StiffnessBlock>;
+    /// $F$ at `q.len() / n` points at once (stage-major in `q`, `qdot`, `out`, `n` coordinates
+    /// each); by default one by one. A system may share work between the points, with the same
+    /// result for each as [`SecondOrder::acceleration`].
+    fn accelerations(&mut self, n: usize, q: &[f64], qdot: &[f64], out: &mut [f64]) {
+        for t in 0..q.len() / n.max(1) {
+            let span = t * n..(t + 1) * n;
+            self.acceleration(&q[span.clone()], &qdot[span.clone()], &mut out[span]);
+        }
+    }
     /// The rank-one rest of the Jacobians at $(q, \dot q)$, if the system has one (the Newton
     /// iteration then uses the whole Jacobian: it contracts quadratically, not at the rate of
     /// what the blocks miss).
@@ -583,10 +592,7 @@ impl GaussLegendre {
         let aa = &self.tab.aa;
         for it in 0..MAX_ITERATIONS {
             self.stages(h, p, z, &mut q, &mut v);
-            for i in 0..s {
-                let span = i * n..(i + 1) * n;
-                f.acceleration(&q[span.clone()], &v[span.clone()], &mut fq[span]);
-            }
+            f.accelerations(n, &q, &v, &mut fq);
             for i in 0..s {
                 for j in 0..n {
                     let acc: f64 = (0..s).map(|m| aa[i * s + m] * fq[m * n + j]).sum();

@@ -300,6 +300,58 @@ impl ModalSystem {
         }
     }
 
+    /// [`ModalSystem::acceleration`] of the paper's model (no losses) for `s` states at once
+    /// (stage-major in `a`, `adot`, `out`): the products $T^{-1}VA$, $T^{-1}CA$ of all of them
+    /// in one pass over each matrix, each entry's sum in the same order as one state's, so
+    /// every acceleration is bit for bit [`ModalSystem::acceleration`]'s. The implicit
+    /// method's Newton iteration evaluates its four stages so (the products were a third of
+    /// its time at N = 256, one matrix pass per stage).
+    pub fn accelerations(&mut self, a: &[f64], adot: &[f64], out: &mut [f64]) {
+        // Four states (the implicit method's stages) at once; otherwise one by one.
+        const S: usize = 4;
+        let n = self.n;
+        let s = a.len() / n;
+        if self.dissipates || s != S {
+            for t in 0..s {
+                let span = t * n..(t + 1) * n;
+                self.acceleration(&a[span.clone()], &adot[span.clone()], &mut out[span]);
+            }
+            return;
+        }
+        let (mut u, mut w) = (vec![0.0; s * n], vec![0.0; s * n]);
+        for b in &self.blocks {
+            let k = b.idx.len();
+            // The block's coordinates of the four states side by side: one load per column.
+            let x: Vec<[f64; S]> = b
+                .idx
+                .iter()
+                .map(|&j| std::array::from_fn(|t| a[t * n + j]))
+                .collect();
+            for (r, &i) in b.idx.iter().enumerate() {
+                let (mut ut, mut wt) = ([0.0; S], [0.0; S]);
+                let (rv, rc) = (&b.tinv_v[r * k..(r + 1) * k], &b.tinv_c[r * k..(r + 1) * k]);
+                for ((mv, mc), xq) in rv.iter().zip(rc).zip(&x) {
+                    for t in 0..S {
+                        ut[t] += mv * xq[t];
+                        wt[t] += mc * xq[t];
+                    }
+                }
+                for t in 0..S {
+                    u[t * n + i] = ut[t];
+                    w[t * n + i] = wt[t];
+                }
+            }
+        }
+        for t in 0..s {
+            let span = t * n..(t + 1) * n;
+            let (ut, wt) = (&u[span.clone()], &w[span.clone()]);
+            let f = self.fx_of(&a[span.clone()], &adot[span.clone()], ut, wt);
+            for ((o, u), w) in out[span].iter_mut().zip(ut).zip(wt) {
+                *o = -(u - f * w);
+            }
+        }
+    }
+
     /// The lateral force $F_x$ of a state (from the twice-differentiated constraint).
     pub fn fx(&mut self, a: &[f64], adot: &[f64]) -> f64 {
         self.products(a);
@@ -307,11 +359,16 @@ impl ModalSystem {
     }
 
     fn fx_from_products(&self, a: &[f64], adot: &[f64]) -> f64 {
+        self.fx_of(a, adot, &self.u, &self.w)
+    }
+
+    /// $F_x$ from the products $u = T^{-1}VA$, $w = T^{-1}CA$ of a state.
+    fn fx_of(&self, a: &[f64], adot: &[f64], u: &[f64], w: &[f64]) -> f64 {
         let (mut num, mut den) = (0.0, 0.0);
         for i in 0..self.n {
             let ca = self.c[i] * a[i];
-            num += ca * self.u[i] - self.c[i] * adot[i] * adot[i];
-            den += ca * self.w[i];
+            num += ca * u[i] - self.c[i] * adot[i] * adot[i];
+            den += ca * w[i];
         }
         if self.channel.dissipates() {
             let g = self.damping(adot);

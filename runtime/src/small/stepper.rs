@@ -150,6 +150,9 @@ impl SecondOrder for ModalSystem {
         let f = self.fx(q, qdot);
         self.stiffness_at(f)
     }
+    fn accelerations(&mut self, _n: usize, q: &[f64], qdot: &[f64], out: &mut [f64]) {
+        ModalSystem::accelerations(self, q, qdot, out);
+    }
     fn rank_one(&mut self, q: &[f64], qdot: &[f64]) -> Option<crate::gauss_legendre::RankOne> {
         Some(ModalSystem::rank_one(self, q, qdot))
     }
