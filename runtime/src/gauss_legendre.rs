@@ -11,8 +11,11 @@
 //! by simplified Newton with the Jacobian $\partial F/\partial q \approx -M$
 //! frozen, $M$ supplied by the system in its own blocks (the small-amplitude model: the parity
 //! blocks of $T^{-1}(V - F_xC)$). The iteration matrix $I + h^2A^2\otimes M$ is factored once
-//! per block (faer's partial-pivoting LU) and kept while the iteration contracts fast; it is
-//! refactored at the current state when it contracts slowly or the step changes. A system may
+//! per block and kept while the iteration contracts fast; it is refactored at the current
+//! state when it contracts slowly or the step changes. A block given as a symmetric-definite
+//! pencil ($M = T^{-1}K$, the small-amplitude model's) is diagonalized, $KX = TXD$, which splits
+//! the matrix into one $s \times s$ system per eigenvalue (measured at N = 256: the run
+//! 0.99 -> 0.55 s); any other block by faer's partial-pivoting LU of the whole matrix. A system may
 //! add the rank-one rest of its Jacobians ([`RankOne`]; the small-amplitude model: the
 //! dependence of $F_x$ on $q$ and $\dot q$, which couples the parity blocks), applied by the
 //! Woodbury identity: the iteration then contracts quadratically (measured at N = 256: the
@@ -42,7 +45,7 @@
 //!         out[1] = -q[1];
 //!     }
 //!     fn stiffness(&mut self, _: &[f64], _: &[f64]) -> Vec<StiffnessBlock> {
-//!         vec![StiffnessBlock { indices: vec![0, 1], matrix: vec![1e8, 0.0, 0.0, 1.0] }]
+//!         vec![StiffnessBlock { indices: vec![0, 1], matrix: vec![1e8, 0.0, 0.0, 1.0], pencil: None }]
 //!     }
 //! }
 //! let mut s = GaussLegendre::new(&mut Oscillators, 4, 0.0, &[1e-6, 1.0], &[0.0, 0.0], 1e-14)?;
@@ -66,6 +69,18 @@ pub struct StiffnessBlock {
     pub indices: Vec<usize>,
     /// The block, row-major (`indices.len()` squared entries).
     pub matrix: Vec<f64>,
+    /// The block as a symmetric-definite pencil, when the system has it ($M = T^{-1}K$): the
+    /// iteration matrix is then diagonalized instead of factored (see [`GaussLegendre`]).
+    pub pencil: Option<Pencil>,
+}
+
+/// $M = T^{-1}K$ for a symmetric $K$ and a symmetric positive definite $T$ (row-major).
+#[derive(Clone, Debug)]
+pub struct Pencil {
+    /// $K$.
+    pub k: Vec<f64>,
+    /// $T$.
+    pub t: Vec<f64>,
 }
 
 /// A rank-one part of the Jacobians that the blocks leave out (it may couple them):
@@ -171,10 +186,27 @@ impl Tableau {
     }
 }
 
-/// One factored block of the iteration matrix $I + h^2A^2\otimes M_b$.
+/// One block of the iteration matrix $I + h^2A^2\otimes M_b$, ready to solve.
 struct Factored {
     indices: Vec<usize>,
-    lu: PartialPivLu<f64>,
+    solver: BlockSolver,
+}
+
+/// How a block's iteration matrix is solved.
+enum BlockSolver {
+    /// LU of the whole $sm \times sm$ matrix.
+    Lu(PartialPivLu<f64>),
+    /// With $M = T^{-1}K = XDX^{-1}$ ($KX = TXD$, $X^TTX = I$, so $X^{-1} = X^TT$) the matrix is
+    /// $(I \otimes X)(I + h^2A^2\otimes D)(I \otimes X^{-1})$: one $s \times s$ system per
+    /// eigenvalue $d_p$. Two $m \times m$ by $m \times s$ products and $m$ small solves per
+    /// iteration instead of an $sm \times sm$ triangular pair, and a symmetric eigen-solve of
+    /// size $m$ instead of an LU of size $sm$ (at N = 256, 128 against 512).
+    Modal {
+        x: nalgebra::DMatrix<f64>,
+        x_inv: nalgebra::DMatrix<f64>,
+        /// $(I + h^2d_pA^2)^{-1}$ for every $p$, row-major $s \times s$.
+        small: Vec<Vec<f64>>,
+    },
 }
 
 /// The iteration matrix with a system's [`RankOne`]: $J = B - UV^T$, $B$ the blocks' matrix
@@ -215,8 +247,36 @@ impl Woodbury {
 
 impl std::fmt::Debug for Factored {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Factored({} coordinates)", self.indices.len())
+        let how = match self.solver {
+            BlockSolver::Lu(_) => "LU",
+            BlockSolver::Modal { .. } => "modal",
+        };
+        write!(f, "Factored({} coordinates, {how})", self.indices.len())
     }
+}
+
+/// The modal form of a block's iteration matrix, if the pencil allows it (a failed
+/// eigen-solve or a non-finite entry leaves the block to the LU).
+fn modal_solver(pencil: &Pencil, m: usize, s: usize, aa: &[f64], h: f64) -> Option<BlockSolver> {
+    use nalgebra::DMatrix;
+    let (k, t) = (
+        DMatrix::from_row_slice(m, m, &pencil.k),
+        DMatrix::from_row_slice(m, m, &pencil.t),
+    );
+    let eig = crate::linalg::symmetric_pencil(&k, &t, "Gauss-Legendre").ok()?;
+    let x = eig.vectors;
+    let x_inv = x.transpose() * &t;
+    let mut small = Vec::with_capacity(m);
+    for &d in eig.values.iter() {
+        let mat = DMatrix::from_fn(s, s, |i, j| {
+            (if i == j { 1.0 } else { 0.0 }) + h * h * d * aa[i * s + j]
+        });
+        let inv = mat.try_inverse()?;
+        small.push((0..s * s).map(|r| inv[(r / s, r % s)]).collect());
+    }
+    let finite = |a: &DMatrix<f64>| a.iter().all(|v| v.is_finite());
+    (finite(&x) && finite(&x_inv) && small.iter().flatten().all(|v: &f64| v.is_finite()))
+        .then_some(BlockSolver::Modal { x, x_inv, small })
 }
 
 /// The end of a step: time, position, velocity, acceleration.
@@ -363,6 +423,13 @@ impl GaussLegendre {
         for b in blocks {
             let m = b.indices.len();
             let aa = &self.tab.aa;
+            if let Some(solver) = b.pencil.as_ref().and_then(|p| modal_solver(p, m, s, aa, h)) {
+                self.factored.push(Factored {
+                    indices: b.indices,
+                    solver,
+                });
+                continue;
+            }
             let mat = Mat::<f64>::from_fn(s * m, s * m, |r, c| {
                 let (i, p) = (r / m, r % m);
                 let (j, q) = (c / m, c % m);
@@ -377,7 +444,7 @@ impl GaussLegendre {
             }
             self.factored.push(Factored {
                 indices: b.indices,
-                lu: mat.partial_piv_lu(),
+                solver: BlockSolver::Lu(mat.partial_piv_lu()),
             });
         }
         self.woodbury = None;
@@ -422,16 +489,37 @@ impl GaussLegendre {
         let (s, n) = (self.tab.s, self.n);
         for b in &self.factored {
             let m = b.indices.len();
-            let mut x = vec![0.0; s * m];
-            for i in 0..s {
-                for (p, &g) in b.indices.iter().enumerate() {
-                    x[i * m + p] = r[i * n + g];
+            match &b.solver {
+                BlockSolver::Lu(lu) => {
+                    let mut x = vec![0.0; s * m];
+                    for i in 0..s {
+                        for (p, &g) in b.indices.iter().enumerate() {
+                            x[i * m + p] = r[i * n + g];
+                        }
+                    }
+                    lu.solve_in_place(MatMut::from_column_major_slice_mut(&mut x, s * m, 1));
+                    for i in 0..s {
+                        for (p, &g) in b.indices.iter().enumerate() {
+                            r[i * n + g] = x[i * m + p];
+                        }
+                    }
                 }
-            }
-            b.lu.solve_in_place(MatMut::from_column_major_slice_mut(&mut x, s * m, 1));
-            for i in 0..s {
-                for (p, &g) in b.indices.iter().enumerate() {
-                    r[i * n + g] = x[i * m + p];
+                BlockSolver::Modal { x, x_inv, small } => {
+                    // Column i: stage i's coordinates of the block.
+                    let rb = nalgebra::DMatrix::from_fn(m, s, |p, i| r[i * n + b.indices[p]]);
+                    let mut y = x_inv * rb;
+                    for (p, inv) in small.iter().enumerate() {
+                        let row: Vec<f64> = (0..s).map(|i| y[(p, i)]).collect();
+                        for i in 0..s {
+                            y[(p, i)] = (0..s).map(|j| inv[i * s + j] * row[j]).sum();
+                        }
+                    }
+                    let out = x * y;
+                    for i in 0..s {
+                        for (p, &g) in b.indices.iter().enumerate() {
+                            r[i * n + g] = out[(p, i)];
+                        }
+                    }
                 }
             }
         }
@@ -738,6 +826,7 @@ mod tests {
             vec![StiffnessBlock {
                 indices: (0..n).collect(),
                 matrix: m,
+                pencil: None,
             }]
         }
     }
@@ -821,10 +910,12 @@ mod tests {
                 StiffnessBlock {
                     indices: vec![0],
                     matrix: vec![4.0],
+                    pencil: None,
                 },
                 StiffnessBlock {
                     indices: vec![1],
                     matrix: vec![9.0],
+                    pencil: None,
                 },
             ]
         }
@@ -834,6 +925,64 @@ mod tests {
                 dq: G.to_vec(),
                 dv: D.to_vec(),
             })
+        }
+    }
+
+    /// $T\ddot q = -Kq$ with a full symmetric positive definite $T$ and a stiff symmetric $K$,
+    /// its block given as the matrix $T^{-1}K$ and, with `pencil`, as the pencil $(K, T)$.
+    struct Pencilled {
+        pencil: bool,
+    }
+    const T3: [f64; 9] = [2.0, 0.3, 0.1, 0.3, 1.5, -0.2, 0.1, -0.2, 1.0];
+    const K3: [f64; 9] = [4.0, 1.0, 0.0, 1.0, 1e4, 2.0, 0.0, 2.0, 1e6];
+    fn t_inv_k() -> nalgebra::DMatrix<f64> {
+        let t = nalgebra::DMatrix::from_row_slice(3, 3, &T3);
+        t.try_inverse().unwrap() * nalgebra::DMatrix::from_row_slice(3, 3, &K3)
+    }
+    impl SecondOrder for Pencilled {
+        fn acceleration(&mut self, q: &[f64], _: &[f64], out: &mut [f64]) {
+            let a = -(t_inv_k() * nalgebra::DVector::from_column_slice(q));
+            out.copy_from_slice(a.as_slice());
+        }
+        fn stiffness(&mut self, _: &[f64], _: &[f64]) -> Vec<StiffnessBlock> {
+            let m = t_inv_k();
+            vec![StiffnessBlock {
+                indices: vec![0, 1, 2],
+                matrix: (0..9).map(|r| m[(r / 3, r % 3)]).collect(),
+                pencil: self.pencil.then(|| Pencil {
+                    k: K3.to_vec(),
+                    t: T3.to_vec(),
+                }),
+            }]
+        }
+    }
+
+    #[test]
+    fn the_modal_solve_agrees_with_the_lu() {
+        let run = |pencil: bool| {
+            let mut f = Pencilled { pencil };
+            let mut g =
+                GaussLegendre::new(&mut f, 4, 0.0, &[1.0, 1e-2, 1e-3], &[0.0; 3], 1e-15).unwrap();
+            for _ in 0..50 {
+                g.step(&mut f, 0.02).unwrap();
+            }
+            let how = format!("{:?}", g.factored[0]);
+            (g.position().to_vec(), g.iterations, how)
+        };
+        let (q_lu, it_lu, how_lu) = run(false);
+        let (q_modal, it_modal, how_modal) = run(true);
+        assert!(
+            how_lu.contains("LU") && how_modal.contains("modal"),
+            "{how_lu}, {how_modal}"
+        );
+        // The same iteration matrix, two ways: the same iterates to round-off (which can move
+        // the stop at round-off by an iteration: measured 100 and 102 in 50 steps).
+        assert!(
+            it_lu.abs_diff(it_modal) <= it_lu / 20,
+            "{it_lu} vs {it_modal} iterations"
+        );
+        for (a, b) in q_lu.iter().zip(&q_modal) {
+            assert!((a - b).abs() < 1e-13 * a.abs().max(1e-6), "{a} vs {b}");
         }
     }
 

@@ -411,14 +411,34 @@ impl ModalSystem {
     pub fn stiffness_at(&self, f: f64) -> Vec<crate::gauss_legendre::StiffnessBlock> {
         self.blocks
             .iter()
-            .map(|b| crate::gauss_legendre::StiffnessBlock {
-                indices: b.idx.clone(),
-                matrix: b
-                    .tinv_v
-                    .iter()
-                    .zip(&b.tinv_c)
-                    .map(|(v, c)| v - f * c)
-                    .collect(),
+            .map(|b| {
+                let k = b.idx.len();
+                // The same block as the pencil (K, T): K = V - fC diagonal, T the block of T.
+                let pencil = crate::gauss_legendre::Pencil {
+                    k: (0..k * k)
+                        .map(|r| {
+                            let (p, q) = (r / k, r % k);
+                            if p == q {
+                                self.v[b.idx[p]] - f * self.c[b.idx[p]]
+                            } else {
+                                0.0
+                            }
+                        })
+                        .collect(),
+                    t: (0..k * k)
+                        .map(|r| self.t[(b.idx[r / k], b.idx[r % k])])
+                        .collect(),
+                };
+                crate::gauss_legendre::StiffnessBlock {
+                    indices: b.idx.clone(),
+                    matrix: b
+                        .tinv_v
+                        .iter()
+                        .zip(&b.tinv_c)
+                        .map(|(v, c)| v - f * c)
+                        .collect(),
+                    pencil: Some(pencil),
+                }
             })
             .collect()
     }
