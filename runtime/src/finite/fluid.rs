@@ -120,6 +120,77 @@ impl Green {
         (g, grad)
     }
 
+    /// A node pair's direct and image terms together, $G_d - G_i$ with
+    /// $G_d = G(x_i - x_j, r_y)$, $G_i = G(x_i + x_j, r_y)$ (sharing $r_y$ and $\sinh b$), and
+    /// with `GRAD` both gradients; `direct` is `None` on the diagonal (its direct term is in the
+    /// fixed matrix), where the value is $-G_i$. Fused where they share work: the $r_y^2$ and
+    /// constant terms cancel in the difference, the logarithms make one,
+    /// $\ln(D_d/D_i)/(4\pi)$, and the series' $\cosh, \sinh(2qb)$ recurrences are common; the
+    /// assembly's hot path (one logarithm per pair instead of two).
+    fn pair<const GRAD: bool>(
+        &self,
+        direct: Option<(f64, f64)>,
+        image: (f64, f64),
+        shb: f64,
+        ry: f64,
+    ) -> (f64, [f64; 2], [f64; 2]) {
+        let p = self.p;
+        let d_i = shb * shb + image.0 * image.0;
+        let [ci1, si1, h1, sh1] = double_angles(image.0, image.1, shb);
+        let (cd1, sd1, d_d) = match direct {
+            Some((sa, ca)) => (1.0 - 2.0 * sa * sa, 2.0 * sa * ca, shb * shb + sa * sa),
+            None => (1.0, 0.0, 0.0),
+        };
+        // The series of both terms, q = 1, 2, ...: cos/sin(2qa) of each, cosh/sinh(2qb) once.
+        let (mut sum_d, mut sum_i) = (0.0, 0.0);
+        let (mut gx_d, mut gy_d, mut gx_i, mut gy_i) = (0.0, 0.0, 0.0, 0.0);
+        let (mut cd, mut sd, mut ci, mut si, mut h, mut sh) = (cd1, sd1, ci1, si1, h1, sh1);
+        let (mut cd0, mut sd0, mut ci0, mut si0, mut h0, mut sh0) = (1.0, 0.0, 1.0, 0.0, 1.0, 0.0);
+        for &(k, coef) in &self.series {
+            sum_i += coef * ci * h;
+            if direct.is_some() {
+                sum_d += coef * cd * h;
+            }
+            if GRAD {
+                gx_i += coef * k * si * h;
+                gy_i += coef * k * ci * sh;
+                gx_d += coef * k * sd * h;
+                gy_d += coef * k * cd * sh;
+            }
+            (cd, cd0) = (2.0 * cd1 * cd - cd0, cd);
+            (sd, sd0) = (2.0 * cd1 * sd - sd0, sd);
+            (ci, ci0) = (2.0 * ci1 * ci - ci0, ci);
+            (si, si0) = (2.0 * ci1 * si - si0, si);
+            (h, h0) = (2.0 * h1 * h - h0, h);
+            (sh, sh0) = (2.0 * h1 * sh - sh0, sh);
+        }
+        let value = match direct {
+            Some(_) => (d_d / d_i).ln() / (4.0 * PI) - 2.0 / p * (sum_d - sum_i),
+            None => {
+                -((4.0 * d_i).ln() / (4.0 * PI)
+                    - ry * ry / (2.0 * p * self.ly)
+                    - self.ly / (12.0 * p)
+                    - 2.0 / p * sum_i)
+            }
+        };
+        if !GRAD {
+            return (value, [0.0; 2], [0.0; 2]);
+        }
+        let wall = ry / (p * self.ly);
+        let gi = [
+            si1 / (4.0 * p * d_i) + 2.0 / p * gx_i,
+            sh1 / (4.0 * p * d_i) - wall - 2.0 / p * gy_i,
+        ];
+        let gd = match direct {
+            Some(_) => [
+                sd1 / (4.0 * p * d_d) + 2.0 / p * gx_d,
+                sh1 / (4.0 * p * d_d) - wall - 2.0 / p * gy_d,
+            ],
+            None => [0.0; 2],
+        };
+        (value, gd, gi)
+    }
+
     /// $\nabla G$ and the Hessian $(G_{xx}, G_{xy}, G_{yy})$ at $(r_x, r_y)$, $r \ne 0$: with
     /// $a = \pi r_x/P$, $b = \pi r_y/P$, $D = \sinh^2b + \sin^2a$, the log part has
     /// $\nabla = (\sin 2a, \sinh 2b)/(4PD)$ and
@@ -411,21 +482,15 @@ impl Panels {
                 };
                 match gradients.as_deref_mut() {
                     None => {
-                        let direct = direct_sc.map_or(0.0, |(sd, cd)| {
-                            self.green.kernel_of::<false>(sd, cd, shb, ry).0
-                        });
-                        let v = h * (direct - self.green.kernel_of::<false>(si, ci, shb, ry).0);
+                        let v = h * self.green.pair::<false>(direct_sc, (si, ci), shb, ry).0;
                         a[(i, j)] += v;
                         if i != j {
                             a[(j, i)] += v;
                         }
                     }
                     Some(g) => {
-                        let (direct, gd) = direct_sc.map_or((0.0, [0.0; 2]), |(sd, cd)| {
-                            self.green.kernel_of::<true>(sd, cd, shb, ry)
-                        });
-                        let (image, gi) = self.green.kernel_of::<true>(si, ci, shb, ry);
-                        let v = h * (direct - image);
+                        let (value, gd, gi) = self.green.pair::<true>(direct_sc, (si, ci), shb, ry);
+                        let v = h * value;
                         a[(i, j)] += v;
                         // g^d is odd under i <-> j; g^i_x even, g^i_y odd.
                         g.x_minus[(i, j)] = gd[0] - gi[0];
