@@ -239,12 +239,23 @@ impl Model {
         let nb = self.nb;
         let xs = self.node_positions(geo);
         let mut grads = KernelGradients::default();
-        let lu = self.panels.matrix(&xs, Some(&mut grads)).lu();
+        // faer's partial-pivoting LU and its blocked triangular solves (nalgebra's unblocked
+        // ones were a seventh of a right-hand side at 47-63 nodes).
+        let a = self.panels.matrix(&xs, Some(&mut grads));
+        let lu = faer::Mat::<f64>::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)]).partial_piv_lu();
         let solve = |f: &DMatrix<f64>| {
-            lu.solve(f).ok_or(Error::Singular {
-                what: "nonlinear dynamics",
-                matrix: "fluid operator",
-            })
+            use faer::linalg::solvers::Solve;
+            let mut x = faer::Mat::<f64>::from_fn(f.nrows(), f.ncols(), |i, j| f[(i, j)]);
+            lu.solve_in_place(x.as_mut());
+            let out = DMatrix::from_fn(f.nrows(), f.ncols(), |i, j| x[(i, j)]);
+            if out.iter().all(|v| v.is_finite()) {
+                Ok(out)
+            } else {
+                Err(Error::Singular {
+                    what: "nonlinear dynamics",
+                    matrix: "fluid operator",
+                })
+            }
         };
         let e = &self.to_nodes * &geo.eta;
         let flux_v = geo.eta.transpose() * &self.end;
