@@ -886,6 +886,47 @@ mod tests {
     }
 
     #[test]
+    fn the_fused_pair_is_the_difference_of_two_kernels() {
+        // Green::pair (the assembly's fused form) against kernel_of twice, on pairs near and far,
+        // and on the diagonal (image only, negated).
+        let g = Green::new(0.9, 2.0);
+        let p = g.p;
+        for &(xi, yi, xj, yj) in &[
+            (0.3, 0.05, 0.31, 0.052),
+            (0.1, -0.2, 0.8, 0.3),
+            (0.45, 0.0, 0.05, -0.4),
+            (0.7, 0.1, 0.7, 0.1),
+        ] {
+            let ry = g.wrap(yi - yj);
+            let shb = (PI * ry / p).sinh();
+            let image = (PI * (xi + xj) / p).sin_cos();
+            let direct = (xi != xj || yi != yj).then(|| (PI * (xi - xj) / p).sin_cos());
+            let (value, gd, gi) = g.pair::<true>(direct, image, shb, ry);
+            let (vi, wi) = g.kernel_of::<true>(image.0, image.1, shb, ry);
+            let (vd, wd) =
+                direct.map_or((0.0, [0.0; 2]), |(s, c)| g.kernel_of::<true>(s, c, shb, ry));
+            let scale = vi.abs().max(vd.abs()).max(1.0);
+            assert!(
+                (value - (vd - vi)).abs() < 1e-13 * scale,
+                "{value} vs {}",
+                vd - vi
+            );
+            for k in 0..2 {
+                assert!(
+                    (gi[k] - wi[k]).abs() < 1e-12 * wi[k].abs().max(1.0),
+                    "image gradient {k}"
+                );
+                assert!(
+                    (gd[k] - wd[k]).abs() < 1e-12 * wd[k].abs().max(1.0),
+                    "direct gradient {k}"
+                );
+            }
+            let (plain, _, _) = g.pair::<false>(direct, image, shb, ry);
+            assert_eq!(plain.to_bits(), value.to_bits());
+        }
+    }
+
+    #[test]
     fn the_operator_is_symmetric() {
         let d = crate::Excess::new(0.1).unwrap();
         let e = crate::finite::statics::Elastica::mode(d, 2, 64).unwrap();
