@@ -269,7 +269,11 @@ impl Dop853 {
                     self.cont[2][i] = bspl;
                     self.cont[3][i] = ydiff - h * self.k[12][i] - bspl;
                 }
-                // Stages 14, 15, 16 of the dense output wait for `prepare_dense`.
+                // Stages 14, 15, 16 of the dense output wait for `prepare_dense`; until then
+                // the interpolant is the cubic Hermite part alone (never a previous step's).
+                for c in &mut self.cont[4..] {
+                    c.fill(0.0);
+                }
                 self.dense_ready = false;
                 self.dense_stale = false;
                 self.k.swap(0, 12);
@@ -320,10 +324,9 @@ impl Dop853 {
         Ok(())
     }
 
-    /// The dense output of the last step at `x` in `[x_old, x]` (order 7), after
-    /// [`Dop853::prepare_dense`].
+    /// The dense output of the last step at `x` in `[x_old, x]`: order 7 after
+    /// [`Dop853::prepare_dense`], the cubic Hermite interpolant of the step's ends before it.
     pub fn dense(&self, x: f64, out: &mut [f64]) {
-        debug_assert!(self.dense_ready, "Dop853::dense before prepare_dense");
         let s = if self.h_old == 0.0 {
             0.0
         } else {
@@ -385,6 +388,14 @@ mod tests {
         while s.x() < until {
             s.step(&mut f, until).unwrap();
             let xm = 0.5 * (s.x_old() + s.x());
+            // Unprepared, the interpolant still holds the step's ends (its cubic part).
+            s.dense(s.x(), &mut buf);
+            assert!(
+                (buf[0] - s.y()[0]).abs() <= 1e-14,
+                "{} vs {}",
+                buf[0],
+                s.y()[0]
+            );
             s.prepare_dense(&mut f).unwrap();
             s.dense(xm, &mut buf);
             worst_dense = worst_dense.max((buf[0] - xm.cos()).abs());
