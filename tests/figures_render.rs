@@ -40,12 +40,12 @@ fn every_figure_renders_with_ink() {
             resvg::tiny_skia::Transform::default(),
             &mut pixmap.as_mut(),
         );
-        let ink = pixmap
-            .pixels()
-            .iter()
-            .filter(|p| p.red() < 200 || p.green() < 200 || p.blue() < 200)
-            .count();
-        let share = ink as f64 / (size.width() * size.height()) as f64;
+        // The share of the page's pixels that `drawn` accepts.
+        let page = (size.width() * size.height()) as f64;
+        let share_of = |drawn: &dyn Fn(&resvg::tiny_skia::PremultipliedColorU8) -> bool| {
+            pixmap.pixels().iter().filter(|p| drawn(p)).count() as f64 / page
+        };
+        let share = share_of(&|p| p.red() < 200 || p.green() < 200 || p.blue() < 200);
         // Measured: the line charts put ink on 1.4% (sigma-1st-mode-b) and more of the page
         // (axes, grid, curves), the field maps on up to 59%: the bound is a third of the sparsest.
         assert!(
@@ -57,15 +57,10 @@ fn every_figure_renders_with_ink() {
         if String::from_utf8_lossy(&data).contains("<image ") {
             // Coloured, not grey: the colour maps' pixels (axes, text, arrows are grey, black
             // or white; the diverging map's centre is grey and not counted).
-            let coloured = pixmap
-                .pixels()
-                .iter()
-                .filter(|p| {
-                    let (r, g, b) = (p.red() as i32, p.green() as i32, p.blue() as i32);
-                    (r - g).abs() + (g - b).abs() + (r - b).abs() > 60
-                })
-                .count();
-            let share = coloured as f64 / (size.width() * size.height()) as f64;
+            let share = share_of(&|p| {
+                let (r, g, b) = (p.red() as i32, p.green() as i32, p.blue() as i32);
+                (r - g).abs() + (g - b).abs() + (r - b).abs() > 60
+            });
             // Measured: 24% (pressure-1st-mode, the most grey) to 58% of the page; without the
             // image (a renderer that skipped it) only the colour bar, 7%.
             assert!(

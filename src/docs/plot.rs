@@ -137,13 +137,7 @@ fn typeset(svg: &str) -> String {
         let Some(close) = rest[open_end..].find("</text>").map(|i| open_end + i) else {
             break;
         };
-        let tag = &rest[start..open_end];
-        let size = tag
-            .split("font-size=\"")
-            .nth(1)
-            .and_then(|v| v.split('"').next())
-            .and_then(|v| v.parse::<f64>().ok())
-            .unwrap_or(16.0);
+        let size = attribute(&rest[start..open_end], "font-size").unwrap_or(16.0);
         out.push_str(&rest[..open_end]);
         // Plotters puts the label between newlines: they stay outside the tspans (inside a
         // preserved one a newline would be a space and move the centred label).
@@ -594,18 +588,22 @@ pub fn render_field(f: &FieldMap) -> String {
     render_field_at(f, missing, (y / S as f64).round() as u32)
 }
 
+/// The numeric attribute `name` of an SVG element's text `tag` (from its `<` on).
+fn attribute(tag: &str, name: &str) -> Option<f64> {
+    tag.split(&format!(" {name}=\""))
+        .nth(1)?
+        .split('"')
+        .next()?
+        .parse()
+        .ok()
+}
+
 /// (top, width, height) of the field's image (or images) in an SVG of [`render_field_at`].
 fn data_area(svg: &str) -> Option<(f64, f64, f64)> {
     let (mut top, mut bottom, mut width) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
-    for tag in svg.split("<image ").skip(1) {
-        let attr = |name: &str| -> Option<f64> {
-            tag.split(&format!(" {name}=\""))
-                .nth(1)?
-                .split('"')
-                .next()?
-                .parse()
-                .ok()
-        };
+    for tag in svg.split("<image").skip(1) {
+        let end = tag.find('>').unwrap_or(tag.len());
+        let attr = |name: &str| attribute(&tag[..end], name);
         let (y, h) = (attr("y")?, attr("height")?);
         top = top.min(y);
         bottom = bottom.max(y + h);
@@ -786,14 +784,7 @@ fn raster(svg: &str, nx: usize, ny: usize, cells: &[Option<RGBColor>], split: bo
     };
     let start = svg[..at].rfind("<rect").unwrap_or(at);
     let end = svg[at..].find("/>").map_or(at, |k| at + k + 2);
-    let attr = |name: &str| -> f64 {
-        svg[start..end]
-            .split(&format!(" {name}=\""))
-            .nth(1)
-            .and_then(|v| v.split('"').next())
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(0.0)
-    };
+    let attr = |name: &str| attribute(&svg[start..end], name).unwrap_or(0.0);
     // A cell without a value takes a known neighbour's colour (first left, right, below, above;
     // repeated while any is filled): transparent cells showed as white specks where the
     // image's interpolation blended them in. Only the picture: the CSV keeps them NaN.
