@@ -54,14 +54,14 @@ fn run(n: usize, lambda: f64, ratio: f64, until: Until) -> Result<Vec<Sample>, E
     .1)
 }
 
-/// The nonlinear runs at Delta = 0.01, L_y = 2 that several figures show, each computed once
-/// per process by [`finite::dynamics::simulate_once`] (so the figures share them with each
-/// other and with the claims registry's FIN-3..5, which `docs` runs beside them: the first
-/// caller of a run computes it on its own thread, a concurrent one waits for it).
+/// The paper's nonlinear runs (Delta = 0.01, L_y = 2, the coarse resolution) that several
+/// figures show: [`finite::dynamics::paper_run`], each computed once per process (so the
+/// figures share them with each other and with the claims registry's FIN-3..7, which `docs`
+/// runs beside them: the first caller of a run computes it, a concurrent one waits for it).
 struct NonlinearRuns;
 
 impl NonlinearRuns {
-    /// The run at v_du(0) = `ratio` v_cr (recorded with `record`), at the coarse resolution.
+    /// The run at v_du(0) = `ratio` v_cr (recorded with `record`).
     fn get(
         &self,
         lambda: f64,
@@ -69,26 +69,13 @@ impl NonlinearRuns {
         until: Until,
         record: bool,
     ) -> Result<finite::dynamics::Run, Error> {
-        let options = finite::dynamics::Options {
-            until,
-            record,
-            ..finite::dynamics::Options::default()
-        };
-        finite::dynamics::simulate_once(
-            Chamber::new(lambda, LY)?,
-            InitialVolume::from_ratio(excess(), ratio)?,
-            finite::dynamics::Resolution::COARSE,
-            options,
-        )
+        finite::dynamics::paper_run(lambda, ratio, until, record)
     }
 
-    /// Compute these runs `(lambda, ratio, until, record)` on rayon's threads (each whole on one
-    /// thread) before a figure reads them in its own order; errors surface at the reading.
+    /// Compute these runs `(lambda, ratio, until, record)` before a figure reads them
+    /// ([`finite::dynamics::prefetch_paper_runs`]).
     fn prefetch(&self, runs: &[(f64, f64, Until, bool)]) {
-        use rayon::prelude::*;
-        runs.par_iter().with_max_len(1).for_each(|&(l, r, u, rec)| {
-            let _ = self.get(l, r, u, rec);
-        });
+        finite::dynamics::prefetch_paper_runs(runs);
     }
 
     /// The run to 1.3 times its first maximum of y(1/2, t), recorded.

@@ -28,45 +28,11 @@ pub(super) fn claims() -> Vec<Claim> {
 }
 
 /// Delta of the paper's nonlinear runs (L_y = 2).
-const NONLINEAR_DELTA: f64 = 0.01;
+const NONLINEAR_DELTA: f64 = dynamics::PAPER_DELTA;
 
-/// The nonlinear run at `lambda`, `v_du(0) = ratio v_cr`, Delta = 0.01, L_y = 2.
+/// The summary of [`dynamics::paper_run`] at `lambda`, `v_du(0) = ratio v_cr`.
 fn nonlinear(lambda: f64, ratio: f64, until: Until) -> Result<Summary, Error> {
-    Ok(nonlinear_run(lambda, ratio, until, false)?.summary)
-}
-
-/// [`nonlinear`], with the recorded states when `record`.
-fn nonlinear_run(
-    lambda: f64,
-    ratio: f64,
-    until: Until,
-    record: bool,
-) -> Result<dynamics::Run, Error> {
-    let v0 = InitialVolume::from_ratio(Excess::new(NONLINEAR_DELTA)?, ratio)?;
-    let options = dynamics::Options {
-        until,
-        record,
-        ..dynamics::Options::default()
-    };
-    dynamics::simulate_once(
-        Chamber::new(lambda, 2.0)?,
-        v0,
-        dynamics::Resolution::COARSE,
-        options,
-    )
-}
-
-/// Compute these runs `(lambda, v_du(0)/v_cr, until, record)` on rayon's threads, each whole
-/// on one thread, into the cache of [`dynamics::simulate_once`] (which the figures share); the
-/// claim then reads them in its own order, so its entries do not depend on the scheduling.
-/// A run's error is cached too and surfaces where the claim reads it.
-fn prefetch(runs: &[(f64, f64, Until, bool)]) {
-    use rayon::prelude::*;
-    runs.par_iter()
-        .with_max_len(1)
-        .for_each(|&(lambda, ratio, until, record)| {
-            let _ = nonlinear_run(lambda, ratio, until, record);
-        });
+    Ok(dynamics::paper_run(lambda, ratio, until, false)?.summary)
 }
 
 /// c of eq. scaling-sigma-tp fitted with slope 1 (least squares in ln c) to nonlinear
@@ -82,7 +48,7 @@ fn fin3(_: &Case) -> Result<Vec<Entry>, Error> {
         .iter()
         .map(|&r| (100.0, r, Until::Peak, false))
         .collect();
-    prefetch(&runs);
+    dynamics::prefetch_paper_runs(&runs);
     let (mut fin, mut n2) = (Vec::new(), Vec::new());
     for &r in &ratios {
         let s = nonlinear(100.0, r, Until::Peak)?;
@@ -112,7 +78,7 @@ fn fin3(_: &Case) -> Result<Vec<Entry>, Error> {
 /// the nonlinear model, lambda = 100 and 0.1, v_du(0) = 0.01 v_cr.
 fn fin4(_: &Case) -> Result<Vec<Entry>, Error> {
     let mut out = Vec::new();
-    prefetch(&[
+    dynamics::prefetch_paper_runs(&[
         (100.0, 0.01, Until::FirstMax, false),
         (0.1, 0.01, Until::FirstMax, false),
     ]);
@@ -152,9 +118,9 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
         .iter()
         .map(|&l| (l, 0.01, Until::Peak, true))
         .collect();
-    prefetch(&runs);
+    dynamics::prefetch_paper_runs(&runs);
     for &lambda in &LAMBDAS {
-        let run = nonlinear_run(lambda, 0.01, Until::Peak, true)?;
+        let run = dynamics::paper_run(lambda, 0.01, Until::Peak, true)?;
         let s = &run.summary;
         let at_peak = run.samples.last().ok_or_else(|| Error::Numerical {
             what: "claims",
@@ -354,7 +320,7 @@ fn fin6(_: &Case) -> Result<Vec<Entry>, Error> {
 /// the power of the pointwise Bernoulli pressure jump, q_dot . Q(p_u - p_d).
 fn fin7(_: &Case) -> Result<Vec<Entry>, Error> {
     let lambda = 0.1;
-    let run = nonlinear_run(lambda, 0.01, Until::Time(0.65), true)?;
+    let run = dynamics::paper_run(lambda, 0.01, Until::Time(0.65), true)?;
     // Three steps of the full size (the last step is cut to end at t = 0.65).
     let k = run.samples.len() - 3;
     let (a, b, c) = (&run.samples[k - 1], &run.samples[k], &run.samples[k + 1]);

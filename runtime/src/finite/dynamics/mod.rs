@@ -67,7 +67,7 @@ mod stepper;
 
 pub use crate::finite::resolution::Resolution;
 pub use model::{Evaluation, FluidTerms, Model};
-pub use once::simulate_once;
+pub use once::{paper_run, prefetch_paper_runs, simulate_once, PAPER_DELTA};
 use stepper::{hermite, locate, rk4, sample, Point};
 
 use super::statics::Elastica;

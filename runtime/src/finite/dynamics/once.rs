@@ -12,8 +12,8 @@
 //! NaN never equals itself and is computed each time.
 
 use super::{simulate, Resolution, Run};
-use crate::run::Options;
-use crate::{Chamber, Error, InitialVolume};
+use crate::run::{Options, Until};
+use crate::{Chamber, Error, Excess, InitialVolume};
 use std::sync::{Arc, Mutex, OnceLock};
 
 /// Everything that decides a run.
@@ -59,10 +59,42 @@ pub fn simulate_once(
         .clone()
 }
 
+/// Delta of the paper's nonlinear runs.
+pub const PAPER_DELTA: f64 = 0.01;
+
+/// The paper's nonlinear runs (its figures of the nonlinear model): Delta = 0.01, L_y = 2, the
+/// coarse resolution, v_du(0) = `ratio` v_cr, at `lambda`, stopping by `until`, the states
+/// recorded with `record`; through [`simulate_once`], so the claims (FIN-3..7) and the
+/// documentation's figures share them.
+pub fn paper_run(lambda: f64, ratio: f64, until: Until, record: bool) -> Result<Run, Error> {
+    let options = Options {
+        until,
+        record,
+        ..Options::default()
+    };
+    simulate_once(
+        Chamber::new(lambda, 2.0)?,
+        InitialVolume::from_ratio(Excess::new(PAPER_DELTA)?, ratio)?,
+        Resolution::COARSE,
+        options,
+    )
+}
+
+/// Compute these [`paper_run`]s `(lambda, ratio, until, record)` on rayon's threads, each whole
+/// on one thread, before a caller reads them in its own order (so what it reads does not
+/// depend on the scheduling); a run's error is cached too and surfaces at the reading.
+pub fn prefetch_paper_runs(runs: &[(f64, f64, Until, bool)]) {
+    use rayon::prelude::*;
+    runs.par_iter()
+        .with_max_len(1)
+        .for_each(|&(lambda, ratio, until, record)| {
+            let _ = paper_run(lambda, ratio, until, record);
+        });
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Excess;
 
     #[test]
     fn the_cached_run_is_the_run() {
