@@ -797,58 +797,70 @@ fn colour_bar_extremes(about: About) -> Result<(f64, f64, f64, f64), Error> {
     Ok((lo, hi, plo, phi))
 }
 
+/// One colour-bar check of LIN-13 / LIN-16: the paper's printed value (cited by `cite`) to its
+/// last printed digit (`unit`) against ours.
+struct ColourBars {
+    figure: &'static str,
+    cite: &'static str,
+    label: &'static str,
+    route: &'static str,
+}
+
+impl ColourBars {
+    fn check(&self, id: &str, what: &str, unit: f64, paper: f64, ours: f64) -> Entry {
+        entry(
+            id,
+            self.figure,
+            self.label,
+            what,
+            Rule::Decimal { unit },
+            claimed(self.cite, paper),
+            ours,
+        )
+        .route(self.route)
+        .cites(&[self.cite])
+    }
+}
+
 /// The colour-bar ranges of figure flow-pressures-2nd-mode, from the finite-Delta linear
 /// stability (the caption's model) at Delta = 0.01 ([`colour_bar_extremes`]).
 fn lin13(_: &Case) -> Result<Vec<Entry>, Error> {
     let (lo, hi, plo, phi) = colour_bar_extremes(About::Second)?;
-    let label = "Delta=0.01, lambda=0.1, L_y=2, finite-Delta Rayleigh-Ritz (32 modes, 160 panels), 9999-point grid off the sheet by 0.04";
-    let route = "finite-Delta linear stability (elastica base state, boundary-integral fluid), the principal eigenmode's flow sigma grad phi and pressure -(sigma^2/lambda)(phi - phi_ref) on a grid";
-    let printed = |v: f64| claimed(ids::PRINTED_COLOUR_BARS, v);
+    let bars = ColourBars {
+        figure: "flow-pressures-2nd-mode",
+        cite: ids::PRINTED_COLOUR_BARS,
+        label: "Delta=0.01, lambda=0.1, L_y=2, finite-Delta Rayleigh-Ritz (32 modes, 160 panels), 9999-point grid off the sheet by 0.04",
+        route: "finite-Delta linear stability (elastica base state, boundary-integral fluid), the principal eigenmode's flow sigma grad phi and pressure -(sigma^2/lambda)(phi - phi_ref) on a grid",
+    };
     Ok(vec![
-        entry(
+        bars.check(
             "LIN-13a",
-            "flow-pressures-2nd-mode",
-            label,
             "speed colour bar, Low: the paper's 0.98 vs the slowest point",
-            Rule::Decimal { unit: 0.01 },
-            printed(0.98),
+            0.01,
+            0.98,
             lo,
-        )
-        .route(route)
-        .cites(&[ids::PRINTED_COLOUR_BARS]),
-        entry(
+        ),
+        bars.check(
             "LIN-13b",
-            "flow-pressures-2nd-mode",
-            label,
             "speed colour bar, High: the paper's 2.94 vs the fastest point (off the sheet by 0.04)",
-            Rule::Decimal { unit: 0.01 },
-            printed(2.94),
+            0.01,
+            2.94,
             hi,
-        )
-        .route(route)
-        .cites(&[ids::PRINTED_COLOUR_BARS]),
-        entry(
+        ),
+        bars.check(
             "LIN-13c",
-            "flow-pressures-2nd-mode",
-            label,
             "pressure colour bar, High: the paper's 78 vs the largest pressure",
-            Rule::Decimal { unit: 1.0 },
-            printed(78.0),
+            1.0,
+            78.0,
             phi,
-        )
-        .route(route)
-        .cites(&[ids::PRINTED_COLOUR_BARS]),
-        entry(
+        ),
+        bars.check(
             "LIN-13d",
-            "flow-pressures-2nd-mode",
-            label,
             "pressure colour bar, Low: the paper's -78 vs the smallest pressure",
-            Rule::Decimal { unit: 1.0 },
-            printed(-78.0),
+            1.0,
+            -78.0,
             plo,
-        )
-        .route(route)
-        .cites(&[ids::PRINTED_COLOUR_BARS]),
+        ),
     ])
 }
 
@@ -857,45 +869,35 @@ fn lin13(_: &Case) -> Result<Vec<Entry>, Error> {
 /// normalized y_hat(1/4) = 1 as the caption says ([`colour_bar_extremes`]).
 fn lin16(_: &Case) -> Result<Vec<Entry>, Error> {
     let (lo, hi, plo, phi) = colour_bar_extremes(About::First)?;
-    let label = "Delta=0.01, lambda=0.1, L_y=2, finite-Delta Rayleigh-Ritz about mode 1 (32 modes, 160 panels), 9999-point grid off the sheet by 0.04";
-    let route = "finite-Delta linear stability about the first mode (elastica base state, boundary-integral fluid), the lowest oscillation's flow omega grad phi and pressure (omega^2/lambda)(phi - phi_ref) on a grid";
-    let printed = |v: f64| claimed(ids::PRINTED_COLOUR_BARS_FIRST, v);
-    let bar = |id: &str, what: &str, unit: f64, paper: f64, ours: f64| {
-        entry(
-            id,
-            "flow-pressure-1st-mode",
-            label,
-            what,
-            Rule::Decimal { unit },
-            printed(paper),
-            ours,
-        )
-        .route(route)
-        .cites(&[ids::PRINTED_COLOUR_BARS_FIRST])
+    let bars = ColourBars {
+        figure: "flow-pressure-1st-mode",
+        cite: ids::PRINTED_COLOUR_BARS_FIRST,
+        label: "Delta=0.01, lambda=0.1, L_y=2, finite-Delta Rayleigh-Ritz about mode 1 (32 modes, 160 panels), 9999-point grid off the sheet by 0.04",
+        route: "finite-Delta linear stability about the first mode (elastica base state, boundary-integral fluid), the lowest oscillation's flow omega grad phi and pressure (omega^2/lambda)(phi - phi_ref) on a grid",
     };
     Ok(vec![
-        bar(
+        bars.check(
             "LIN-16a",
             "speed colour bar, Low: the paper's 5.3 vs the slowest point",
             0.1,
             5.3,
             lo,
         ),
-        bar(
+        bars.check(
             "LIN-16b",
             "speed colour bar, High: the paper's 26.5 vs the fastest point (off the sheet by 0.04)",
             0.1,
             26.5,
             hi,
         ),
-        bar(
+        bars.check(
             "LIN-16c",
             "pressure colour bar, High: the paper's 560 vs the largest pressure",
             10.0,
             560.0,
             phi,
         ),
-        bar(
+        bars.check(
             "LIN-16d",
             "pressure colour bar, Low: the paper's -560 vs the smallest pressure",
             10.0,
