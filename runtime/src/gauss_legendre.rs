@@ -57,6 +57,7 @@
 //! # Ok::<(), fluttering_runtime::Error>(())
 //! ```
 
+use crate::linalg::{faer_call, mul};
 use crate::Error;
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{Mat, MatMut};
@@ -444,7 +445,7 @@ impl GaussLegendre {
             }
             self.factored.push(Factored {
                 indices: b.indices,
-                solver: BlockSolver::Lu(mat.partial_piv_lu()),
+                solver: BlockSolver::Lu(faer_call(|| mat.partial_piv_lu())),
             });
         }
         self.woodbury = None;
@@ -468,14 +469,14 @@ impl GaussLegendre {
                 y,
                 g: r1.dq,
                 d: r1.dv,
-                s_lu: Mat::<f64>::identity(1, 1).partial_piv_lu(),
+                s_lu: faer_call(|| Mat::<f64>::identity(1, 1).partial_piv_lu()),
             };
             let vty: Vec<Vec<f64>> = w.y.iter().map(|col| w.project(col, s)).collect();
             let m = Mat::<f64>::from_fn(2 * s, 2 * s, |r, c| {
                 (if r == c { 1.0 } else { 0.0 }) - vty[c][r]
             });
             if m.col_iter().all(|col| col.iter().all(|x| x.is_finite())) {
-                w.s_lu = m.partial_piv_lu();
+                w.s_lu = faer_call(|| m.partial_piv_lu());
                 self.woodbury = Some(w);
             }
         }
@@ -497,7 +498,9 @@ impl GaussLegendre {
                             x[i * m + p] = r[i * n + g];
                         }
                     }
-                    lu.solve_in_place(MatMut::from_column_major_slice_mut(&mut x, s * m, 1));
+                    faer_call(|| {
+                        lu.solve_in_place(MatMut::from_column_major_slice_mut(&mut x, s * m, 1))
+                    });
                     for i in 0..s {
                         for (p, &g) in b.indices.iter().enumerate() {
                             r[i * n + g] = x[i * m + p];
@@ -507,14 +510,14 @@ impl GaussLegendre {
                 BlockSolver::Modal { x, x_inv, small } => {
                     // Column i: stage i's coordinates of the block.
                     let rb = nalgebra::DMatrix::from_fn(m, s, |p, i| r[i * n + b.indices[p]]);
-                    let mut y = x_inv * rb;
+                    let mut y = mul(x_inv, &rb);
                     for (p, inv) in small.iter().enumerate() {
                         let row: Vec<f64> = (0..s).map(|i| y[(p, i)]).collect();
                         for i in 0..s {
                             y[(p, i)] = (0..s).map(|j| inv[i * s + j] * row[j]).sum();
                         }
                     }
-                    let out = x * y;
+                    let out = mul(x, &y);
                     for i in 0..s {
                         for (p, &g) in b.indices.iter().enumerate() {
                             r[i * n + g] = out[(p, i)];
@@ -530,11 +533,13 @@ impl GaussLegendre {
         self.solve_blocks(r);
         if let Some(w) = &self.woodbury {
             let mut t = w.project(r, self.tab.s);
-            w.s_lu.solve_in_place(MatMut::from_column_major_slice_mut(
-                &mut t,
-                2 * self.tab.s,
-                1,
-            ));
+            faer_call(|| {
+                w.s_lu.solve_in_place(MatMut::from_column_major_slice_mut(
+                    &mut t,
+                    2 * self.tab.s,
+                    1,
+                ))
+            });
             // A singular S (no system here has one) would give a non-finite correction: the
             // iteration then goes on with the blocks alone.
             if t.iter().all(|c| c.is_finite()) {

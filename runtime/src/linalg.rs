@@ -55,6 +55,14 @@ pub fn symmetric_pencil(
     mass: &DMatrix<f64>,
     what: &'static str,
 ) -> Result<PencilEigen, Error> {
+    faer_call(|| symmetric_pencil_by_faer(k, mass, what))
+}
+
+fn symmetric_pencil_by_faer(
+    k: &DMatrix<f64>,
+    mass: &DMatrix<f64>,
+    what: &'static str,
+) -> Result<PencilEigen, Error> {
     use faer::linalg::triangular_solve::{
         solve_lower_triangular_in_place, solve_upper_triangular_in_place,
     };
@@ -150,7 +158,7 @@ pub fn polynomial_eigen(
             }
         }
     }
-    let eig = l.eigen().map_err(|_| Error::NotConverged {
+    let eig = faer_call(|| l.eigen()).map_err(|_| Error::NotConverged {
         what,
         iterations: MAX_SWEEPS,
     })?;
@@ -200,9 +208,99 @@ pub fn tangent_basis(g: &DMatrix<f64>) -> DMatrix<f64> {
     qt.rows(r, n - r).transpose()
 }
 
+/// Run `f`, a call into faer, and then clear the upper halves of the vector registers
+/// (`vzeroupper`). faer picks AVX2 or AVX-512 kernels at run time and returns with those
+/// halves dirty; the rest of this build targets baseline x86-64, whose SSE instructions then
+/// each pay a transition penalty (a false dependency on the whole register) until something
+/// clears them. Measured on the nonlinear run at lambda = 0.1 to the first maximum: 2.94 s
+/// with faer's products and no clearing, 1.11 s with it (1.38 s with nalgebra's products).
+/// Every faer call whose caller goes on with numerics goes through here.
+pub fn faer_call<T>(f: impl FnOnce() -> T) -> T {
+    let out = f();
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx") {
+        // SAFETY: the instruction exists on every processor with AVX, checked just above; it
+        // changes no architectural state that compiled code relies on between calls.
+        unsafe { std::arch::x86_64::_mm256_zeroupper() };
+    }
+    out
+}
+
+/// A product $AB$ or $A^TB$ of dense matrices through faer's kernel, on views of nalgebra's
+/// column-major storage (no copies in, one allocation out), on the calling thread. At the
+/// nonlinear model's sizes (tens of rows by a dozen columns, dozens of products per
+/// right-hand side) faer's small-matrix kernel takes about half of nalgebra's time, which packs
+/// both operands for matrixmultiply at every call (measured 63 x 48 by 48 x 12: 2.6 against
+/// 5.1 us; 12 x 63 by 63 x 12: 0.65 against 0.96 us). Callers that parallelize do so over
+/// independent runs, so the product itself stays sequential.
+fn product(a: faer::MatRef<'_, f64>, b: faer::MatRef<'_, f64>) -> Vec<f64> {
+    assert_eq!(a.ncols(), b.nrows(), "product: inner dimensions differ");
+    let (m, n) = (a.nrows(), b.ncols());
+    let mut out = vec![0.0; m * n];
+    let dst = faer::MatMut::from_column_major_slice_mut(&mut out, m, n);
+    faer_call(|| {
+        faer::linalg::matmul::matmul(dst, faer::Accum::Replace, a, b, 1.0, faer::Par::Seq)
+    });
+    out
+}
+
+/// faer's view of a contiguous nalgebra matrix or vector.
+fn view<R: nalgebra::Dim, C: nalgebra::Dim, S>(
+    m: &nalgebra::Matrix<f64, R, C, S>,
+) -> faer::MatRef<'_, f64>
+where
+    S: nalgebra::RawStorage<f64, R, C> + nalgebra::IsContiguous,
+{
+    faer::MatRef::from_column_major_slice(m.as_slice(), m.nrows(), m.ncols())
+}
+
+/// $AB$ (see [`product`] for why through faer).
+pub fn mul(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
+    DMatrix::from_vec(a.nrows(), b.ncols(), product(view(a), view(b)))
+}
+
+/// $A^TB$, the transpose only a view.
+pub fn mul_tr(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
+    DMatrix::from_vec(a.ncols(), b.ncols(), product(view(a).transpose(), view(b)))
+}
+
+/// $Av$.
+pub fn mul_vec(a: &DMatrix<f64>, v: &DVector<f64>) -> DVector<f64> {
+    DVector::from_vec(product(view(a), view(v)))
+}
+
+/// $A^Tv$.
+pub fn mul_tr_vec(a: &DMatrix<f64>, v: &DVector<f64>) -> DVector<f64> {
+    DVector::from_vec(product(view(a).transpose(), view(v)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The faer products against nalgebra's on shapes of the nonlinear model, transposed
+    /// and not: the same numbers to the size-scaled round-off.
+    #[test]
+    fn products_agree_with_nalgebra() {
+        let f = |r: usize, c: usize, s: usize| {
+            DMatrix::from_fn(r, c, |i, j| (((i * 7 + j * 3 + s) % 13) as f64 - 6.0) / 7.0)
+        };
+        let (a, b, v) = (
+            f(63, 48, 0),
+            f(48, 12, 1),
+            DVector::from_fn(48, |i, _| (i as f64).sin()),
+        );
+        let w = DVector::from_fn(63, |i, _| (i as f64).cos());
+        let tol = 1e-13 * 48.0;
+        assert_eq!(mul(&a, &b).shape(), (63, 12));
+        assert!((mul(&a, &b) - &a * &b).amax() < tol);
+        assert!((mul_tr(&a, &f(63, 5, 2)) - a.transpose() * f(63, 5, 2)).amax() < tol);
+        assert!((mul_vec(&a, &v) - &a * &v).amax() < tol);
+        assert!((mul_tr_vec(&a, &w) - a.transpose() * &w).amax() < tol);
+        // Empty inner dimension: zeros of the right shape.
+        let z = mul(&DMatrix::zeros(3, 0), &DMatrix::zeros(0, 2));
+        assert_eq!((z.shape(), z.amax()), ((3, 2), 0.0));
+    }
 
     /// A pencil with known eigenvalues: K = M^(1/2) diag(mu) M^(1/2) built from a random-ish
     /// definite M; the solve must return mu and M-orthonormal vectors, with residuals at the

@@ -21,6 +21,7 @@
 //! # Ok::<(), fluttering_runtime::Error>(())
 //! ```
 
+use crate::linalg::{mul, mul_vec};
 use crate::Error;
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
@@ -320,10 +321,10 @@ impl KernelGradients {
     pub fn apply(&self, dx: &DMatrix<f64>, dy: &DMatrix<f64>, psi: &DVector<f64>) -> DMatrix<f64> {
         let m = psi.len();
         let scale = PI / (m + 1) as f64;
-        let (xm, yp) = (&self.x_minus * psi, &self.y * psi);
+        let (xm, yp) = (mul_vec(&self.x_minus, psi), mul_vec(&self.y, psi));
         let dxp = DMatrix::from_fn(m, dx.ncols(), |i, k| dx[(i, k)] * psi[i]);
         let dyp = DMatrix::from_fn(m, dy.ncols(), |i, k| dy[(i, k)] * psi[i]);
-        let mut out = &self.x_plus * dxp + &self.y * dyp;
+        let mut out = mul(&self.x_plus, &dxp) + mul(&self.y, &dyp);
         for k in 0..dx.ncols() {
             for i in 0..m {
                 out[(i, k)] = scale * (dx[(i, k)] * xm[i] + dy[(i, k)] * yp[i] - out[(i, k)]);
@@ -519,7 +520,7 @@ impl Panels {
     /// $\mu = \Gamma\psi + \mu_0$ from the solutions $\psi$ of the BIE (one per column) and the net
     /// fluxes `q1`, with $\mu_0 = [-L_yQ(1) - L_x\Gamma(1) + \int_0^1 x\gamma]/L_x$.
     pub fn mu_from_psi(&self, x: &[(f64, f64)], psi: &DMatrix<f64>, q1: &[f64]) -> DMatrix<f64> {
-        let mut mu = &self.gamma * psi;
+        let mut mu = mul(&self.gamma, psi);
         for (k, &flux) in q1.iter().enumerate() {
             let col = psi.column(k);
             let gamma1 = self.gamma1.dot(&col);
@@ -564,7 +565,7 @@ impl Panels {
         q1: f64,
     ) -> DVector<f64> {
         let h = PI / self.n as f64;
-        let (gx, gy) = (&gradients.x_minus * psi, &gradients.y * psi);
+        let (gx, gy) = (mul_vec(&gradients.x_minus, psi), mul_vec(&gradients.y, psi));
         DVector::from_fn(psi.len(), |i, _| {
             let (nx, ny) = normals[i];
             h * (nx * gx[i] + ny * gy[i] - psi[i] * curvature[i] / (4.0 * PI)) - q1 / self.lx * nx

@@ -101,7 +101,7 @@ impl AddedMass {
             let wc = faer::Mat::<f64>::from_fn(rows.len(), cols.len(), |i, j| {
                 w[(i, j)] * weights[cols[j]]
             });
-            let product = &wc * w.transpose();
+            let product = crate::linalg::faer_call(|| &wc * w.transpose());
             for (a, &r) in rows.iter().enumerate() {
                 for (b, &c) in rows.iter().enumerate() {
                     g[(r - 1, c - 1)] = product[(a, b)];

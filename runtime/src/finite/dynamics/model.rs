@@ -7,6 +7,7 @@ use crate::finite::fluid::{KernelGradients, Panels};
 use crate::finite::inertia::InertiaScale;
 use crate::finite::resolution::Resolution;
 use crate::finite::sheet::inside_the_chamber;
+use crate::linalg::{faer_call, mul, mul_tr, mul_tr_vec, mul_vec};
 use crate::run::Energies;
 use crate::{Chamber, Error, Excess};
 use nalgebra::{DMatrix, DVector};
@@ -165,12 +166,12 @@ impl Model {
     }
 
     pub(super) fn geometry(&self, q: &DVector<f64>) -> Geometry {
-        let theta = &self.phi * q;
+        let theta = mul_vec(&self.phi, q);
         let (cos, sin) = (theta.map(f64::cos), theta.map(f64::sin));
-        let x = &self.grid.int * &cos;
-        let y = &self.grid.int * &sin;
-        let jx = -(&self.grid.int * scale_rows(&sin, &self.phi));
-        let jy = &self.grid.int * scale_rows(&cos, &self.phi);
+        let x = mul_vec(&self.grid.int, &cos);
+        let y = mul_vec(&self.grid.int, &sin);
+        let jx = -mul(&self.grid.int, &scale_rows(&sin, &self.phi));
+        let jy = mul(&self.grid.int, &scale_rows(&cos, &self.phi));
         let eta = scale_rows(&cos, &jy) - scale_rows(&sin, &jx);
         Geometry {
             q: q.clone(),
@@ -242,11 +243,13 @@ impl Model {
         // faer's partial-pivoting LU and its blocked triangular solves (nalgebra's unblocked
         // ones were a seventh of a right-hand side at 47-63 nodes).
         let a = self.panels.matrix(&xs, Some(&mut grads));
-        let lu = faer::Mat::<f64>::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)]).partial_piv_lu();
+        let lu = faer_call(|| {
+            faer::Mat::<f64>::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)]).partial_piv_lu()
+        });
         let solve = |f: &DMatrix<f64>| {
             use faer::linalg::solvers::Solve;
             let mut x = faer::Mat::<f64>::from_fn(f.nrows(), f.ncols(), |i, j| f[(i, j)]);
-            lu.solve_in_place(x.as_mut());
+            faer_call(|| lu.solve_in_place(x.as_mut()));
             let out = DMatrix::from_fn(f.nrows(), f.ncols(), |i, j| x[(i, j)]);
             if out.iter().all(|v| v.is_finite()) {
                 Ok(out)
@@ -257,30 +260,35 @@ impl Model {
                 })
             }
         };
-        let e = &self.to_nodes * &geo.eta;
-        let flux_v = geo.eta.transpose() * &self.end;
+        let e = mul(&self.to_nodes, &geo.eta);
+        let flux_v = mul_tr_vec(&geo.eta, &self.end);
         let flux: Vec<f64> = flux_v.iter().copied().collect();
-        let psi = solve(&self.panels.rhs(&xs, &(&self.int_nodes * &geo.eta), &flux))?;
+        let psi = solve(&self.panels.rhs(&xs, &mul(&self.int_nodes, &geo.eta), &flux))?;
         let mu = self.panels.mu_from_psi(&xs, &psi, &flux);
-        let mass = -(e.transpose() * scale_rows(&self.wf, &mu));
+        let mass = -mul_tr(&e, &scale_rows(&self.wf, &mu));
         // The actual motion.
-        let (psi_v, mu_v, u) = (&psi * qd, &mu * qd, &e * qd);
+        let (psi_v, mu_v, u) = (mul_vec(&psi, qd), mul_vec(&mu, qd), mul_vec(&e, qd));
         let q1v = flux_v.dot(qd);
-        let thd = &self.phi * qd;
-        let (xd, yd) = (&geo.jx * qd, &geo.jy * qd);
+        let thd = mul_vec(&self.phi, qd);
+        let (xd, yd) = (mul_vec(&geo.jx, qd), mul_vec(&geo.jy, qd));
         let t_xdot = geo.cos.component_mul(&xd) + geo.sin.component_mul(&yd);
         // n . int_0^s phi_m thetadot t: symmetric in the roles of the two modes.
-        let ic = &self.grid.int * scale_rows(&thd.component_mul(&geo.cos), &self.phi);
-        let is = &self.grid.int * scale_rows(&thd.component_mul(&geo.sin), &self.phi);
+        let ic = mul(
+            &self.grid.int,
+            &scale_rows(&thd.component_mul(&geo.cos), &self.phi),
+        );
+        let is = mul(
+            &self.grid.int,
+            &scale_rows(&thd.component_mul(&geo.sin), &self.phi),
+        );
         let n_int = scale_rows(&geo.cos, &is) - scale_rows(&geo.sin, &ic);
         let t_j = scale_rows(&geo.cos, &geo.jx) + scale_rows(&geo.sin, &geo.jy);
         let d_eta_dir = -scale_rows(&thd, &t_j) - &n_int; // column k: D_qd eta_k
         let d_eta_qd = -scale_rows(&t_xdot, &self.phi) - &n_int; // column m: (d_m eta) qd
-        let de = &self.to_nodes * &d_eta_qd;
-        let dq1_v = d_eta_qd.transpose() * &self.end;
+        let dq1_v = mul_tr_vec(&d_eta_qd, &self.end);
         let dq1: Vec<f64> = dq1_v.iter().copied().collect();
-        let (dxn, dyn_) = (&self.to_nodes * &geo.jx, &self.to_nodes * &geo.jy);
-        let mut df = self.panels.rhs(&xs, &(&self.int_nodes * &d_eta_qd), &dq1);
+        let (dxn, dyn_) = (mul(&self.to_nodes, &geo.jx), mul(&self.to_nodes, &geo.jy));
+        let mut df = self.panels.rhs(&xs, &mul(&self.int_nodes, &d_eta_qd), &dq1);
         df += dxn.scale(q1v / self.lx) - grads.apply(&dxn, &dyn_, &psi_v);
         let dpsi = solve(&df)?;
         let mut dmu = self.panels.mu_from_psi(&xs, &dpsi, &dq1);
@@ -290,22 +298,24 @@ impl Model {
                 .x_moment(dxn.column(m).iter().copied(), psi_v.iter().copied());
             dmu.column_mut(m).add_scalar_mut(moment / self.lx);
         }
-        let wmu = self.wf.component_mul(&mu_v);
+        // (to_nodes X)^T w = X^T (to_nodes^T w): one product with the nodes' weighted jumps
+        // instead of moving each mode's column to the nodes.
+        let wmu = mul_tr_vec(&self.to_nodes, &self.wf.component_mul(&mu_v));
         let wu = self.wf.component_mul(&u);
-        let energy_gradient = -(de.transpose() * &wmu) - dmu.transpose() * &wu;
-        let mass_rate = -((&self.to_nodes * &d_eta_dir).transpose() * &wmu)
-            - e.transpose() * self.wf.component_mul(&(&dmu * qd));
-        let flux_rate = (d_eta_dir.transpose() * &self.end).dot(qd);
+        let mu_rate = mul_vec(&dmu, qd);
+        let energy_gradient = -mul_tr_vec(&d_eta_qd, &wmu) - mul_tr_vec(&dmu, &wu);
+        let mass_rate =
+            -mul_tr_vec(&d_eta_dir, &wmu) - mul_tr_vec(&e, &self.wf.component_mul(&mu_rate));
+        let flux_rate = mul_tr_vec(&d_eta_dir, &self.end).dot(qd);
         // Bernoulli: the mean tangential velocity relative to the sheet's own.
-        let theta = &self.phi_nodes * &geo.q;
+        let theta = mul_vec(&self.phi_nodes, &geo.q);
         let normals: Vec<(f64, f64)> = theta.iter().map(|t| (-t.sin(), t.cos())).collect();
-        let kappa: Vec<f64> = (&self.dphi_nodes * &geo.q).iter().copied().collect();
+        let kappa: Vec<f64> = mul_vec(&self.dphi_nodes, &geo.q).iter().copied().collect();
         let vt = self
             .panels
             .mean_tangential_velocity(&grads, &normals, &kappa, &psi_v, q1v);
-        let own = &self.to_nodes * &t_xdot;
+        let own = mul_vec(&self.to_nodes, &t_xdot);
         let slip = self.panels.strength(&psi_v).component_mul(&(vt - own));
-        let mu_rate = &dmu * qd;
         Ok(FluidTerms {
             mass,
             mass_rate,
@@ -334,8 +344,8 @@ impl Model {
 
     /// The sheet mass $M_s$ on a shape.
     pub(super) fn sheet_mass(&self, geo: &Geometry) -> DMatrix<f64> {
-        geo.jx.transpose() * scale_rows(&self.w, &geo.jx)
-            + geo.jy.transpose() * scale_rows(&self.w, &geo.jy)
+        mul_tr(&geo.jx, &scale_rows(&self.w, &geo.jx))
+            + mul_tr(&geo.jy, &scale_rows(&self.w, &geo.jy))
     }
 
     /// Bending energy $\frac12 q^TKq$.
@@ -354,12 +364,12 @@ impl Model {
         let geo = self.geometry(q);
         let fl = self.fluid_terms_on(&geo, qd)?;
         let ms = self.sheet_mass(&geo);
-        let thd = &self.phi * qd;
+        let thd = mul_vec(&self.phi, qd);
         let th2 = thd.component_mul(&thd);
-        let acx = -(&self.grid.int * th2.component_mul(&geo.cos));
-        let acy = -(&self.grid.int * th2.component_mul(&geo.sin));
-        let cs = geo.jx.transpose() * self.w.component_mul(&acx)
-            + geo.jy.transpose() * self.w.component_mul(&acy);
+        let acx = -mul_vec(&self.grid.int, &th2.component_mul(&geo.cos));
+        let acy = -mul_vec(&self.grid.int, &th2.component_mul(&geo.sin));
+        let cs = mul_tr_vec(&geo.jx, &self.w.component_mul(&acx))
+            + mul_tr_vec(&geo.jy, &self.w.component_mul(&acy));
         let (g, gm) = self.constraints(q);
         let mf_sym = (&fl.mass + fl.mass.transpose()) * 0.5;
         // KKT: [M G^T; G 0][qdd; Lambda] = [-Kq - c_s - c_f/lambda; -a_c(1)], its first block
