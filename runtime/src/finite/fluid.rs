@@ -21,7 +21,7 @@
 //! # Ok::<(), fluttering_runtime::Error>(())
 //! ```
 
-use crate::linalg::{mul, mul_vec};
+use crate::linalg::{mul, mul_tr_vec, mul_vec};
 use crate::Error;
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
@@ -127,13 +127,16 @@ impl Green {
     /// fixed matrix), where the value is $-G_i$. Fused where they share work: the $r_y^2$ and
     /// constant terms cancel in the difference, the logarithms make one,
     /// $\ln(D_d/D_i)/(4\pi)$, and the series' $\cosh, \sinh(2qb)$ recurrences are common; the
-    /// assembly's hot path (one logarithm per pair instead of two).
+    /// assembly's hot path (one logarithm per pair instead of two). Without `series` the
+    /// series' terms are left out (the assembly then adds them for all pairs at once, by
+    /// [`Green::separable_series`]).
     fn pair<const GRAD: bool>(
         &self,
         direct: Option<(f64, f64)>,
         image: (f64, f64),
         shb: f64,
         ry: f64,
+        series: bool,
     ) -> (f64, [f64; 2], [f64; 2]) {
         let p = self.p;
         let d_i = shb * shb + image.0 * image.0;
@@ -147,7 +150,8 @@ impl Green {
         let (mut gx_d, mut gy_d, mut gx_i, mut gy_i) = (0.0, 0.0, 0.0, 0.0);
         let (mut cd, mut sd, mut ci, mut si, mut h, mut sh) = (cd1, sd1, ci1, si1, h1, sh1);
         let (mut cd0, mut sd0, mut ci0, mut si0, mut h0, mut sh0) = (1.0, 0.0, 1.0, 0.0, 1.0, 0.0);
-        for &(k, coef) in &self.series {
+        let terms = if series { &self.series[..] } else { &[] };
+        for &(k, coef) in terms {
             sum_i += coef * ci * h;
             if direct.is_some() {
                 sum_d += coef * cd * h;
@@ -192,6 +196,88 @@ impl Green {
         (value, gd, gi)
     }
 
+    /// The series' part of the assembly's matrices for all node pairs at once, as products:
+    /// with $S_q = \sin k_qx$, $C_q = \cos k_qx$, $\mathrm{Ch}_q = \cosh k_qy$,
+    /// $\mathrm{Sh}_q = \sinh k_qy$ at each node, $\cos k_q(x_i - x_j) - \cos k_q(x_i + x_j) =
+    /// 2S_q(i)S_q(j)$ and $\cosh k_q(y_i - y_j) = \mathrm{Ch}_q(i)\mathrm{Ch}_q(j) -
+    /// \mathrm{Sh}_q(i)\mathrm{Sh}_q(j)$, so a pair's series in $G_d - G_i$ is
+    /// $-\frac4P\sum_qc_q[(S\mathrm{Ch})_i(S\mathrm{Ch})_j - (S\mathrm{Sh})_i(S\mathrm{Sh})_j]$,
+    /// one product of an $n\times 2Q$ by a $2Q\times n$ matrix; likewise the gradients'
+    /// combinations, $X_- = -\frac4P[C\mathrm{Ch}\,|\,C\mathrm{Sh}]\,R$ and
+    /// $Y = -\frac4P[S\mathrm{Sh}\,|\,S\mathrm{Ch}]\,R$ with
+    /// $R = [k_qc_q(S\mathrm{Ch})_j;\ -k_qc_q(S\mathrm{Sh})_j]$, and $X_+ = -X_-^T$. The pair loop
+    /// keeps the logarithms (cost per pair: one logarithm and the double angles, instead of
+    /// the series' six recurrences and six sums per term).
+    ///
+    /// The values are the series of [`Green::pair`] (their sum in another order), which
+    /// wraps $r_y$ into $[-L_y/2, L_y/2]$; the products need the unwrapped $y_i - y_j$, so
+    /// they are used only where no pair wraps: `None` when the nodes' heights span
+    /// $0.45L_y$ or more (there each pair keeps its own series). The terms grow at most like
+    /// $\cosh k_q(|y_i| + |y_j|)$ against $\cosh k_q(y_i - y_j)$, so within that span the
+    /// cancellation costs at most $e^{0.45k_qL_y}$ ulps of a term of size $e^{-k_qL_y}$.
+    /// `trig` and `hyp` are the nodes' $(\sin, \cos)(\pi x/P)$ and $(\sinh, \cosh)(\pi y/P)$.
+    fn separable_series(
+        &self,
+        trig: &[(f64, f64)],
+        hyp: &[(f64, f64)],
+        heights: impl Iterator<Item = f64> + Clone,
+        grad: bool,
+    ) -> Option<SeparableSeries> {
+        let (lo, hi) = heights.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
+            (lo.min(y), hi.max(y))
+        });
+        if !(hi - lo < 0.45 * self.ly) {
+            return None;
+        }
+        let (n, nq) = (trig.len(), self.series.len());
+        // Column q of each: S Ch, S Sh, C Ch, C Sh at every node.
+        let (mut sc, mut ss, mut cc, mut cs) = (
+            DMatrix::zeros(n, nq),
+            DMatrix::zeros(n, nq),
+            DMatrix::zeros(n, nq),
+            DMatrix::zeros(n, nq),
+        );
+        for i in 0..n {
+            let ((sa, ca), (shb, _)) = (trig[i], hyp[i]);
+            for (q, [c, s, ch, sh]) in harmonics(double_angles(sa, ca, shb)).take(nq).enumerate() {
+                sc[(i, q)] = s * ch;
+                ss[(i, q)] = s * sh;
+                cc[(i, q)] = c * ch;
+                cs[(i, q)] = c * sh;
+            }
+        }
+        let f = -4.0 / self.p;
+        // The right factors, transposed (2Q x n): value's with c_q, the gradients' with k_q c_q.
+        let right = |weight: &dyn Fn(f64, f64) -> f64| {
+            DMatrix::from_fn(2 * nq, n, |r, j| {
+                let (k, c) = self.series[r % nq];
+                let w = f * weight(k, c);
+                if r < nq {
+                    w * sc[(j, r)]
+                } else {
+                    -w * ss[(j, r - nq)]
+                }
+            })
+        };
+        let hstack = |a: &DMatrix<f64>, b: &DMatrix<f64>| {
+            DMatrix::from_fn(
+                n,
+                2 * nq,
+                |i, r| if r < nq { a[(i, r)] } else { b[(i, r - nq)] },
+            )
+        };
+        let value = mul(&hstack(&sc, &ss), &right(&|_, c| c));
+        let gradients = grad.then(|| {
+            let r = right(&|k, c| k * c);
+            (mul(&hstack(&cc, &cs), &r), mul(&hstack(&ss, &sc), &r))
+        });
+        Some(SeparableSeries {
+            value,
+            diagonal: 2.0 / self.p * self.series.iter().map(|(_, c)| c).sum::<f64>(),
+            gradients,
+        })
+    }
+
     /// $\nabla G$ and the Hessian $(G_{xx}, G_{xy}, G_{yy})$ at $(r_x, r_y)$, $r \ne 0$: with
     /// $a = \pi r_x/P$, $b = \pi r_y/P$, $D = \sinh^2b + \sin^2a$, the log part has
     /// $\nabla = (\sin 2a, \sinh 2b)/(4PD)$ and
@@ -231,6 +317,18 @@ impl Green {
         }
         (grad, hess)
     }
+}
+
+/// The series' part of the assembly's matrices ([`Green::separable_series`]).
+struct SeparableSeries {
+    /// The series in $G_d - G_i$ for every pair, the diagonal included as if its direct term
+    /// were a pair's.
+    value: DMatrix<f64>,
+    /// What the diagonal's value needs added: its direct term's series at $r = 0$ is in $G_0$
+    /// (in the fixed matrix), and `value` holds $-\frac2P\sum_qc_q$ of it.
+    diagonal: f64,
+    /// The series in $X_-$ and in $Y$ ($X_+ = -X_-^T$).
+    gradients: Option<(DMatrix<f64>, DMatrix<f64>)>,
 }
 
 /// $(\cos 2a, \sin 2a, \cosh 2b, \sinh 2b)$ from $\sin a$, $\cos a$, $\sinh b$, without the
@@ -316,6 +414,22 @@ pub struct KernelGradients {
 }
 
 impl KernelGradients {
+    /// The adjoint of [`KernelGradients::apply`] for one $\psi$: the node vectors $(r_x, r_y)$
+    /// with $w\cdot(\delta A\,\psi) = \delta x\cdot r_x + \delta y\cdot r_y$ for every
+    /// displacement, $r_x = \frac{\pi}{n}[w\circ(X_-\psi) - \psi\circ(X_+^Tw)]$,
+    /// $r_y = \frac{\pi}{n}[w\circ(Y\psi) - \psi\circ(Y^Tw)]$: the displacements' directions
+    /// then meet the kernel only through two vectors.
+    pub fn adjoint(&self, psi: &DVector<f64>, w: &DVector<f64>) -> (DVector<f64>, DVector<f64>) {
+        let m = psi.len();
+        let scale = PI / (m + 1) as f64;
+        let (xm, yp) = (mul_vec(&self.x_minus, psi), mul_vec(&self.y, psi));
+        let (xpt, yt) = (mul_tr_vec(&self.x_plus, w), mul_tr_vec(&self.y, w));
+        (
+            DVector::from_fn(m, |i, _| scale * (w[i] * xm[i] - psi[i] * xpt[i])),
+            DVector::from_fn(m, |i, _| scale * (w[i] * yp[i] - psi[i] * yt[i])),
+        )
+    }
+
     /// $\delta A\,\psi$ for the node displacements in the columns of `dx`, `dy` (one direction
     /// per column) and one vector $\psi$: four matrix products for all directions at once.
     pub fn apply(&self, dx: &DMatrix<f64>, dy: &DMatrix<f64>, psi: &DVector<f64>) -> DMatrix<f64> {
@@ -465,6 +579,10 @@ impl Panels {
                 (PI * rx / p).sin_cos()
             }
         };
+        let separable =
+            self.green
+                .separable_series(&trig, &hyp, x.iter().map(|p| p.1), gradients.is_some());
+        let series = separable.is_none();
         for i in 0..m {
             for j in i..m {
                 let (xi, xj) = (x[i], x[j]);
@@ -483,14 +601,19 @@ impl Panels {
                 };
                 match gradients.as_deref_mut() {
                     None => {
-                        let v = h * self.green.pair::<false>(direct_sc, (si, ci), shb, ry).0;
+                        let v = h * self
+                            .green
+                            .pair::<false>(direct_sc, (si, ci), shb, ry, series)
+                            .0;
                         a[(i, j)] += v;
                         if i != j {
                             a[(j, i)] += v;
                         }
                     }
                     Some(g) => {
-                        let (value, gd, gi) = self.green.pair::<true>(direct_sc, (si, ci), shb, ry);
+                        let (value, gd, gi) =
+                            self.green
+                                .pair::<true>(direct_sc, (si, ci), shb, ry, series);
                         let v = h * value;
                         a[(i, j)] += v;
                         // g^d is odd under i <-> j; g^i_x even, g^i_y odd.
@@ -505,6 +628,25 @@ impl Panels {
                         }
                     }
                 }
+            }
+        }
+        if let Some(sep) = separable {
+            // The upper triangle mirrored, as in the pair loop: the matrix stays exactly
+            // symmetric (the product's two triangles differ at round-off).
+            for j in 0..m {
+                for i in 0..=j {
+                    let v = h * sep.value[(i, j)];
+                    a[(i, j)] += v;
+                    if i != j {
+                        a[(j, i)] += v;
+                    }
+                }
+                a[(j, j)] += h * sep.diagonal;
+            }
+            if let (Some(g), Some((xm, y))) = (gradients, sep.gradients) {
+                g.x_minus += &xm;
+                g.x_plus -= xm.transpose();
+                g.y += y;
             }
         }
         a
@@ -531,9 +673,28 @@ impl Panels {
         mu
     }
 
+    /// The adjoint of [`Panels::mu_from_psi`] for one weight vector $w$: $(z, c)$ with
+    /// $w\cdot\mu = z\cdot\psi + c\,Q(1)$ for every $\psi$ and flux, so
+    /// $z = \Gamma^Tw + \sigma(\frac{\pi}{n}x - L_xg_1)/L_x$ and $c = -\sigma L_y/L_x$,
+    /// $\sigma = \sum w$ (the constant $\mu_0$ meets $w$ through its sum).
+    pub fn mu_adjoint(&self, x: &[(f64, f64)], w: &DVector<f64>) -> (DVector<f64>, f64) {
+        let sigma = w.sum();
+        let h = self.moment_weight();
+        let mut z = mul_tr_vec(&self.gamma, w);
+        for (i, zi) in z.iter_mut().enumerate() {
+            *zi += sigma * (h * x[i].0 - self.lx * self.gamma1[i]) / self.lx;
+        }
+        (z, -sigma * self.ly / self.lx)
+    }
+
     /// $\int_0^1 x\gamma\,ds = \frac{\pi}{n}\sum_j x_j\psi_j$ for the nodes' abscissae `x`.
     pub fn x_moment(&self, x: impl Iterator<Item = f64>, psi: impl Iterator<Item = f64>) -> f64 {
-        PI / self.n as f64 * x.zip(psi).map(|(xj, p)| xj * p).sum::<f64>()
+        self.moment_weight() * x.zip(psi).map(|(xj, p)| xj * p).sum::<f64>()
+    }
+
+    /// The weight $\pi/n$ of [`Panels::x_moment`] (the trapezoid rule of $\gamma\,ds = \psi\,dt$).
+    pub fn moment_weight(&self) -> f64 {
+        PI / self.n as f64
     }
 
     /// Quadrature weights of the nodes: $\int_0^1 g\,ds \approx \sum_j g(s_j)\,u'(t_j)/n$.
@@ -902,7 +1063,7 @@ mod tests {
             let shb = (PI * ry / p).sinh();
             let image = (PI * (xi + xj) / p).sin_cos();
             let direct = (xi != xj || yi != yj).then(|| (PI * (xi - xj) / p).sin_cos());
-            let (value, gd, gi) = g.pair::<true>(direct, image, shb, ry);
+            let (value, gd, gi) = g.pair::<true>(direct, image, shb, ry, true);
             let (vi, wi) = g.kernel_of::<true>(image.0, image.1, shb, ry);
             let (vd, wd) =
                 direct.map_or((0.0, [0.0; 2]), |(s, c)| g.kernel_of::<true>(s, c, shb, ry));
@@ -922,9 +1083,65 @@ mod tests {
                     "direct gradient {k}"
                 );
             }
-            let (plain, _, _) = g.pair::<false>(direct, image, shb, ry);
+            let (plain, _, _) = g.pair::<false>(direct, image, shb, ry, true);
             assert_eq!(plain.to_bits(), value.to_bits());
         }
+    }
+
+    #[test]
+    fn the_separable_series_is_the_pairs_series() {
+        // The series part of each pair (the pair with its series minus the pair without) against
+        // the products, for nodes spread over x and over 0.4 L_y in y; and no products once the
+        // heights span 0.45 L_y.
+        let (lx, ly) = (0.93, 2.0);
+        let g = Green::new(lx, ly);
+        let p = g.p;
+        let nodes: Vec<(f64, f64)> = (0..23)
+            .map(|i| {
+                let t = i as f64 / 22.0;
+                (lx * (0.02 + 0.96 * t), 0.4 * ly * ((7.0 * t).sin() * 0.5))
+            })
+            .collect();
+        let trig: Vec<(f64, f64)> = nodes.iter().map(|q| (PI * q.0 / p).sin_cos()).collect();
+        let hyp: Vec<(f64, f64)> = nodes
+            .iter()
+            .map(|q| ((PI * q.1 / p).sinh(), (PI * q.1 / p).cosh()))
+            .collect();
+        let sep = g
+            .separable_series(&trig, &hyp, nodes.iter().map(|q| q.1), true)
+            .unwrap();
+        let (xm, y) = sep.gradients.as_ref().unwrap();
+        let mut worst = 0.0f64;
+        for i in 0..nodes.len() {
+            for j in 0..nodes.len() {
+                let ((xi, yi), (xj, yj)) = (nodes[i], nodes[j]);
+                let ry = g.wrap(yi - yj);
+                let shb = (PI * ry / p).sinh();
+                let image = (PI * (xi + xj) / p).sin_cos();
+                let direct = (i != j).then(|| (PI * (xi - xj) / p).sin_cos());
+                let (v1, gd1, gi1) = g.pair::<true>(direct, image, shb, ry, true);
+                let (v0, gd0, gi0) = g.pair::<true>(direct, image, shb, ry, false);
+                let diag = if i == j { sep.diagonal } else { 0.0 };
+                let d_xm = (gd1[0] - gi1[0]) - (gd0[0] - gi0[0]);
+                let d_xp = (gd1[0] + gi1[0]) - (gd0[0] + gi0[0]);
+                let d_y = (gd1[1] - gi1[1]) - (gd0[1] - gi0[1]);
+                for (want, got) in [
+                    (v1 - v0, sep.value[(i, j)] + diag),
+                    (d_xm, xm[(i, j)]),
+                    (d_xp, -xm[(j, i)]),
+                    (d_y, y[(i, j)]),
+                ] {
+                    worst = worst.max((want - got).abs());
+                }
+            }
+        }
+        // The series parts are O(1e-2 .. 1); measured 4e-16.
+        println!("separable series vs pairs: {worst:e}");
+        assert!(worst < 1e-14, "{worst:e}");
+        let tall: Vec<f64> = nodes.iter().map(|q| q.1 * 1.2).collect();
+        assert!(g
+            .separable_series(&trig, &hyp, tall.iter().copied(), true)
+            .is_none());
     }
 
     #[test]

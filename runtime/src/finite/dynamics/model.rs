@@ -237,7 +237,6 @@ impl Model {
         geo: &Geometry,
         qd: &DVector<f64>,
     ) -> Result<FluidTerms, Error> {
-        let nb = self.nb;
         let xs = self.node_positions(geo);
         let mut grads = KernelGradients::default();
         // faer's partial-pivoting LU and its blocked triangular solves (nalgebra's unblocked
@@ -246,24 +245,32 @@ impl Model {
         let lu = faer_call(|| {
             faer::Mat::<f64>::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)]).partial_piv_lu()
         });
-        let solve = |f: &DMatrix<f64>| {
+        let singular = || Error::Singular {
+            what: "nonlinear dynamics",
+            matrix: "fluid operator",
+        };
+        // A^-1 f (or A^-T f), every column.
+        let solve = |f: &DMatrix<f64>, transpose: bool| {
             use faer::linalg::solvers::Solve;
             let mut x = faer::Mat::<f64>::from_fn(f.nrows(), f.ncols(), |i, j| f[(i, j)]);
-            faer_call(|| lu.solve_in_place(x.as_mut()));
+            faer_call(|| match transpose {
+                false => lu.solve_in_place(x.as_mut()),
+                true => lu.solve_transpose_in_place(x.as_mut()),
+            });
             let out = DMatrix::from_fn(f.nrows(), f.ncols(), |i, j| x[(i, j)]);
-            if out.iter().all(|v| v.is_finite()) {
-                Ok(out)
-            } else {
-                Err(Error::Singular {
-                    what: "nonlinear dynamics",
-                    matrix: "fluid operator",
-                })
+            match out.iter().all(|v| v.is_finite()) {
+                true => Ok(out),
+                false => Err(singular()),
             }
         };
+        let column = |v: DVector<f64>| DMatrix::from_column_slice(v.len(), 1, v.as_slice());
         let e = mul(&self.to_nodes, &geo.eta);
         let flux_v = mul_tr_vec(&geo.eta, &self.end);
         let flux: Vec<f64> = flux_v.iter().copied().collect();
-        let psi = solve(&self.panels.rhs(&xs, &mul(&self.int_nodes, &geo.eta), &flux))?;
+        let psi = solve(
+            &self.panels.rhs(&xs, &mul(&self.int_nodes, &geo.eta), &flux),
+            false,
+        )?;
         let mu = self.panels.mu_from_psi(&xs, &psi, &flux);
         let mass = -mul_tr(&e, &scale_rows(&self.wf, &mu));
         // The actual motion.
@@ -272,41 +279,89 @@ impl Model {
         let thd = mul_vec(&self.phi, qd);
         let (xd, yd) = (mul_vec(&geo.jx, qd), mul_vec(&geo.jy, qd));
         let t_xdot = geo.cos.component_mul(&xd) + geo.sin.component_mul(&yd);
-        // n . int_0^s phi_m thetadot t: symmetric in the roles of the two modes.
-        let ic = mul(
-            &self.grid.int,
-            &scale_rows(&thd.component_mul(&geo.cos), &self.phi),
-        );
-        let is = mul(
-            &self.grid.int,
-            &scale_rows(&thd.component_mul(&geo.sin), &self.phi),
-        );
-        let n_int = scale_rows(&geo.cos, &is) - scale_rows(&geo.sin, &ic);
-        let t_j = scale_rows(&geo.cos, &geo.jx) + scale_rows(&geo.sin, &geo.jy);
-        let d_eta_dir = -scale_rows(&thd, &t_j) - &n_int; // column k: D_qd eta_k
-        let d_eta_qd = -scale_rows(&t_xdot, &self.phi) - &n_int; // column m: (d_m eta) qd
-        let dq1_v = mul_tr_vec(&d_eta_qd, &self.end);
-        let dq1: Vec<f64> = dq1_v.iter().copied().collect();
-        let (dxn, dyn_) = (mul(&self.to_nodes, &geo.jx), mul(&self.to_nodes, &geo.jy));
-        let mut df = self.panels.rhs(&xs, &mul(&self.int_nodes, &d_eta_qd), &dq1);
-        df += dxn.scale(q1v / self.lx) - grads.apply(&dxn, &dyn_, &psi_v);
-        let dpsi = solve(&df)?;
-        let mut dmu = self.panels.mu_from_psi(&xs, &dpsi, &dq1);
-        for m in 0..nb {
-            let moment = self
-                .panels
-                .x_moment(dxn.column(m).iter().copied(), psi_v.iter().copied());
-            dmu.column_mut(m).add_scalar_mut(moment / self.lx);
-        }
-        // (to_nodes X)^T w = X^T (to_nodes^T w): one product with the nodes' weighted jumps
-        // instead of moving each mode's column to the nodes.
+        // The shape derivative, matrix-free: each mode's column of d eta, dA psi and dpsi is
+        // met only in a product with qd or in a dot product with one of a few vectors, so those
+        // are taken instead, through transposes (a vector's work for each, not N_b columns').
+        // The columns, for the record (m: the shape moving along phi_m, k: the mode):
+        // n_int = n . int_0^s phi_m thetadot t (symmetric in the two modes' roles),
+        // (d_m eta) qd = -t_xdot phi_m - n_int, D_qd eta_k = -thetadot t . J_k - n_int,
+        // d_m psi = A^-1 d_m f with d_m f = rhs(int (d_m eta) qd, dq1_m) + dx_m Q(1)/L_x
+        // - d_m A psi_v, d_m mu = mu_from_psi(d_m psi, dq1_m) + x_moment(dx_m, psi_v)/L_x.
+        // n_int^T v:
+        let n_int_tr = |v: &DVector<f64>| {
+            let a = mul_tr_vec(&self.grid.int, &geo.cos.component_mul(v));
+            let b = mul_tr_vec(&self.grid.int, &geo.sin.component_mul(v));
+            let r = geo.sin.component_mul(&a) - geo.cos.component_mul(&b);
+            mul_tr_vec(&self.phi, &thd.component_mul(&r))
+        };
+        // ((d eta) qd)^T v and (D_qd eta)^T v, given n_int^T v.
+        let d_eta_qd_tr = |v: &DVector<f64>, n: &DVector<f64>| {
+            -mul_tr_vec(&self.phi, &t_xdot.component_mul(v)) - n
+        };
+        let d_eta_dir_tr = |v: &DVector<f64>, n: &DVector<f64>| {
+            let w = thd.component_mul(v);
+            -(mul_tr_vec(&geo.jx, &geo.cos.component_mul(&w))
+                + mul_tr_vec(&geo.jy, &geo.sin.component_mul(&w)))
+                - n
+        };
+        let n_end = n_int_tr(&self.end);
+        let dq1 = d_eta_qd_tr(&self.end, &n_end);
+        let flux_rate = d_eta_dir_tr(&self.end, &n_end).dot(qd);
+        // (to_nodes X)^T w = X^T (to_nodes^T w): the nodes' weighted jumps moved to the grid.
         let wmu = mul_tr_vec(&self.to_nodes, &self.wf.component_mul(&mu_v));
+        let n_wmu = n_int_tr(&wmu);
+        // dmu qd = mu_from_psi(dpsi qd, dq1 . qd) + x_moment(dx qd, psi_v)/L_x, with
+        // dpsi qd = A^-1 (df qd) and n_int qd = C int(thd S thd) - S int(thd C thd).
+        let th2 = thd.component_mul(&thd);
+        let n_qd = geo
+            .cos
+            .component_mul(&mul_vec(&self.grid.int, &geo.sin.component_mul(&th2)))
+            - geo
+                .sin
+                .component_mul(&mul_vec(&self.grid.int, &geo.cos.component_mul(&th2)));
+        let d_eta_qd_qd = -t_xdot.component_mul(&thd) - n_qd;
+        let (dx_qd, dy_qd) = (mul_vec(&self.to_nodes, &xd), mul_vec(&self.to_nodes, &yd));
+        let dq1_qd = dq1.dot(qd);
+        let mut df_qd = self.panels.rhs(
+            &xs,
+            &column(mul_vec(&self.int_nodes, &d_eta_qd_qd)),
+            &[dq1_qd],
+        );
+        df_qd += column(dx_qd.scale(q1v / self.lx))
+            - grads.apply(&column(dx_qd.clone()), &column(dy_qd), &psi_v);
+        let dpsi_qd = solve(&df_qd, false)?;
+        let mut mu_rate = self
+            .panels
+            .mu_from_psi(&xs, &dpsi_qd, &[dq1_qd])
+            .column(0)
+            .into_owned();
+        let moment_qd = self
+            .panels
+            .x_moment(dx_qd.iter().copied(), psi_v.iter().copied());
+        mu_rate.add_scalar_mut(moment_qd / self.lx);
+        // dmu^T wu = dpsi^T z + c dq1 + sigma x_moment(dx_m, psi_v)/L_x by the adjoint of
+        // mu_from_psi (sigma = sum wu), and dpsi^T z = df^T A^-T z.
         let wu = self.wf.component_mul(&u);
-        let mu_rate = mul_vec(&dmu, qd);
-        let energy_gradient = -mul_tr_vec(&d_eta_qd, &wmu) - mul_tr_vec(&dmu, &wu);
+        let (z, c) = self.panels.mu_adjoint(&xs, &wu);
+        let y = solve(&column(z), true)?.column(0).into_owned();
+        let (rx, ry) = grads.adjoint(&psi_v, &y);
+        let x_dot_y: f64 = xs.iter().zip(y.iter()).map(|(p, v)| p.0 * v).sum();
+        let iy = mul_tr_vec(&self.int_nodes, &y);
+        let df_tr_y = -d_eta_qd_tr(&iy, &n_int_tr(&iy))
+            + dq1.scale(x_dot_y / self.lx)
+            + mul_tr_vec(
+                &geo.jx,
+                &mul_tr_vec(&self.to_nodes, &(y.scale(q1v / self.lx) - rx)),
+            )
+            - mul_tr_vec(&geo.jy, &mul_tr_vec(&self.to_nodes, &ry));
+        // The moments x_moment(dx_m, psi_v), all modes: dx^T psi_v times the weight.
+        let moments = mul_tr_vec(&geo.jx, &mul_tr_vec(&self.to_nodes, &psi_v));
+        let dmu_tr_wu = df_tr_y
+            + dq1.scale(c)
+            + moments.scale(self.panels.moment_weight() * wu.sum() / self.lx);
+        let energy_gradient = -d_eta_qd_tr(&wmu, &n_wmu) - dmu_tr_wu;
         let mass_rate =
-            -mul_tr_vec(&d_eta_dir, &wmu) - mul_tr_vec(&e, &self.wf.component_mul(&mu_rate));
-        let flux_rate = mul_tr_vec(&d_eta_dir, &self.end).dot(qd);
+            -d_eta_dir_tr(&wmu, &n_wmu) - mul_tr_vec(&e, &self.wf.component_mul(&mu_rate));
         // Bernoulli: the mean tangential velocity relative to the sheet's own.
         let theta = mul_vec(&self.phi_nodes, &geo.q);
         let normals: Vec<(f64, f64)> = theta.iter().map(|t| (-t.sin(), t.cos())).collect();
