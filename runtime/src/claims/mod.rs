@@ -714,9 +714,13 @@ pub fn run_claims_with_progress(
         .collect();
     let done = std::sync::atomic::AtomicUsize::new(0);
     // One job per leaf: a few jobs (the nonlinear runs of FIN-3..5) take most of the time, and
-    // rayon's default splitting left them on one thread (3.4 s instead of 1.8 s).
+    // rayon's default splitting left them on one thread (3.4 s instead of 1.8 s). Started from
+    // the end of the registry, where the long jobs are (FIN, DIS): begun last, they left one
+    // thread idle at the end (verify 1.51 -> 1.42 s). Each job is still computed whole by one
+    // thread, and the results are put back in the registry's order.
     let mut results: Vec<Result<Vec<Entry>, Error>> = jobs
         .par_iter()
+        .rev()
         .with_max_len(1)
         .map(|(i, case)| {
             let r = run_one(&registry[*i], case);
@@ -727,6 +731,7 @@ pub fn run_claims_with_progress(
             r
         })
         .collect();
+    results.reverse();
     let mut results = results.drain(..);
     let mut report = Report {
         claims: Vec::new(),

@@ -285,28 +285,19 @@ impl Green {
     /// $\partial_{yy} = \frac{\pi}{4P^2}\frac{2D\cosh 2b - \sinh^2 2b}{D^2}$,
     /// $\partial_{xy} = -\frac{\pi}{4P^2}\frac{\sin 2a\sinh 2b}{D^2}$; the series term by term.
     pub fn derivatives(&self, rx: f64, ry: f64) -> ([f64; 2], [f64; 3]) {
-        let ry = ry - self.ly * (ry / self.ly).round();
+        let ry = self.wrap(ry);
         let p = self.p;
         let (a, b) = (PI * rx / p, PI * ry / p);
         // Two transcendental calls: the double angles from sin a, cos a, sinh b (as in the
         // kernel), and every series term from three-term recurrences in q (k_q r = q (2a, 2b)),
-        // where each term took three calls (the field evaluation's hot path).
+        // where each term took three calls.
         let (sa, ca) = a.sin_cos();
         let shb = b.sinh();
-        let d = shb * shb + sa * sa;
-        let [c2a, s2a, ch2b, sh2b] = double_angles(sa, ca, shb);
-        let h = PI / (4.0 * p * p * d * d);
-        let mut grad = [
-            s2a / (4.0 * p * d),
-            sh2b / (4.0 * p * d) - ry / (p * self.ly),
-        ];
-        let mut hess = [
-            h * (2.0 * d * c2a - s2a * s2a),
-            -h * s2a * sh2b,
-            h * (2.0 * d * ch2b - sh2b * sh2b) - 1.0 / (p * self.ly),
-        ];
-        for (&(k, c), [cx, sx, chy, shy]) in
-            self.series.iter().zip(harmonics([c2a, s2a, ch2b, sh2b]))
+        let (mut grad, mut hess) = self.log_derivatives(sa, ca, shb, ry);
+        for (&(k, c), [cx, sx, chy, shy]) in self
+            .series
+            .iter()
+            .zip(harmonics(double_angles(sa, ca, shb)))
         {
             let f = 2.0 / p * c;
             grad[0] += f * k * sx * chy;
@@ -315,6 +306,25 @@ impl Green {
             hess[1] += f * k * k * sx * shy;
             hess[2] -= f * k * k * cx * chy;
         }
+        (grad, hess)
+    }
+
+    /// The part of [`Green::derivatives`] without the series (the logarithm's and the
+    /// $r_y^2$ term's), from $\sin a$, $\cos a$, $\sinh b$ and $r_y$.
+    fn log_derivatives(&self, sa: f64, ca: f64, shb: f64, ry: f64) -> ([f64; 2], [f64; 3]) {
+        let p = self.p;
+        let d = shb * shb + sa * sa;
+        let [c2a, s2a, ch2b, sh2b] = double_angles(sa, ca, shb);
+        let h = PI / (4.0 * p * p * d * d);
+        let grad = [
+            s2a / (4.0 * p * d),
+            sh2b / (4.0 * p * d) - ry / (p * self.ly),
+        ];
+        let hess = [
+            h * (2.0 * d * c2a - s2a * s2a),
+            -h * s2a * sh2b,
+            h * (2.0 * d * ch2b - sh2b * sh2b) - 1.0 / (p * self.ly),
+        ];
         (grad, hess)
     }
 }
@@ -863,20 +873,52 @@ impl FluidOperator {
     /// $G$), by the nodes' quadrature: accurate a few panel lengths away from the sheet (closer,
     /// it would need product integration).
     pub fn field(&self, mu: &[f64], normals: &[(f64, f64)], at: (f64, f64)) -> (f64, [f64; 2]) {
+        self.double_layer(mu, normals).at(at)
+    }
+
+    /// The double layer of [`FluidOperator::field`] for one jump `mu`, prepared for
+    /// evaluation at many points ([`DoubleLayer::at`]).
+    pub fn double_layer<'a>(&'a self, mu: &[f64], normals: &'a [(f64, f64)]) -> DoubleLayer<'a> {
+        let g = &self.panels.green;
         let w = self.weights();
-        let (mut phi, mut vel) = (0.0, [0.0; 2]);
-        for j in 0..self.s.len() {
-            let (xj, yj) = self.x[j];
-            let (nx, ny) = normals[j];
-            for (rx, ry, mx) in [(at.0 - xj, at.1 - yj, nx), (at.0 + xj, at.1 - yj, -nx)] {
-                let (g, h) = self.panels.green.derivatives(rx, ry);
-                let c = w[j] * mu[j];
-                phi += c * (g[0] * mx + g[1] * ny);
-                vel[0] += c * (h[0] * mx + h[1] * ny);
-                vel[1] += c * (h[1] * mx + h[2] * ny);
+        let c: Vec<f64> = w.iter().zip(mu).map(|(w, m)| w * m).collect();
+        let trig: Vec<(f64, f64)> = self.x.iter().map(|q| (PI * q.0 / g.p).sin_cos()).collect();
+        let hyp: Vec<(f64, f64)> = self
+            .x
+            .iter()
+            .map(|q| {
+                let b = PI * q.1 / g.p;
+                (b.sinh(), b.cosh())
+            })
+            .collect();
+        let mut sums = vec![[0.0; 4]; g.series.len()];
+        for j in 0..self.x.len() {
+            let ((sa, ca), (shb, _)) = (trig[j], hyp[j]);
+            let (u, v) = (c[j] * normals[j].0, c[j] * normals[j].1);
+            for (sum, [cx, sx, ch, sh]) in
+                sums.iter_mut().zip(harmonics(double_angles(sa, ca, shb)))
+            {
+                sum[0] += u * sx * ch;
+                sum[1] += u * sx * sh;
+                sum[2] += v * cx * ch;
+                sum[3] += v * cx * sh;
             }
         }
-        (phi, vel)
+        let heights = self
+            .x
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), q| {
+                (lo.min(q.1), hi.max(q.1))
+            });
+        DoubleLayer {
+            op: self,
+            c,
+            normals,
+            trig,
+            hyp,
+            sums,
+            heights,
+        }
     }
 
     /// $\mu$ for a normal velocity given as a function of $s$, its cumulative flux computed by
@@ -896,6 +938,118 @@ impl FluidOperator {
         }
         let q1 = q.pop().unwrap_or(0.0);
         self.mu(&q, q1)
+    }
+}
+
+/// The double layer of one jump on the sheet ([`FluidOperator::double_layer`]): the nodes'
+/// tables and the series' node sums, built once, so that each point costs one pass over the
+/// nodes for the logarithms and one over the series' terms.
+///
+/// With $S_q, C_q = \sin, \cos k_qx_j$ and $\mathrm{Ch}_q, \mathrm{Sh}_q = \cosh, \sinh k_qy_j$
+/// at the nodes, the direct and image terms of a node combine as
+/// $\sin k(X - x) \mp \sin k(X + x)$, $\cos k(X - x) \mp \cos k(X + x)$ $= -2\cos kX\,S$,
+/// $2\sin kX\,C$, $2\sin kX\,S$, $2\cos kX\,C$, and
+/// $\cosh k(Y - y) = \cosh kY\,\mathrm{Ch} - \sinh kY\,\mathrm{Sh}$ (likewise $\sinh$),
+/// so the series part of the potential and velocity needs only four sums over the nodes for
+/// each term: $\sum c\,n_xS\,(\mathrm{Ch}, \mathrm{Sh})$ and $\sum c\,n_yC\,(\mathrm{Ch},
+/// \mathrm{Sh})$, $c = w\mu$. Like [`Green::separable_series`], this needs $Y - y_j$ as
+/// [`Green::derivatives`] takes it, unwrapped: a point $L_y/2$ or more in height from some
+/// node is evaluated node by node with [`Green::derivatives`] instead (beyond $L_y/2$ the
+/// unwrapped series would still converge, but its velocity's first omitted term,
+/// $k^2e^{-k_{Q+1}(L_y - |r_y|)}$, reaches 1e-10 at $0.55L_y$). The logarithms' $\sin a$, $\cos a$ and $\sinh b$
+/// come from the point's and the nodes' by the addition formulas where both sines are at
+/// least 1e-2 (as in [`Panels::matrix`]), else from their own calls.
+pub struct DoubleLayer<'a> {
+    op: &'a FluidOperator,
+    /// $c_j = w_j\mu_j$.
+    c: Vec<f64>,
+    normals: &'a [(f64, f64)],
+    /// $(\sin, \cos)(\pi x_j/P)$ and $(\sinh, \cosh)(\pi y_j/P)$.
+    trig: Vec<(f64, f64)>,
+    hyp: Vec<(f64, f64)>,
+    /// Per series term: $\sum c\,n_xS\mathrm{Ch}$, $\sum c\,n_xS\mathrm{Sh}$,
+    /// $\sum c\,n_yC\mathrm{Ch}$, $\sum c\,n_yC\mathrm{Sh}$.
+    sums: Vec<[f64; 4]>,
+    /// The nodes' lowest and highest $y$.
+    heights: (f64, f64),
+}
+
+impl DoubleLayer<'_> {
+    /// The potential (up to a constant) and velocity at `at` (see [`FluidOperator::field`]).
+    pub fn at(&self, at: (f64, f64)) -> (f64, [f64; 2]) {
+        let g = &self.op.panels.green;
+        let (nodes, p) = (&self.op.x, g.p);
+        let reach = (at.1 - self.heights.0)
+            .abs()
+            .max((self.heights.1 - at.1).abs());
+        if !(reach < 0.5 * g.ly) {
+            return self.node_by_node(at);
+        }
+        let (sx, cx) = (PI * at.0 / p).sin_cos();
+        let by = PI * at.1 / p;
+        let (shy, chy) = (by.sinh(), by.cosh());
+        let (mut phi, mut vel) = (0.0, [0.0; 2]);
+        for j in 0..nodes.len() {
+            let ((sj, cj), (shj, chj)) = (self.trig[j], self.hyp[j]);
+            let ry = at.1 - nodes[j].1;
+            let (nx, ny) = self.normals[j];
+            // Direct (x - x_j, mirror +1) and image (x + x_j, mirror -1) terms.
+            for (rx, sa, ca, mx) in [
+                (at.0 - nodes[j].0, sx * cj - cx * sj, cx * cj + sx * sj, nx),
+                (at.0 + nodes[j].0, sx * cj + cx * sj, cx * cj - sx * sj, -nx),
+            ] {
+                let far = sa.abs() >= 1e-2;
+                let (sa, ca) = if far {
+                    (sa, ca)
+                } else {
+                    (PI * rx / p).sin_cos()
+                };
+                let shb = if far {
+                    shy * chj - chy * shj
+                } else {
+                    (PI * ry / p).sinh()
+                };
+                let (gr, h) = g.log_derivatives(sa, ca, shb, ry);
+                let c = self.c[j];
+                phi += c * (gr[0] * mx + gr[1] * ny);
+                vel[0] += c * (h[0] * mx + h[1] * ny);
+                vel[1] += c * (h[1] * mx + h[2] * ny);
+            }
+        }
+        // The series, all nodes at once.
+        for ((&(k, cq), sum), [cxq, sxq, chq, shq]) in g
+            .series
+            .iter()
+            .zip(&self.sums)
+            .zip(harmonics(double_angles(sx, cx, shy)))
+        {
+            let [u_ch, u_sh, v_ch, v_sh] = *sum;
+            let (uc, us) = (chq * u_ch - shq * u_sh, shq * u_ch - chq * u_sh);
+            let (vc, vs) = (chq * v_ch - shq * v_sh, shq * v_ch - chq * v_sh);
+            let f = 4.0 / p * cq * k;
+            phi -= f * cxq * (uc + vs);
+            vel[0] += f * k * sxq * (uc + vs);
+            vel[1] -= f * k * cxq * (us + vc);
+        }
+        (phi, vel)
+    }
+
+    /// [`DoubleLayer::at`] node by node, each term by [`Green::derivatives`] (which wraps
+    /// $r_y$): for points beyond the products' reach.
+    fn node_by_node(&self, at: (f64, f64)) -> (f64, [f64; 2]) {
+        let g = &self.op.panels.green;
+        let (mut phi, mut vel) = (0.0, [0.0; 2]);
+        for (j, &(xj, yj)) in self.op.x.iter().enumerate() {
+            let (nx, ny) = self.normals[j];
+            for (rx, ry, mx) in [(at.0 - xj, at.1 - yj, nx), (at.0 + xj, at.1 - yj, -nx)] {
+                let (gr, h) = g.derivatives(rx, ry);
+                let c = self.c[j];
+                phi += c * (gr[0] * mx + gr[1] * ny);
+                vel[0] += c * (h[0] * mx + h[1] * ny);
+                vel[1] += c * (h[1] * mx + h[2] * ny);
+            }
+        }
+        (phi, vel)
     }
 }
 
@@ -1142,6 +1296,46 @@ mod tests {
         assert!(g
             .separable_series(&trig, &hyp, tall.iter().copied(), true)
             .is_none());
+    }
+
+    #[test]
+    fn the_double_layer_matches_node_by_node() {
+        // The products' evaluation against each node's terms by Green::derivatives (which wraps
+        // r_y), at points over the whole chamber height that the products reach, close to the
+        // sheet and far from it; and a point beyond their reach takes the node-by-node route.
+        let d = crate::Excess::new(0.05).unwrap();
+        let e = crate::finite::statics::Elastica::mode(d, 2, 64).unwrap();
+        let op = FluidOperator::new(|s| e.position(s), 0.95, 2.0, 64, 6.0).unwrap();
+        let normals: Vec<(f64, f64)> =
+            op.s.iter()
+                .map(|&s| {
+                    let t = e.angle(s);
+                    (-t.sin(), t.cos())
+                })
+                .collect();
+        let mu: Vec<f64> = op.s.iter().map(|s| (PI * s).sin() + 0.2 * s).collect();
+        let layer = op.double_layer(&mu, &normals);
+        let mut worst = 0.0f64;
+        for i in 0..40 {
+            for &y in &[-0.85, -0.6, -0.2, 0.15, 0.3, 0.7, 0.85] {
+                let x = 0.95 * (i as f64 + 0.5) / 40.0;
+                let (phi, vel) = layer.at((x, y));
+                let (phi0, vel0) = layer.node_by_node((x, y));
+                let scale = phi0.abs().max(vel0[0].abs()).max(vel0[1].abs()).max(1e-3);
+                for (a, b) in [(phi, phi0), (vel[0], vel0[0]), (vel[1], vel0[1])] {
+                    worst = worst.max((a - b).abs() / scale);
+                }
+            }
+        }
+        // Measured 2.4e-15 of the field's size.
+        println!("double layer vs node by node: {worst:e}");
+        assert!(worst < 1e-13, "{worst:e}");
+        let far = (0.3, 0.99);
+        let (a, b) = (layer.at(far), layer.node_by_node(far));
+        assert_eq!(
+            (a.0.to_bits(), a.1[1].to_bits()),
+            (b.0.to_bits(), b.1[1].to_bits())
+        );
     }
 
     #[test]

@@ -271,16 +271,15 @@ impl FiniteProblem {
     ) -> Vec<crate::small::fields::FieldPoint> {
         let mu_jump = &self.mu_nodes * &spectrum.coefficients;
         let sigma2 = -spectrum.principal;
-        let (phi_ref, _) = self
-            .op
-            .field(mu_jump.as_slice(), &self.normals, self.reference);
+        let layer = self.op.double_layer(mu_jump.as_slice(), &self.normals);
+        let (phi_ref, _) = layer.at(self.reference);
         // Each point is independent: evaluated on rayon's threads, collected in order (the
         // same values as one thread).
         use rayon::prelude::*;
         points
             .par_iter()
             .map(|&(x, y)| {
-                let (phi, [u, v]) = self.op.field(mu_jump.as_slice(), &self.normals, (x, y));
+                let (phi, [u, v]) = layer.at((x, y));
                 crate::small::fields::FieldPoint {
                     x,
                     y,
