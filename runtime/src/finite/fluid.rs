@@ -226,7 +226,8 @@ impl Green {
         let (lo, hi) = heights.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
             (lo.min(y), hi.max(y))
         });
-        if !(hi - lo < 0.45 * self.ly) {
+        let fits = hi - lo < 0.45 * self.ly; // false for NaN heights too
+        if !fits {
             return None;
         }
         let (n, nq) = (trig.len(), self.series.len());
@@ -982,21 +983,22 @@ impl DoubleLayer<'_> {
         let reach = (at.1 - self.heights.0)
             .abs()
             .max((self.heights.1 - at.1).abs());
-        if !(reach < 0.5 * g.ly) {
+        let reached = reach < 0.5 * g.ly; // false for NaN too
+        if !reached {
             return self.node_by_node(at);
         }
         let (sx, cx) = (PI * at.0 / p).sin_cos();
         let by = PI * at.1 / p;
         let (shy, chy) = (by.sinh(), by.cosh());
         let (mut phi, mut vel) = (0.0, [0.0; 2]);
-        for j in 0..nodes.len() {
+        for (j, node) in nodes.iter().enumerate() {
             let ((sj, cj), (shj, chj)) = (self.trig[j], self.hyp[j]);
-            let ry = at.1 - nodes[j].1;
+            let ry = at.1 - node.1;
             let (nx, ny) = self.normals[j];
             // Direct (x - x_j, mirror +1) and image (x + x_j, mirror -1) terms.
             for (rx, sa, ca, mx) in [
-                (at.0 - nodes[j].0, sx * cj - cx * sj, cx * cj + sx * sj, nx),
-                (at.0 + nodes[j].0, sx * cj + cx * sj, cx * cj - sx * sj, -nx),
+                (at.0 - node.0, sx * cj - cx * sj, cx * cj + sx * sj, nx),
+                (at.0 + node.0, sx * cj + cx * sj, cx * cj - sx * sj, -nx),
             ] {
                 let far = sa.abs() >= 1e-2;
                 let (sa, ca) = if far {
