@@ -385,7 +385,7 @@ fn main() {
     if let (Some(t1), Some(p)) = (one_thread, base.as_ref().and_then(|b| b["big"].as_f64())) {
         println!(
             "{:<34} {t1:>12.3e} {p:>12.3e} {:>8.1}x",
-            "  the same on 1 thread",
+            "the N = 512 solve on 1 thread",
             p / t1
         );
     }
