@@ -30,6 +30,21 @@ use std::f64::consts::PI;
 /// the loop also stops early once a term is below 1e-18 of the first).
 const SERIES_TERMS: usize = 200;
 
+/// Where the addition formulas give a node pair's $\sin a$ (and $\sinh b$): they are exact to
+/// ~2 ulp absolute, below 1e-13 relative wherever $|\sin a| \ge$ this; closer pairs, whose
+/// $\ln D$ needs $\sin a$ to relative accuracy, take their own calls.
+const ADDITION_FLOOR: f64 = 1e-2;
+
+/// A sine and cosine (or sinh and cosh) of one angle.
+type Pair = (f64, f64);
+
+/// The lowest and highest of `heights` (NaN-free heights give a finite span).
+fn height_span(heights: impl Iterator<Item = f64>) -> (f64, f64) {
+    heights.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
+        (lo.min(y), hi.max(y))
+    })
+}
+
 /// The doubly periodic Green's function of the reflected strip (period $P = 2L_x$ in $x$,
 /// $L_y$ in $y$), $\nabla^2 G = \delta - 1/(PL_y)$.
 #[derive(Clone, Debug)]
@@ -85,6 +100,20 @@ impl Green {
         let (sa, ca) = (PI * rx / self.p).sin_cos();
         let shb = (PI * ry / self.p).sinh();
         self.kernel_of::<GRAD>(sa, ca, shb, ry)
+    }
+
+    /// The nodes' $(\sin, \cos)(\pi x/P)$ and $(\sinh, \cosh)(\pi y/P)$, from which the node
+    /// pairs (and field points) take theirs by the addition formulas.
+    fn node_tables(&self, x: &[(f64, f64)]) -> (Vec<Pair>, Vec<Pair>) {
+        let trig = x.iter().map(|q| (PI * q.0 / self.p).sin_cos()).collect();
+        let hyp = x
+            .iter()
+            .map(|q| {
+                let b = PI * q.1 / self.p;
+                (b.sinh(), b.cosh())
+            })
+            .collect();
+        (trig, hyp)
     }
 
     /// $r_y$ wrapped into $[-L_y/2, L_y/2]$.
@@ -220,12 +249,10 @@ impl Green {
         &self,
         trig: &[(f64, f64)],
         hyp: &[(f64, f64)],
-        heights: impl Iterator<Item = f64> + Clone,
+        heights: impl Iterator<Item = f64>,
         grad: bool,
     ) -> Option<SeparableSeries> {
-        let (lo, hi) = heights.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
-            (lo.min(y), hi.max(y))
-        });
+        let (lo, hi) = height_span(heights);
         let fits = hi - lo < 0.45 * self.ly; // false for NaN heights too
         if !fits {
             return None;
@@ -559,19 +586,11 @@ impl Panels {
             }
         }
         // (sin, cos)(pi x_i / P) of every node once: a pair's a = pi (x_i -+ x_j)/P then has its
-        // sine and cosine by the addition formulas, exact to ~2 ulp absolute, which is below
-        // 1e-13 relative wherever |sin a| >= 1e-2 (there the formulas are used; closer pairs,
-        // whose log D needs sin a to relative accuracy, call sin_cos). sinh b is shared by the
-        // direct and the image term. Measured: the assembly 1.5x faster, entries within 1e-14.
+        // sine and cosine by the addition formulas where |sin a| >= ADDITION_FLOOR, else by
+        // sin_cos. sinh b is shared by the direct and the image term. Measured: the assembly
+        // 1.5x faster, entries within 1e-14.
         let p = self.green.p;
-        let trig: Vec<(f64, f64)> = x.iter().map(|xi| (PI * xi.0 / p).sin_cos()).collect();
-        let hyp: Vec<(f64, f64)> = x
-            .iter()
-            .map(|xi| {
-                let b = PI * xi.1 / p;
-                (b.sinh(), b.cosh())
-            })
-            .collect();
+        let (trig, hyp) = self.green.node_tables(x);
         let pair = |i: usize, j: usize, plus: bool| -> (f64, f64) {
             let ((si, ci), (sj, cj)) = (trig[i], trig[j]);
             let (sa, ca) = if plus {
@@ -579,7 +598,7 @@ impl Panels {
             } else {
                 (si * cj - ci * sj, ci * cj + si * sj)
             };
-            if sa.abs() >= 1e-2 {
+            if sa.abs() >= ADDITION_FLOOR {
                 (sa, ca)
             } else {
                 let rx = if plus {
@@ -601,9 +620,10 @@ impl Panels {
                 let (si, ci) = pair(i, j, true);
                 // The direct term's (sin a, cos a), once per pair (none on the diagonal).
                 let direct_sc = (i != j).then(|| pair(i, j, false));
-                // sinh b likewise, where both sines are >= 1e-2: there D = sinh^2 b + sin^2 a
+                // sinh b likewise, where both sines are >= ADDITION_FLOOR: there D = sinh^2 b + sin^2 a
                 // is held by sin^2 a and sinh b's ~2 ulp absolute error moves it below 1e-14.
-                let far = si.abs() >= 1e-2 && direct_sc.is_none_or(|(sd, _)| sd.abs() >= 1e-2);
+                let far = si.abs() >= ADDITION_FLOOR
+                    && direct_sc.is_none_or(|(sd, _)| sd.abs() >= ADDITION_FLOOR);
                 let shb = if far && ry == xi.1 - xj.1 {
                     let ((shi, chi), (shj, chj)) = (hyp[i], hyp[j]);
                     shi * chj - chi * shj
@@ -883,15 +903,7 @@ impl FluidOperator {
         let g = &self.panels.green;
         let w = self.weights();
         let c: Vec<f64> = w.iter().zip(mu).map(|(w, m)| w * m).collect();
-        let trig: Vec<(f64, f64)> = self.x.iter().map(|q| (PI * q.0 / g.p).sin_cos()).collect();
-        let hyp: Vec<(f64, f64)> = self
-            .x
-            .iter()
-            .map(|q| {
-                let b = PI * q.1 / g.p;
-                (b.sinh(), b.cosh())
-            })
-            .collect();
+        let (trig, hyp) = g.node_tables(&self.x);
         let mut sums = vec![[0.0; 4]; g.series.len()];
         for j in 0..self.x.len() {
             let ((sa, ca), (shb, _)) = (trig[j], hyp[j]);
@@ -905,12 +917,7 @@ impl FluidOperator {
                 sum[3] += v * cx * sh;
             }
         }
-        let heights = self
-            .x
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), q| {
-                (lo.min(q.1), hi.max(q.1))
-            });
+        let heights = height_span(self.x.iter().map(|q| q.1));
         DoubleLayer {
             op: self,
             c,
@@ -959,7 +966,7 @@ impl FluidOperator {
 /// unwrapped series would still converge, but its velocity's first omitted term,
 /// $k^2e^{-k_{Q+1}(L_y - |r_y|)}$, reaches 1e-10 at $0.55L_y$). The logarithms' $\sin a$, $\cos a$ and $\sinh b$
 /// come from the point's and the nodes' by the addition formulas where both sines are at
-/// least 1e-2 (as in [`Panels::matrix`]), else from their own calls.
+/// [`ADDITION_FLOOR`] (as in [`Panels::matrix`]), else from their own calls.
 pub struct DoubleLayer<'a> {
     op: &'a FluidOperator,
     /// $c_j = w_j\mu_j$.
@@ -973,6 +980,19 @@ pub struct DoubleLayer<'a> {
     sums: Vec<[f64; 4]>,
     /// The nodes' lowest and highest $y$.
     heights: (f64, f64),
+}
+
+/// One node term of the double layer: weight `c` (= w mu), the mirrored normal `m`, and the
+/// gradient and Hessian of G there, into the potential and the velocity.
+fn add_term(
+    (phi, vel): (&mut f64, &mut [f64; 2]),
+    c: f64,
+    (mx, my): (f64, f64),
+    (gr, h): ([f64; 2], [f64; 3]),
+) {
+    *phi += c * (gr[0] * mx + gr[1] * my);
+    vel[0] += c * (h[0] * mx + h[1] * my);
+    vel[1] += c * (h[1] * mx + h[2] * my);
 }
 
 impl DoubleLayer<'_> {
@@ -1000,7 +1020,7 @@ impl DoubleLayer<'_> {
                 (at.0 - node.0, sx * cj - cx * sj, cx * cj + sx * sj, nx),
                 (at.0 + node.0, sx * cj + cx * sj, cx * cj - sx * sj, -nx),
             ] {
-                let far = sa.abs() >= 1e-2;
+                let far = sa.abs() >= ADDITION_FLOOR;
                 let (sa, ca) = if far {
                     (sa, ca)
                 } else {
@@ -1012,10 +1032,7 @@ impl DoubleLayer<'_> {
                     (PI * ry / p).sinh()
                 };
                 let (gr, h) = g.log_derivatives(sa, ca, shb, ry);
-                let c = self.c[j];
-                phi += c * (gr[0] * mx + gr[1] * ny);
-                vel[0] += c * (h[0] * mx + h[1] * ny);
-                vel[1] += c * (h[1] * mx + h[2] * ny);
+                add_term((&mut phi, &mut vel), self.c[j], (mx, ny), (gr, h));
             }
         }
         // The series, all nodes at once.
@@ -1044,11 +1061,12 @@ impl DoubleLayer<'_> {
         for (j, &(xj, yj)) in self.op.x.iter().enumerate() {
             let (nx, ny) = self.normals[j];
             for (rx, ry, mx) in [(at.0 - xj, at.1 - yj, nx), (at.0 + xj, at.1 - yj, -nx)] {
-                let (gr, h) = g.derivatives(rx, ry);
-                let c = self.c[j];
-                phi += c * (gr[0] * mx + gr[1] * ny);
-                vel[0] += c * (h[0] * mx + h[1] * ny);
-                vel[1] += c * (h[1] * mx + h[2] * ny);
+                add_term(
+                    (&mut phi, &mut vel),
+                    self.c[j],
+                    (mx, ny),
+                    g.derivatives(rx, ry),
+                );
             }
         }
         (phi, vel)
