@@ -118,7 +118,14 @@ impl Green {
 
     /// $r_y$ wrapped into $[-L_y/2, L_y/2]$.
     fn wrap(&self, ry: f64) -> f64 {
-        ry - self.ly * (ry / self.ly).round()
+        // Within half a period (every node pair of a sheet not near both floor and roof) there is
+        // nothing to wrap, and no call to `round` (a library call on baseline x86-64).
+        let t = ry / self.ly;
+        if t.abs() < 0.5 {
+            ry
+        } else {
+            ry - self.ly * t.round()
+        }
     }
 
     /// The kernel from $(\sin a, \cos a)$, $\sinh b$ and the wrapped $r_y$ (so a pair's direct
@@ -159,6 +166,7 @@ impl Green {
     /// assembly's hot path (one logarithm per pair instead of two). Without `series` the
     /// series' terms are left out (the assembly then adds them for all pairs at once, by
     /// [`Green::separable_series`]).
+    #[inline(always)]
     fn pair<const GRAD: bool>(
         &self,
         direct: Option<(f64, f64)>,
@@ -620,8 +628,9 @@ impl Panels {
                 let (si, ci) = pair(i, j, true);
                 // The direct term's (sin a, cos a), once per pair (none on the diagonal).
                 let direct_sc = (i != j).then(|| pair(i, j, false));
-                // sinh b likewise, where both sines are >= ADDITION_FLOOR: there D = sinh^2 b + sin^2 a
-                // is held by sin^2 a and sinh b's ~2 ulp absolute error moves it below 1e-14.
+                // sinh b likewise, where both sines are >= ADDITION_FLOOR: there
+                // D = sinh^2 b + sin^2 a is held by sin^2 a and sinh b's ~2 ulp absolute
+                // error moves it below 1e-14.
                 let far = si.abs() >= ADDITION_FLOOR
                     && direct_sc.is_none_or(|(sd, _)| sd.abs() >= ADDITION_FLOOR);
                 let shb = if far && ry == xi.1 - xj.1 {

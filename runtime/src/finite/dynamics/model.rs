@@ -187,18 +187,19 @@ impl Model {
 
     /// $g(q)$ and $G(q)$.
     pub(super) fn constraints(&self, q: &DVector<f64>) -> (DVector<f64>, DMatrix<f64>) {
-        let theta = &self.phi * q;
-        let (c, s) = (theta.map(f64::cos), theta.map(f64::sin));
-        let g = DVector::from_vec(vec![self.end.dot(&c) - self.lx, self.end.dot(&s)]);
-        let gm = DMatrix::from_fn(2, self.nb, |r, k| {
-            (0..c.len())
-                .map(|i| {
-                    let v = if r == 0 { -s[i] } else { c[i] };
-                    self.end[i] * v * self.phi[(i, k)]
-                })
-                .sum()
-        });
-        (g, gm)
+        let theta = mul_vec(&self.phi, q);
+        self.constraints_at(&theta.map(f64::cos), &theta.map(f64::sin))
+    }
+
+    /// [`Model::constraints`] from $\cos\theta$ and $\sin\theta$ on the grid: $g = (\int\cos\theta - L_x,
+    /// \int\sin\theta)$ and its rows $G = (-\int\sin\theta\,\phi_k, \int\cos\theta\,\phi_k)$.
+    fn constraints_at(&self, c: &DVector<f64>, s: &DVector<f64>) -> (DVector<f64>, DMatrix<f64>) {
+        let g = DVector::from_vec(vec![self.end.dot(c) - self.lx, self.end.dot(s)]);
+        let rows = [
+            mul_tr_vec(&self.phi, &(-s.component_mul(&self.end))),
+            mul_tr_vec(&self.phi, &c.component_mul(&self.end)),
+        ];
+        (g, DMatrix::from_fn(2, self.nb, |r, k| rows[r][k]))
     }
 
     /// The sheet at `q` (on the constraint manifold) must stay inside the chamber (at time `t`
@@ -425,7 +426,7 @@ impl Model {
         let acy = -mul_vec(&self.grid.int, &th2.component_mul(&geo.sin));
         let cs = mul_tr_vec(&geo.jx, &self.w.component_mul(&acx))
             + mul_tr_vec(&geo.jy, &self.w.component_mul(&acy));
-        let (g, gm) = self.constraints(q);
+        let (g, gm) = self.constraints_at(&geo.cos, &geo.sin);
         let mf_sym = (&fl.mass + fl.mass.transpose()) * 0.5;
         // KKT: [M G^T; G 0][qdd; Lambda] = [-Kq - c_s - c_f/lambda; -a_c(1)], its first block
         // row in the units of InertiaScale (times s), so that M_f/lambda cannot overflow.
