@@ -25,6 +25,7 @@ pub mod finite;
 pub mod gauss_legendre;
 pub mod integrator;
 pub mod linalg;
+pub mod memo;
 pub mod modal;
 mod params;
 #[cfg(test)]

@@ -31,10 +31,26 @@ pub struct Grid {
     pub w: Vec<f64>,
 }
 
+/// The grids built so far in this process, by degree ([`Grid::new`]).
+static GRIDS: crate::memo::Memo<usize, std::sync::Arc<Grid>> = crate::memo::Memo::new();
+
 impl Grid {
     /// The grid of degree `n` (>= 2).
+    ///
+    /// Built once per degree and process ([`crate::memo::Memo`]), then cloned: its
+    /// integration matrix costs O(n^3) (1.7 ms at degree 96, 35 ms at 256), while every
+    /// finite-Delta stability problem, nonlinear model and elastica builds one (a clone of the
+    /// degree-96 grid copies 0.2 MB).
     pub fn new(n: usize) -> Grid {
         let n = n.max(2);
+        GRIDS
+            .get(n, || std::sync::Arc::new(Grid::build(n)))
+            .as_ref()
+            .clone()
+    }
+
+    /// [`Grid::new`] without the cache.
+    fn build(n: usize) -> Grid {
         let s: Vec<f64> = (0..=n)
             .map(|j| 0.5 * (1.0 - (PI * j as f64 / n as f64).cos()))
             .collect();
@@ -146,6 +162,24 @@ impl Grid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_cached_grid_is_the_grid() {
+        // Twice from the cache (and from threads at once) the same bits as a fresh build.
+        let fresh = Grid::build(37);
+        let (a, b) = std::thread::scope(|s| {
+            let a = s.spawn(|| Grid::new(37));
+            let b = s.spawn(|| Grid::new(37));
+            (a.join().unwrap(), b.join().unwrap())
+        });
+        for g in [&a, &b, &Grid::new(37)] {
+            assert_eq!(g.s, fresh.s);
+            assert_eq!(g.w, fresh.w);
+            assert_eq!(g.int, fresh.int);
+            assert_eq!(g.d2, fresh.d2);
+        }
+        assert_eq!(Grid::new(38).len(), 39);
+    }
 
     #[test]
     fn differentiates_integrates_and_interpolates() {

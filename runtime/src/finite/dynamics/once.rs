@@ -3,18 +3,18 @@
 //! The claims registry (FIN-3..5) and the documentation's figures run the same nonlinear runs
 //! (Delta = 0.01, L_y = 2, the coarse resolution), a second each; `fluttering docs` computes
 //! both side by side. A run is a deterministic function of its parameters, so a cache keyed by
-//! all of them is invisible in the results: the first caller computes the run on its own thread
-//! (bit for bit what [`super::simulate`] returns) and a concurrent caller with the same key
-//! waits for it instead of computing it again. Errors are cached like results.
+//! all of them ([`crate::memo::Memo`]) is invisible in the results: the first caller computes
+//! the run on its own thread (bit for bit what [`super::simulate`] returns) and a concurrent
+//! caller with the same key waits for it. Errors are cached like results.
 //!
 //! Only callers that name this function use the cache (the registry's fixed runs and the
 //! figures: a few dozen runs, each a summary and at most a few thousand samples); a key with a
 //! NaN never equals itself and is computed each time.
 
 use super::{simulate, Resolution, Run};
+use crate::memo::Memo;
 use crate::run::{Options, Until};
 use crate::{Chamber, Error, Excess, InitialVolume};
-use std::sync::{Arc, Mutex, OnceLock};
 
 /// Everything that decides a run.
 #[derive(Clone, Copy, PartialEq)]
@@ -25,9 +25,7 @@ struct Key {
     options: Options,
 }
 
-type Cell = Arc<OnceLock<Result<Run, Error>>>;
-
-static RUNS: Mutex<Vec<(Key, Cell)>> = Mutex::new(Vec::new());
+static RUNS: Memo<Key, Result<Run, Error>> = Memo::new();
 
 /// [`simulate`], computed at most once per process for each set of parameters.
 pub fn simulate_once(
@@ -42,21 +40,7 @@ pub fn simulate_once(
         res,
         options,
     };
-    let cell = {
-        // A poisoned lock only means another caller panicked while holding it; the list
-        // itself is always whole (one push), so it is used as it is.
-        let mut runs = RUNS.lock().unwrap_or_else(|p| p.into_inner());
-        match runs.iter().find(|(k, _)| *k == key) {
-            Some((_, cell)) => Arc::clone(cell),
-            None => {
-                let cell = Cell::default();
-                runs.push((key, Arc::clone(&cell)));
-                cell
-            }
-        }
-    };
-    cell.get_or_init(|| simulate(chamber, v0, res, options))
-        .clone()
+    RUNS.get(key, || simulate(chamber, v0, res, options))
 }
 
 /// Delta of the paper's nonlinear runs.
