@@ -226,13 +226,7 @@ pub fn faer_call<T>(f: impl FnOnce() -> T) -> T {
     out
 }
 
-/// A product $AB$ or $A^TB$ of dense matrices through faer's kernel, on views of nalgebra's
-/// column-major storage (no copies in, one allocation out), on the calling thread. At the
-/// nonlinear model's sizes (tens of rows by a dozen columns, dozens of products per
-/// right-hand side) faer's small-matrix kernel takes about half of nalgebra's time, which packs
-/// both operands for matrixmultiply at every call (measured 63 x 48 by 48 x 12: 2.6 against
-/// 5.1 us; 12 x 63 by 63 x 12: 0.65 against 0.96 us). Callers that parallelize do so over
-/// independent runs, so the product itself stays sequential.
+/// A product $AB$ or $A^TB$ (see [`mul`]).
 fn product(a: faer::MatRef<'_, f64>, b: faer::MatRef<'_, f64>) -> Vec<f64> {
     assert_eq!(a.ncols(), b.nrows(), "product: inner dimensions differ");
     let (m, n) = (a.nrows(), b.ncols());
@@ -254,7 +248,13 @@ where
     faer::MatRef::from_column_major_slice(m.as_slice(), m.nrows(), m.ncols())
 }
 
-/// $AB$ (see [`product`] for why through faer).
+/// $AB$ through faer's kernel, on views of nalgebra's column-major storage (no copies in, one
+/// allocation out), on the calling thread; [`mul_tr`], [`mul_vec`] and [`mul_tr_vec`] likewise.
+/// At the nonlinear model's sizes (tens of rows by a dozen columns, dozens of products per
+/// right-hand side) faer's small-matrix kernel takes about half of nalgebra's time, which packs
+/// both operands for matrixmultiply at every call (measured 63 x 48 by 48 x 12: 2.6 against
+/// 5.1 us; 12 x 63 by 63 x 12: 0.65 against 0.96 us). Callers that parallelize do so over
+/// independent runs, so the product itself stays sequential.
 pub fn mul(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
     DMatrix::from_vec(a.nrows(), b.ncols(), product(view(a), view(b)))
 }

@@ -969,13 +969,13 @@ impl FluidOperator {
 /// $\cosh k(Y - y) = \cosh kY\,\mathrm{Ch} - \sinh kY\,\mathrm{Sh}$ (likewise $\sinh$),
 /// so the series part of the potential and velocity needs only four sums over the nodes for
 /// each term: $\sum c\,n_xS\,(\mathrm{Ch}, \mathrm{Sh})$ and $\sum c\,n_yC\,(\mathrm{Ch},
-/// \mathrm{Sh})$, $c = w\mu$. Like [`Green::separable_series`], this needs $Y - y_j$ as
+/// \mathrm{Sh})$, $c = w\mu$. Like the assembly's separable series, this needs $Y - y_j$ as
 /// [`Green::derivatives`] takes it, unwrapped: a point $L_y/2$ or more in height from some
 /// node is evaluated node by node with [`Green::derivatives`] instead (beyond $L_y/2$ the
 /// unwrapped series would still converge, but its velocity's first omitted term,
 /// $k^2e^{-k_{Q+1}(L_y - |r_y|)}$, reaches 1e-10 at $0.55L_y$). The logarithms' $\sin a$, $\cos a$ and $\sinh b$
 /// come from the point's and the nodes' by the addition formulas where both sines are at
-/// [`ADDITION_FLOOR`] (as in [`Panels::matrix`]), else from their own calls.
+/// 1e-2 (as in [`Panels::matrix`]), else from their own calls.
 pub struct DoubleLayer<'a> {
     op: &'a FluidOperator,
     /// $c_j = w_j\mu_j$.
