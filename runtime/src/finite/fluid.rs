@@ -973,9 +973,9 @@ impl FluidOperator {
 /// [`Green::derivatives`] takes it, unwrapped: a point $L_y/2$ or more in height from some
 /// node is evaluated node by node with [`Green::derivatives`] instead (beyond $L_y/2$ the
 /// unwrapped series would still converge, but its velocity's first omitted term,
-/// $k^2e^{-k_{Q+1}(L_y - |r_y|)}$, reaches 1e-10 at $0.55L_y$). The logarithms' $\sin a$, $\cos a$ and $\sinh b$
-/// come from the point's and the nodes' by the addition formulas where both sines are at
-/// 1e-2 (as in [`Panels::matrix`]), else from their own calls.
+/// $k^2e^{-k_{Q+1}(L_y - |r_y|)}$, reaches 1e-10 at $0.55L_y$). The logarithms' $\sin a$,
+/// $\cos a$ and $\sinh b$ come from the point's and the nodes' by the addition formulas where
+/// the term's $|\sin a|$ is at least 1e-2 (as in [`Panels::matrix`]), else from their own calls.
 pub struct DoubleLayer<'a> {
     op: &'a FluidOperator,
     /// $c_j = w_j\mu_j$.
@@ -1285,11 +1285,7 @@ mod tests {
                 (lx * (0.02 + 0.96 * t), 0.4 * ly * ((7.0 * t).sin() * 0.5))
             })
             .collect();
-        let trig: Vec<(f64, f64)> = nodes.iter().map(|q| (PI * q.0 / p).sin_cos()).collect();
-        let hyp: Vec<(f64, f64)> = nodes
-            .iter()
-            .map(|q| ((PI * q.1 / p).sinh(), (PI * q.1 / p).cosh()))
-            .collect();
+        let (trig, hyp) = g.node_tables(&nodes);
         let sep = g
             .separable_series(&trig, &hyp, nodes.iter().map(|q| q.1), true)
             .unwrap();
