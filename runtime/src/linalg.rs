@@ -214,7 +214,9 @@ pub fn tangent_basis(g: &DMatrix<f64>) -> DMatrix<f64> {
 /// each pay a transition penalty (a false dependency on the whole register) until something
 /// clears them. Measured on the nonlinear run at lambda = 0.1 to the first maximum: 2.94 s
 /// with faer's products and no clearing, 1.11 s with it (1.38 s with nalgebra's products).
-/// Every faer call whose caller goes on with numerics goes through here.
+/// Every faer call whose caller goes on with numerics goes through here. It clears the calling
+/// thread only: with faer's parallel kernels (`single_threaded(false)`) the pool's threads
+/// that ran them are not cleared (the CLI and the Python module run faer on one thread).
 pub fn faer_call<T>(f: impl FnOnce() -> T) -> T {
     let out = f();
     #[cfg(target_arch = "x86_64")]
