@@ -581,7 +581,18 @@ impl Panels {
     pub fn matrix(
         &self,
         x: &[(f64, f64)],
+        gradients: Option<&mut KernelGradients>,
+    ) -> DMatrix<f64> {
+        self.assemble(x, gradients, true)
+    }
+
+    /// [`Panels::matrix`], with the series by products where `separable` and the heights allow
+    /// it ([`Green::separable_series`]), else pair by pair (the tests compare the two).
+    fn assemble(
+        &self,
+        x: &[(f64, f64)],
         mut gradients: Option<&mut KernelGradients>,
+        separable: bool,
     ) -> DMatrix<f64> {
         let m = self.len();
         let h = PI / self.n as f64;
@@ -617,9 +628,12 @@ impl Panels {
                 (PI * rx / p).sin_cos()
             }
         };
-        let separable =
-            self.green
-                .separable_series(&trig, &hyp, x.iter().map(|p| p.1), gradients.is_some());
+        let separable = separable
+            .then(|| {
+                self.green
+                    .separable_series(&trig, &hyp, x.iter().map(|p| p.1), gradients.is_some())
+            })
+            .flatten();
         let series = separable.is_none();
         for i in 0..m {
             for j in i..m {
@@ -1321,6 +1335,32 @@ mod tests {
         assert!(g
             .separable_series(&trig, &hyp, tall.iter().copied(), true)
             .is_none());
+    }
+
+    #[test]
+    fn the_assembly_by_products_is_the_assembly_pair_by_pair() {
+        // The whole matrix and its gradients on a curved sheet, the series by products against
+        // each pair's own: the same entries to round-off, and exactly symmetric both ways.
+        let d = crate::Excess::new(0.05).unwrap();
+        let e = crate::finite::statics::Elastica::mode(d, 2, 64).unwrap();
+        let panels = Panels::new(0.95, 2.0, 48, 6.0);
+        let x: Vec<(f64, f64)> = panels.s.iter().map(|&s| e.position(s)).collect();
+        let (mut g1, mut g0) = (KernelGradients::default(), KernelGradients::default());
+        let a1 = panels.assemble(&x, Some(&mut g1), true);
+        let a0 = panels.assemble(&x, Some(&mut g0), false);
+        let rel = |p: &DMatrix<f64>, q: &DMatrix<f64>| (p - q).amax() / q.amax();
+        let worst = [
+            rel(&a1, &a0),
+            rel(&g1.x_minus, &g0.x_minus),
+            rel(&g1.x_plus, &g0.x_plus),
+            rel(&g1.y, &g0.y),
+        ];
+        // Measured 4e-18 .. 5e-16.
+        println!("assembly by products vs pair by pair: {worst:?}");
+        assert!(worst.iter().all(|w| *w < 1e-14), "{worst:?}");
+        assert_eq!(a1, a1.transpose());
+        assert_eq!(a0, a0.transpose());
+        assert_eq!(panels.matrix(&x, None), panels.assemble(&x, None, true));
     }
 
     #[test]
