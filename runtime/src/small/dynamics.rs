@@ -61,6 +61,53 @@ struct Block {
     tinv_c: Vec<f64>,
 }
 
+/// $u = T^{-1}VA$ and $w = T^{-1}CA$ of `S` states at once (stage-major in `a`, `u`, `w`, `n`
+/// coordinates each), block by block: one pass over each block's matrices for all of them, the
+/// states' coordinates gathered side by side when `S > 1` (one load per column; for one state
+/// the gather would only cost an allocation a block: the 200 N = 2 runs 10 -> 13 ms), each
+/// entry summed in column order, so that every state's products are bit for bit those of
+/// `S = 1`.
+fn block_products<const S: usize>(
+    blocks: &[Block],
+    n: usize,
+    a: &[f64],
+    u: &mut [f64],
+    w: &mut [f64],
+) {
+    for b in blocks {
+        let k = b.idx.len();
+        let gathered: Vec<[f64; S]> = match S {
+            1 => Vec::new(),
+            _ => b
+                .idx
+                .iter()
+                .map(|&j| std::array::from_fn(|t| a[t * n + j]))
+                .collect(),
+        };
+        let column = |q: usize| -> [f64; S] {
+            match S {
+                1 => [a[b.idx[q]]; S],
+                _ => gathered[q],
+            }
+        };
+        for (r, &i) in b.idx.iter().enumerate() {
+            let (mut ut, mut wt) = ([0.0; S], [0.0; S]);
+            let (rv, rc) = (&b.tinv_v[r * k..(r + 1) * k], &b.tinv_c[r * k..(r + 1) * k]);
+            for (q, (mv, mc)) in rv.iter().zip(rc).enumerate() {
+                let xq = column(q);
+                for t in 0..S {
+                    ut[t] += mv * xq[t];
+                    wt[t] += mc * xq[t];
+                }
+            }
+            for t in 0..S {
+                u[t * n + i] = ut[t];
+                w[t * n + i] = wt[t];
+            }
+        }
+    }
+}
+
 /// The ODE of eq. eom-An with $F_x$ eliminated, and the quantities derived from a state.
 #[derive(Clone, Debug)]
 pub struct ModalSystem {
@@ -286,18 +333,7 @@ impl ModalSystem {
 
     /// $u = T^{-1}VA$ and $w = T^{-1}CA$ into the scratch vectors.
     fn products(&mut self, a: &[f64]) {
-        for b in &self.blocks {
-            let k = b.idx.len();
-            for (r, &i) in b.idx.iter().enumerate() {
-                let (mut u, mut w) = (0.0, 0.0);
-                for (s, &j) in b.idx.iter().enumerate() {
-                    u += b.tinv_v[r * k + s] * a[j];
-                    w += b.tinv_c[r * k + s] * a[j];
-                }
-                self.u[i] = u;
-                self.w[i] = w;
-            }
-        }
+        block_products::<1>(&self.blocks, self.n, a, &mut self.u, &mut self.w);
     }
 
     /// [`ModalSystem::acceleration`] of the paper's model (no losses) for `s` states at once
@@ -319,29 +355,7 @@ impl ModalSystem {
             return;
         }
         let (mut u, mut w) = (vec![0.0; s * n], vec![0.0; s * n]);
-        for b in &self.blocks {
-            let k = b.idx.len();
-            // The block's coordinates of the four states side by side: one load per column.
-            let x: Vec<[f64; S]> = b
-                .idx
-                .iter()
-                .map(|&j| std::array::from_fn(|t| a[t * n + j]))
-                .collect();
-            for (r, &i) in b.idx.iter().enumerate() {
-                let (mut ut, mut wt) = ([0.0; S], [0.0; S]);
-                let (rv, rc) = (&b.tinv_v[r * k..(r + 1) * k], &b.tinv_c[r * k..(r + 1) * k]);
-                for ((mv, mc), xq) in rv.iter().zip(rc).zip(&x) {
-                    for t in 0..S {
-                        ut[t] += mv * xq[t];
-                        wt[t] += mc * xq[t];
-                    }
-                }
-                for t in 0..S {
-                    u[t * n + i] = ut[t];
-                    w[t * n + i] = wt[t];
-                }
-            }
-        }
+        block_products::<S>(&self.blocks, n, a, &mut u, &mut w);
         for t in 0..s {
             let span = t * n..(t + 1) * n;
             let (ut, wt) = (&u[span.clone()], &w[span.clone()]);
