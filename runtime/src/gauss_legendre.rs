@@ -232,18 +232,23 @@ impl std::fmt::Debug for Woodbury {
 impl Woodbury {
     /// $V^T x$: $g\cdot x_k$ then $d\cdot x_k$ for every stage $k$.
     fn project(&self, x: &[f64], s: usize) -> Vec<f64> {
-        let n = self.g.len();
-        let dot = |u: &[f64], k: usize| -> f64 {
-            u.iter()
-                .zip(&x[k * n..(k + 1) * n])
-                .map(|(a, b)| a * b)
-                .sum()
-        };
-        (0..s)
-            .map(|k| dot(&self.g, k))
-            .chain((0..s).map(|k| dot(&self.d, k)))
-            .collect()
+        project(&self.g, &self.d, x, s)
     }
+}
+
+/// [`Woodbury::project`] for the vectors `g` and `d`.
+fn project(g: &[f64], d: &[f64], x: &[f64], s: usize) -> Vec<f64> {
+    let n = g.len();
+    let dot = |u: &[f64], k: usize| -> f64 {
+        u.iter()
+            .zip(&x[k * n..(k + 1) * n])
+            .map(|(a, b)| a * b)
+            .sum()
+    };
+    (0..s)
+        .map(|k| dot(g, k))
+        .chain((0..s).map(|k| dot(d, k)))
+        .collect()
 }
 
 impl std::fmt::Debug for Factored {
@@ -465,19 +470,20 @@ impl GaussLegendre {
                     y.push(col);
                 }
             }
-            let mut w = Woodbury {
-                y,
-                g: r1.dq,
-                d: r1.dv,
-                s_lu: faer_call(|| Mat::<f64>::identity(1, 1).partial_piv_lu()),
-            };
-            let vty: Vec<Vec<f64>> = w.y.iter().map(|col| w.project(col, s)).collect();
+            let vty: Vec<Vec<f64>> = y
+                .iter()
+                .map(|col| project(&r1.dq, &r1.dv, col, s))
+                .collect();
             let m = Mat::<f64>::from_fn(2 * s, 2 * s, |r, c| {
                 (if r == c { 1.0 } else { 0.0 }) - vty[c][r]
             });
             if m.col_iter().all(|col| col.iter().all(|x| x.is_finite())) {
-                w.s_lu = faer_call(|| m.partial_piv_lu());
-                self.woodbury = Some(w);
+                self.woodbury = Some(Woodbury {
+                    y,
+                    g: r1.dq,
+                    d: r1.dv,
+                    s_lu: faer_call(|| m.partial_piv_lu()),
+                });
             }
         }
         self.h_factored = h;
@@ -511,8 +517,9 @@ impl GaussLegendre {
                     // Column i: stage i's coordinates of the block.
                     let rb = nalgebra::DMatrix::from_fn(m, s, |p, i| r[i * n + b.indices[p]]);
                     let mut y = mul(x_inv, &rb);
+                    let mut row = vec![0.0; s];
                     for (p, inv) in small.iter().enumerate() {
-                        let row: Vec<f64> = (0..s).map(|i| y[(p, i)]).collect();
+                        row.iter_mut().enumerate().for_each(|(i, v)| *v = y[(p, i)]);
                         for i in 0..s {
                             y[(p, i)] = (0..s).map(|j| inv[i * s + j] * row[j]).sum();
                         }

@@ -26,10 +26,11 @@
 //! DOP853 at rtol $10^{-12}$, $\bar p(t_p)$ differs by up to $1.1\times10^{-5}$ (relative;
 //! $10^{-13}$ at N = 4), $t_p$ by up to $2.1\times10^{-8}$ and $E_f(t_p)$ by up to
 //! $6.6\times10^{-8}$ for N = 16..64, $\lambda$ = 0.01..100. At N = 64, $\lambda$ = 0.1 the
-//! oscillations in $\bar p(t)$ are at $\omega \approx 300$-$1600$ (the fluid-loaded modes; $h\omega
-//! \approx 0.6$-$3$ at the step below), relative amplitude $7\times10^{-5}$; the difference
-//! falls only once $h\omega \lesssim 0.1$: $8.3\times10^{-7}$ at 683 steps, $6.2\times10^{-7}$ at
-//! 5 464, $2.2\times10^{-8}$ at 10 927 (0.51 s, a third of DOP853's time). This is below the truncation's own effect on $\bar p(t_p)$ from N = 32 to 64
+//! oscillations in $\bar p(t)$ are at $\omega \approx 300$-$1600$ (the fluid-loaded modes;
+//! $h\omega \approx 0.6$-$3$ at the step below), relative amplitude $7\times10^{-5}$; the
+//! difference falls only once $h\omega \lesssim 0.1$: $8.3\times10^{-7}$ at 683 steps,
+//! $6.2\times10^{-7}$ at 5 464, $2.2\times10^{-8}$ at 10 927 (0.51 s, a third of DOP853's
+//! time). This is below the truncation's own effect on $\bar p(t_p)$ from N = 32 to 64
 //! ($2.5\times10^{-5}$ at $\lambda$ = 0.01); where it matters, `--integrator dop853` resolves
 //! every mode. With losses (a dissipating channel or
 //!   Stokes layers) the state has more than $(A, \dot A)$ and only the explicit method applies.
