@@ -54,45 +54,26 @@ fn run(n: usize, lambda: f64, ratio: f64, until: Until) -> Result<Vec<Sample>, E
     .1)
 }
 
-/// The paper's nonlinear runs (Delta = 0.01, L_y = 2, the coarse resolution) that several
-/// figures show: [`finite::dynamics::paper_run`], each computed once per process (so the
-/// figures share them with each other and with the claims registry's FIN-3..7, which `docs`
-/// runs beside them: the first caller of a run computes it, a concurrent one waits for it).
-struct NonlinearRuns;
+// The paper's nonlinear runs (Delta = 0.01, L_y = 2, the coarse resolution) that several
+// figures show are [`paper_run`]s, each computed once per process: the figures share them with
+// each other and with the claims registry's FIN-3..7, which `docs` runs beside them (the first
+// caller of a run computes it, a concurrent one waits for it).
+use finite::dynamics::{paper_run, prefetch_paper_runs};
 
-impl NonlinearRuns {
-    /// The run at v_du(0) = `ratio` v_cr (recorded with `record`).
-    fn get(
-        &self,
-        lambda: f64,
-        ratio: f64,
-        until: Until,
-        record: bool,
-    ) -> Result<finite::dynamics::Run, Error> {
-        finite::dynamics::paper_run(lambda, ratio, until, record)
-    }
+/// The paper's run at `lambda` to 1.3 times its first maximum of y(1/2, t), recorded.
+fn past_first_max(lambda: f64) -> Result<Vec<Sample>, Error> {
+    let first = paper_run(lambda, 0.01, Until::FirstMax, false)?.summary;
+    let t = first.midpoint_max_t.unwrap_or(first.t_end) * 1.3;
+    Ok(paper_run(lambda, 0.01, Until::Time(t), true)?.samples)
+}
 
-    /// Compute these runs `(lambda, ratio, until, record)` before a figure reads them
-    /// ([`finite::dynamics::prefetch_paper_runs`]).
-    fn prefetch(&self, runs: &[(f64, f64, Until, bool)]) {
-        finite::dynamics::prefetch_paper_runs(runs);
-    }
-
-    /// The run to 1.3 times its first maximum of y(1/2, t), recorded.
-    fn past_first_max(&self, lambda: f64) -> Result<Vec<Sample>, Error> {
-        let first = self.get(lambda, 0.01, Until::FirstMax, false)?.summary;
-        let t = first.midpoint_max_t.unwrap_or(first.t_end) * 1.3;
-        Ok(self.get(lambda, 0.01, Until::Time(t), true)?.samples)
-    }
-
-    /// [`NonlinearRuns::past_first_max`] for these `lambdas` on rayon's threads, each whole on
-    /// one thread (errors surface at the reading).
-    fn prefetch_past_first_max(&self, lambdas: &[f64]) {
-        use rayon::prelude::*;
-        lambdas.par_iter().with_max_len(1).for_each(|&l| {
-            let _ = self.past_first_max(l);
-        });
-    }
+/// [`past_first_max`] for these `lambdas` on rayon's threads, each whole on one thread (errors
+/// surface at the reading).
+fn prefetch_past_first_max(lambdas: &[f64]) {
+    use rayon::prelude::*;
+    lambdas.par_iter().with_max_len(1).for_each(|&l| {
+        let _ = past_first_max(l);
+    });
 }
 
 /// About `k` evenly spread samples (symbols on a curve).
@@ -158,7 +139,7 @@ pub fn all() -> Result<Vec<Figure>, Error> {
     use rayon::prelude::*;
     type Group = fn() -> Result<Vec<Figure>, Error>;
     // Every group on its own rayon task, those with nonlinear runs too (they share the runs
-    // through NonlinearRuns). Each figure is computed by one thread and the list keeps its
+    // through paper_run). Each figure is computed by one thread and the list keeps its
     // order, so the output does not depend on the scheduling.
     let groups: [Group; 13] = [
         static_evolution,
@@ -169,11 +150,11 @@ pub fn all() -> Result<Vec<Figure>, Error> {
         || Ok(vec![compressibility_figure()?]),
         sigma_first,
         || fields_figure(About::First),
-        || midpoint(&NonlinearRuns),
-        || energies(&NonlinearRuns),
-        || peak_time(&NonlinearRuns),
-        || pressure_volume(&NonlinearRuns),
-        || Ok(vec![sheet_pressure(&NonlinearRuns)?]),
+        midpoint,
+        energies,
+        peak_time,
+        pressure_volume,
+        || Ok(vec![sheet_pressure()?]),
     ];
     Ok(groups
         .par_iter()
@@ -787,9 +768,9 @@ fn sigma_first() -> Result<Vec<Figure>, Error> {
     Ok(vec![a, b, inset])
 }
 
-fn midpoint(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
+fn midpoint() -> Result<Vec<Figure>, Error> {
     let mut out = Vec::new();
-    runs.prefetch_past_first_max(&[100.0, 0.1]);
+    prefetch_past_first_max(&[100.0, 0.1]);
     for (tag, lambda) in [("a", 100.0), ("b", 0.1)] {
         let sigma = stability::growth_rate_n2(lambda, LY);
         let mut series = Vec::new();
@@ -840,7 +821,7 @@ fn midpoint(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
                 BLACK_,
             ));
         }
-        let fin = runs.past_first_max(lambda)?;
+        let fin = past_first_max(lambda)?;
         series.push(Series::new(
             "nonlinear",
             thin(&fin, 40).map(|s| (sigma * s.t, s.y_mid)).collect(),
@@ -884,9 +865,9 @@ fn midpoint(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
     Ok(out)
 }
 
-fn energies(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
+fn energies() -> Result<Vec<Figure>, Error> {
     let mut out = Vec::new();
-    runs.prefetch_past_first_max(&[10.0, 0.1]);
+    prefetch_past_first_max(&[10.0, 0.1]);
     for (tag, lambda) in [("a", 10.0), ("b", 0.1)] {
         let sigma = stability::growth_rate_n2(lambda, LY);
         let first = run(2, lambda, 0.01, Until::FirstMax)?;
@@ -898,7 +879,7 @@ fn energies(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
                 .map(|x| (sigma * x.t, f(x) / scale))
                 .collect::<Vec<_>>()
         };
-        let fin = runs.past_first_max(lambda)?;
+        let fin = past_first_max(lambda)?;
         let pick_fin = |f: &dyn Fn(&Sample) -> f64| {
             thin(&fin, 30)
                 .map(|x| (sigma * x.t, f(x) / scale))
@@ -944,7 +925,7 @@ fn energies(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
         .step_by(5)
         .map(|&l| (l, 0.01, Until::Peak, false))
         .collect();
-    runs.prefetch(&wanted);
+    prefetch_paper_runs(&wanted);
     for &l in lambdas.iter().step_by(5) {
         let m = mm(2, 1, l, LY)?;
         let (s, _) = simulate(
@@ -956,7 +937,7 @@ fn energies(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
             sk.push((l, k / scale));
             sf.push((l, f / scale));
         }
-        let n = runs.get(l, 0.01, Until::Peak, false)?.summary;
+        let n = paper_run(l, 0.01, Until::Peak, false)?.summary;
         if let (Some(k), Some(f)) = (n.e_sheet_kinetic_peak, n.e_fluid_peak) {
             nk.push((l, k / scale));
             nf.push((l, f / scale));
@@ -980,7 +961,7 @@ fn energies(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
     Ok(out)
 }
 
-fn peak_time(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
+fn peak_time() -> Result<Vec<Figure>, Error> {
     let lambdas = logspace(1e-3, 1e3, 25);
     let vcr = statics::v_critical(DELTA);
     let ratios = logspace(1e-4, 1e-1, 13);
@@ -994,7 +975,7 @@ fn peak_time(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
         })
         .collect();
     wanted.extend(ratios.iter().map(|&r| (100.0, r, Until::Peak, false)));
-    runs.prefetch(&wanted);
+    prefetch_paper_runs(&wanted);
     let mut series = Vec::new();
     for (ratio, color) in [(1e-2, BLUE_), (1e-4, ORANGE_)] {
         let integral: Vec<(f64, f64)> = lambdas
@@ -1037,7 +1018,10 @@ fn peak_time(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
         ));
         let mut fin = Vec::new();
         for &l in lambdas.iter().step_by(4) {
-            if let Some(v) = runs.get(l, ratio, Until::Peak, false)?.summary.sigma_t_peak {
+            if let Some(v) = paper_run(l, ratio, Until::Peak, false)?
+                .summary
+                .sigma_t_peak
+            {
                 fin.push((l, v));
             }
         }
@@ -1060,7 +1044,10 @@ fn peak_time(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
         if let Some(v) = s.sigma_t_peak {
             sims.push((r, v));
         }
-        if let Some(v) = runs.get(100.0, r, Until::Peak, false)?.summary.sigma_t_peak {
+        if let Some(v) = paper_run(100.0, r, Until::Peak, false)?
+            .summary
+            .sigma_t_peak
+        {
             fin.push((r, v));
         }
     }
@@ -1095,7 +1082,7 @@ fn peak_time(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
     Ok(vec![a, b])
 }
 
-fn pressure_volume(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
+fn pressure_volume() -> Result<Vec<Figure>, Error> {
     let mut out = Vec::new();
     let d = excess();
     let lambdas = logspace(1e-3, 1e3, 61);
@@ -1109,7 +1096,7 @@ fn pressure_volume(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
             .step_by(5)
             .map(|&l| (l, 0.01, Until::Peak, false)),
     );
-    runs.prefetch(&wanted);
+    prefetch_paper_runs(&wanted);
     for (tag, lambda) in [("a", 100.0), ("b", 0.01)] {
         let s = run(2, lambda, 0.01, Until::Peak)?;
         let dynamic: Vec<(f64, f64)> = s.iter().map(|x| (x.p_bar, x.v_du)).collect();
@@ -1126,7 +1113,7 @@ fn pressure_volume(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
             (s[0].p_bar, s[0].v_du),
             (s[s.len() - 1].p_bar, s[s.len() - 1].v_du),
         ];
-        let fin = runs.get(lambda, 0.01, Until::Peak, true)?.samples;
+        let fin = paper_run(lambda, 0.01, Until::Peak, true)?.samples;
         let fin = spread(fin.iter().map(|x| (x.p_bar, x.v_du)).collect(), 40);
         out.push(fig(
             &format!("pud-vs-vdu-moderate-{tag}.svg"),
@@ -1159,7 +1146,7 @@ fn pressure_volume(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
         if let Some(p) = s.p_bar_peak {
             sims.push((l, -p));
         }
-        if let Some(p) = runs.get(l, 0.01, Until::Peak, false)?.summary.p_bar_peak {
+        if let Some(p) = paper_run(l, 0.01, Until::Peak, false)?.summary.p_bar_peak {
             fin.push((l, -p));
         }
     }
@@ -1174,11 +1161,11 @@ fn pressure_volume(runs: &NonlinearRuns) -> Result<Vec<Figure>, Error> {
 
 /// The nonlinear model's pointwise pressure jump along the sheet (the Bernoulli route, checked
 /// against the Lagrangian force to 1e-10) at several times up to t_p, lambda = 0.1.
-fn sheet_pressure(runs: &NonlinearRuns) -> Result<Figure, Error> {
+fn sheet_pressure() -> Result<Figure, Error> {
     use finite::dynamics::{Model, Resolution};
     use fluttering_runtime::nalgebra::DVector;
     let lambda = 0.1;
-    let run = runs.get(lambda, 0.01, Until::Peak, true)?;
+    let run = paper_run(lambda, 0.01, Until::Peak, true)?;
     let model = Model::new(excess(), Chamber::new(lambda, LY)?, Resolution::COARSE)?;
     let (s, _) = model.nodes();
     let sigma = run.summary.sigma;
