@@ -85,13 +85,15 @@ impl Outcome {
     }
 }
 
-/// Run a parsed command line. `verify` exits 0 when every check ran (a claim that fails is a
-/// result), 1 when a check could not be computed, 2 on bad input; every other command exits 2
-/// on bad input. `sweep` and `docs` write as they go.
+/// Run a parsed command line. Exit statuses by kind: 2 bad input (a value out of range, a path
+/// that cannot be written), 3 a numerical failure on valid input (a certificate that failed, no
+/// convergence: never a default value passed off as a result), 1 output that could not be
+/// written, 130 interrupted. `verify` exits 0 when every check ran (a claim that fails is a
+/// result) and 1 when a check could not be computed. `sweep` and `docs` write as they go.
 pub fn execute(cli: &Cli) -> Outcome {
     let model = |r: Result<String, fluttering_runtime::Error>| match r {
         Ok(text) => Outcome::ok(text),
-        Err(e) => Outcome::error(flagged(&e), if e.is_input() { 2 } else { 1 }),
+        Err(e) => Outcome::error(flagged(&e), exit_code(&e)),
     };
     let format = cli.format.unwrap_or(Format::Table);
     let verify = |args: &commands::verify::Args| match commands::verify::run(args, format) {
@@ -195,80 +197,37 @@ where
     }
 }
 
-/// Set by Ctrl-C when the running command stops by itself at a safe point ([`cooperate`]):
-/// `sweep` stops after the row in progress, keeping every row already written, and exits 130.
-/// The handler is installed by [`main`] only.
-pub fn interrupt_flag() -> &'static std::sync::atomic::AtomicBool {
-    static FLAG: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
-    &FLAG
-}
-
-fn cooperative() -> &'static std::sync::atomic::AtomicBool {
-    static FLAG: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
-    &FLAG
-}
-
-/// The running command checks [`interrupt_flag`] itself and stops at a safe point.
-pub fn cooperate() {
-    cooperative().store(true, std::sync::atomic::Ordering::SeqCst);
-}
-
-/// Files being written (temporary names, renamed into place when complete): removed if Ctrl-C
-/// ends the process first, so an interrupted command leaves no half-written file.
-fn pending() -> &'static std::sync::Mutex<Vec<std::path::PathBuf>> {
-    static FILES: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
-    &FILES
-}
-
-/// Write `text` to `path` through a temporary file in the same folder and a rename, so `path`
-/// is either the old file or the whole new one, also under Ctrl-C.
-pub fn write_atomically(path: &std::path::Path, text: &str) -> std::io::Result<()> {
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    if let Ok(mut p) = pending().lock() {
-        p.push(tmp.clone());
-    }
-    let result = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    if let Ok(mut p) = pending().lock() {
-        p.retain(|f| f != &tmp);
-    }
-    result
-}
-
-/// Ctrl-C: a cooperating command is told through [`interrupt_flag`]; any other command ends at
-/// once with status 130, after removing the files it had not finished writing.
-fn on_interrupt() {
-    use std::sync::atomic::Ordering;
-    interrupt_flag().store(true, Ordering::SeqCst);
-    if cooperative().load(Ordering::SeqCst) {
-        return;
-    }
-    if let Ok(p) = pending().lock() {
-        for f in p.iter() {
-            let _ = std::fs::remove_file(f);
-        }
-    }
-    eprintln!("\ninterrupted");
-    std::process::exit(130);
-}
-
 /// The binary's entry point.
 pub fn main() -> ExitCode {
     // Without a handler (e.g. no signal support) Ctrl-C simply ends the process; rows already
     // written are flushed either way.
-    let _ = ctrlc::set_handler(on_interrupt);
+    crate::interrupt::install();
     let outcome = run_args(std::env::args_os());
-    // A closed pipe (e.g. `| head`) is not an error worth a panic.
-    let _ = std::io::stdout()
-        .lock()
-        .write_all(outcome.stdout.as_bytes());
+    let written = {
+        let mut out = std::io::stdout().lock();
+        out.write_all(outcome.stdout.as_bytes())
+            .and_then(|()| out.flush())
+    };
     if let Some(e) = outcome.stderr {
         eprintln!("{e}");
     }
-    ExitCode::from(outcome.code)
+    match written {
+        // A closed pipe (e.g. `| head`) is the reader's choice, not a failure.
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            eprintln!("error: the output could not be written to stdout: {e}");
+            ExitCode::from(outcome.code.max(1))
+        }
+        _ => ExitCode::from(outcome.code),
+    }
+}
+
+/// The exit status of a library error: 2 bad input, 3 a numerical failure.
+pub fn exit_code(e: &fluttering_runtime::Error) -> u8 {
+    if e.is_input() {
+        2
+    } else {
+        3
+    }
 }
 
 /// The flag of each parameter name the library reports ([`fluttering_runtime::Error::OutOfRange`]

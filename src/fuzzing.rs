@@ -48,3 +48,39 @@ pub fn generator(data: &[u8]) {
         );
     }
 }
+
+/// The two growth-rate routes of the small-amplitude model on one drawn case: the certified
+/// dense spectrum and the sweep's secular equation must agree to 1e-10 relative (or both
+/// refuse). N from the first byte (2..=97, fast enough for a fuzzer), M from the second (1..=2N),
+/// lambda over 1e-6..1e6 and L_y over 1e-2..10^1.5 from the next bytes.
+pub fn stability_routes(data: &[u8]) {
+    use fluttering_runtime::matrices::{AddedMass, ModalMatrices};
+    use fluttering_runtime::stability::{About, GrowthRates, Spectrum};
+    let byte = |i: usize| data.get(i).copied().unwrap_or(0) as f64 / 255.0;
+    let n = 2 + data.first().map_or(0, |b| (*b as usize) % 96);
+    let m = 1 + (byte(1) * (2 * n - 1) as f64) as usize;
+    let lambda = 10f64.powf(-6.0 + 12.0 * byte(2));
+    let ly = 10f64.powf(-2.0 + 3.5 * byte(3));
+    let Ok(tr) = fluttering_runtime::Truncation::with_fluid_modes(n, m) else {
+        return;
+    };
+    let Ok(chamber) = fluttering_runtime::Chamber::new(lambda, ly) else {
+        return;
+    };
+    let Ok(added) = AddedMass::new(fluttering_runtime::Coefficients::new(tr), ly) else {
+        return;
+    };
+    let spectrum = Spectrum::new(
+        &ModalMatrices::from_added_mass(&added, chamber),
+        About::Second,
+        fluttering_runtime::Excess::new(0.01).expect("0.01 is in range"),
+    );
+    let sweep = GrowthRates::new(&added).and_then(|mut g| g.at(lambda));
+    if let (Ok(s), Ok(g)) = (spectrum, sweep) {
+        let sigma = s.principal().map_or(0.0, |p| p.sigma.re);
+        assert!(
+            (sigma - g).abs() <= 1e-10 * sigma.max(g),
+            "N={n} M={m} lambda={lambda:e} L_y={ly}: spectrum {sigma} vs sweep {g}"
+        );
+    }
+}

@@ -13,6 +13,7 @@ mod commands;
 mod docs;
 #[doc(hidden)]
 pub mod fuzzing;
+pub mod interrupt;
 mod output;
 
 pub use commands::verify::parse_cases;

@@ -223,13 +223,10 @@ pub fn emit<T: Serialize>(
     out: &OutDir,
 ) -> Result<String, fluttering_runtime::Error> {
     if let Some(dir) = &out.out {
-        let fail = |e: std::io::Error| fluttering_runtime::Error::Numerical {
-            what: "writing --out",
-            why: format!("{}: {e}", dir.display()),
-        };
-        std::fs::create_dir_all(dir).map_err(fail)?;
+        let fail = |e: std::io::Error| fluttering_runtime::Error::io("--out", dir, e);
+        crate::interrupt::create_dirs(dir).map_err(fail)?;
         for t in tidy {
-            crate::cli::write_atomically(&dir.join(format!("{}.csv", t.name)), &t.csv())
+            crate::interrupt::write_atomically(&dir.join(format!("{}.csv", t.name)), &t.csv())
                 .map_err(fail)?;
         }
     }

@@ -690,3 +690,137 @@ fn viscous_flags_on_stability_simulate_and_dimensional() {
         "viscous_eps",
     );
 }
+
+/// Output that is lost is an error: a full device exits 1 with a message (it exited 0), in the
+/// one-shot and the streaming commands alike.
+#[test]
+fn lost_output_is_an_error() {
+    let full = std::path::Path::new("/dev/full");
+    if !full.exists() {
+        return; // not a Linux machine: nothing to write to that fills
+    }
+    for args in [
+        &[
+            "stability",
+            "--about",
+            "2",
+            "--lambda",
+            "0.1",
+            "--format",
+            "csv",
+        ][..],
+        &[
+            "sweep",
+            "stability",
+            "--about",
+            "2",
+            "--lambda-min",
+            "0.1",
+            "--lambda-max",
+            "1",
+            "--points",
+            "4",
+        ][..],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_fluttering"))
+            .args(args)
+            .stdout(std::fs::OpenOptions::new().write(true).open(full).unwrap())
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("could not be written"), "{args:?}: {err}");
+    }
+}
+
+/// `--out` that cannot be written is bad input (exit 2, like `docs --out`), a typed error
+/// naming the option; a sweep of unbounded size is refused up front with an estimate; the
+/// finite model's flags given to the small-amplitude one warn alike.
+#[test]
+fn unwritable_out_unbounded_sweeps_and_ignored_flags() {
+    let out = run(&[
+        "stability",
+        "--about",
+        "2",
+        "--lambda",
+        "0.1",
+        "--out",
+        "/proc/fluttering-out",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--out /proc/fluttering-out"));
+    let out = run(&[
+        "sweep",
+        "stability",
+        "--about",
+        "2",
+        "--lambda-min",
+        "1e-3",
+        "--lambda-max",
+        "1e3",
+        "--points",
+        "100000000000",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--yes") && err.contains("one measured"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
+    for flag in [["--delta", "0.5"], ["--modes", "64"]] {
+        let out = run(&[
+            "stability",
+            "--about",
+            "2",
+            "--lambda",
+            "0.1",
+            flag[0],
+            flag[1],
+        ]);
+        assert!(out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(&format!(
+                "warning: {} {} is ignored without --finite",
+                flag[0], flag[1]
+            )),
+            "{err}"
+        );
+    }
+}
+
+/// Every stability result carries its certificate; at N = 2048, where the old route returned
+/// sigma = 0 without a word, the value is the converged one.
+#[test]
+fn stability_json_carries_its_certificate() {
+    let v = json(&[
+        "stability",
+        "--about",
+        "2",
+        "--lambda",
+        "0.1",
+        "--n",
+        "2048",
+    ]);
+    assert!((v["sigma"].as_f64().unwrap() - 4.060711559090).abs() < 1e-11);
+    assert!(v["residual"].as_f64().unwrap() < 1e-8);
+    assert_eq!(v["negative_modes"], v["negative_stiffness"]);
+    let d = json(&[
+        "stability",
+        "--about",
+        "2",
+        "--lambda",
+        "0.1",
+        "--viscous-eps",
+        "0.01",
+        "--n",
+        "256",
+    ]);
+    assert!(d["residual"].as_f64().unwrap() < 1e-8);
+    assert!(
+        (d["sigma"].as_f64().unwrap() - 4.04378889).abs() < 1e-7,
+        "{}",
+        d["sigma"]
+    );
+}

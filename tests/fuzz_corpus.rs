@@ -33,3 +33,8 @@ fn cases_file_corpus() {
 fn generator_corpus() {
     replay("generator", fluttering::fuzzing::generator);
 }
+
+#[test]
+fn stability_routes_corpus() {
+    replay("stability_routes", fluttering::fuzzing::stability_routes);
+}

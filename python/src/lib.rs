@@ -73,7 +73,7 @@ fn interruptible<T: Send + 'static>(
             }
             Err(mpsc::RecvTimeoutError::Timeout) => {
                 if let Err(e) = py.check_signals() {
-                    fluttering::cli::interrupt_flag()
+                    fluttering::interrupt::interrupt_flag()
                         .store(true, std::sync::atomic::Ordering::SeqCst);
                     return Err(e);
                 }
@@ -87,7 +87,7 @@ fn interruptible<T: Send + 'static>(
 /// InputError, any other failure NumericalError, with the CLI's one-line message.
 #[pyfunction]
 fn run(py: Python<'_>, argv: Vec<String>) -> PyResult<String> {
-    fluttering::cli::interrupt_flag().store(false, std::sync::atomic::Ordering::SeqCst);
+    fluttering::interrupt::interrupt_flag().store(false, std::sync::atomic::Ordering::SeqCst);
     // The command's warnings are in its JSON (`warnings`).
     let out = interruptible(py, move || {
         let mut full = vec!["fluttering".to_string()];
@@ -151,7 +151,7 @@ fn sweep<'py>(
         let delta = Excess::new(0.01)?;
         let mut out = Vec::with_capacity(lambdas.len());
         for &l in &lambdas {
-            if fluttering::cli::interrupt_flag().load(std::sync::atomic::Ordering::SeqCst) {
+            if fluttering::interrupt::interrupt_flag().load(std::sync::atomic::Ordering::SeqCst) {
                 return Err(Error::Numerical {
                     what: "sweep",
                     why: "interrupted".into(),

@@ -37,6 +37,14 @@ def test_stability_matches_the_cli_key_for_key():
     assert py["mu"].shape == (7,) and py["mu"].dtype == np.float64
 
 
+def test_large_n_routes_agree_and_carry_their_certificate():
+    # N = 1300: where the old dense route returned sigma = 0 without a word.
+    py = fluttering.stability(lam=0.1, n=1300, about=2)
+    swept = fluttering.sweep(lam=[0.1], n=1300)
+    assert abs(py["sigma"] - 4.060711559090) < 1e-11 and abs(swept[0] - py["sigma"]) < 1e-10 * py["sigma"]
+    assert py["residual"] < 1e-8 and py["negative_modes"] == py["negative_stiffness"] == 1
+
+
 def test_extensions_through_the_bindings():
     py = fluttering.stability(lam=0.1, about=1, viscous_eps=1e-3, channel_resistance=2.0)
     js = cli("stability", "--about", "1", "--lambda", "0.1", "--viscous-eps", "1e-3", "--channel-resistance", "2")

@@ -136,6 +136,40 @@ pub enum Error {
         /// $L_x$.
         lx: f64,
     },
+    /// The spectrum has no mode of the kind the base state asks for (a growing mode about the
+    /// second buckling mode, an oscillation about the first).
+    #[error("{what} failed: no {} mode about the {} buckling mode", if *about == crate::About::Second { "growing" } else { "oscillating" }, if *about == crate::About::Second { "second" } else { "first" })]
+    NoPrincipalMode {
+        /// The procedure.
+        what: &'static str,
+        /// The base state.
+        about: crate::About,
+    },
+    /// A result's own certificate failed: the value it would have returned cannot be trusted
+    /// (a numerical failure, never passed off as a result).
+    #[error("{what} failed its certificate: {quantity} is {value:e}, the bound is {bound:e}")]
+    CertificateFailed {
+        /// The procedure.
+        what: &'static str,
+        /// What was measured.
+        quantity: &'static str,
+        /// The measured value.
+        value: f64,
+        /// The bound it had to meet.
+        bound: f64,
+    },
+    /// A file or folder could not be read or written (the CLI's `--out`): the caller's path,
+    /// not a numerical failure (bad input, exit 2).
+    #[error("{option} {path}: {source}")]
+    Io {
+        /// The option or role of the path (`--out`).
+        option: &'static str,
+        /// The path.
+        path: String,
+        /// The operating system's error.
+        #[source]
+        source: IoError,
+    },
     /// Any other numerical failure, with its reason.
     #[error("{what} failed: {why}")]
     Numerical {
@@ -144,6 +178,29 @@ pub enum Error {
         /// The reason.
         why: String,
     },
+}
+
+/// An [`std::io::Error`] kept as the source of [`Error::Io`], shared so that [`Error`] stays
+/// `Clone`; two compare equal when their kinds and messages do.
+#[derive(Debug, Clone)]
+pub struct IoError(pub std::sync::Arc<std::io::Error>);
+
+impl PartialEq for IoError {
+    fn eq(&self, other: &IoError) -> bool {
+        self.0.kind() == other.0.kind() && self.0.to_string() == other.0.to_string()
+    }
+}
+
+impl std::fmt::Display for IoError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl std::error::Error for IoError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&*self.0)
+    }
 }
 
 fn at_time(t: Option<f64>) -> String {
@@ -159,12 +216,23 @@ impl Error {
         }
     }
 
-    /// Whether the error is bad input (a parameter or truncation out of range), as opposed to
-    /// a numerical failure on valid input. The CLI exits 2 for the first, 1 for the second.
+    /// [`Error::Io`] for the path given as `option`.
+    pub fn io(option: &'static str, path: &std::path::Path, source: std::io::Error) -> Error {
+        Error::Io {
+            option,
+            path: path.display().to_string(),
+            source: IoError(std::sync::Arc::new(source)),
+        }
+    }
+
+    /// Whether the error is bad input (a parameter or truncation out of range, a path that
+    /// cannot be written), as opposed to a numerical failure on valid input. The CLI exits 2
+    /// for the first, 1 for the second.
     pub fn is_input(&self) -> bool {
         matches!(
             self,
             Error::OutOfRange { .. }
+                | Error::Io { .. }
                 | Error::Truncation(_)
                 | Error::NotArclength { .. }
                 | Error::EndsOffTheWalls { .. }

@@ -47,8 +47,7 @@ pub struct PencilEigen {
 /// $M = LL^T$, the symmetric $L^{-1}KL^{-T}$ by two triangular solves (no explicit inverse),
 /// its eigen-decomposition, and $x = L^{-T}y$ by one more. The dense steps are faer's (its
 /// Cholesky, triangular solves and self-adjoint eigen-solver run at LAPACK's speed in pure Rust;
-/// the divide-and-conquer eigen-solver converges by construction, so no sweep bound is needed
-/// there). `what` names the caller in the typed errors: [`Error::NotPositiveDefinite`] when $M$
+/// the eigen-solve is [`symmetric_eigen`], not faer's default). `what` names the caller in the typed errors: [`Error::NotPositiveDefinite`] when $M$
 /// is not definite, [`Error::NotConverged`] when the eigen-solve fails.
 pub fn symmetric_pencil(
     k: &DMatrix<f64>,
@@ -82,16 +81,13 @@ fn symmetric_pencil_by_faer(
     let mut a = y.transpose().to_owned();
     solve_lower_triangular_in_place(l, a.as_mut(), Par::Seq);
     let a = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
-    let eig = a
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|_| Error::NotConverged {
-            what,
-            iterations: MAX_SWEEPS,
-        })?;
+    let (s, mut x) = symmetric_eigen(a.as_ref()).map_err(|_| Error::NotConverged {
+        what,
+        iterations: MAX_SWEEPS,
+    })?;
     // x = L^-T y, eigenvalues already ascending.
-    let mut x = eig.U().to_owned();
     solve_upper_triangular_in_place(l.transpose(), x.as_mut(), Par::Seq);
-    let values = DVector::from_iterator(n, (0..n).map(|i| eig.S()[i]));
+    let values = DVector::from_vec(s);
     if values.iter().any(|v| !v.is_finite()) {
         return Err(Error::NotConverged {
             what,
@@ -102,6 +98,193 @@ fn symmetric_pencil_by_faer(
         values,
         vectors: DMatrix::from_fn(n, n, |i, j| x[(i, j)]),
     })
+}
+
+/// The eigen-decomposition of the symmetric `a` (lower triangle read): eigenvalues ascending,
+/// orthonormal eigenvectors. faer's tridiagonalization, then its implicit QR algorithm on the
+/// tridiagonal matrix at every size. Not faer's default divide-and-conquer (taken from 128
+/// rows): on this project's graded pencils it returns eigenpairs with a relative residual
+/// $\|Cy - \mu y\|/\|C\|$ of 3e-3 at 512 rows (1e-14 with QR; nalgebra's QR gives the same
+/// 1e-14 at 4.4x the time of faer's divide-and-conquer, faer's QR 2x), a backward error far
+/// above round-off that no eigenvalue test of a well-separated spectrum shows. The
+/// residual bound [`relative_error_bounds`] is what caught it.
+pub fn symmetric_eigen(
+    a: faer::MatRef<'_, f64>,
+) -> Result<(Vec<f64>, faer::Mat<f64>), faer::linalg::evd::EvdError> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::evd::{self, ComputeEigenvectors, SelfAdjointEvdParams};
+    let n = a.nrows();
+    let par = faer::get_global_parallelism();
+    let mut params: SelfAdjointEvdParams = faer::Auto::<f64>::auto();
+    params.recursion_threshold = usize::MAX;
+    let mut s = faer::diag::Diag::<f64>::zeros(n);
+    let mut u = faer::Mat::<f64>::zeros(n, n);
+    let mut mem = MemBuffer::new(evd::self_adjoint_evd_scratch::<f64>(
+        n,
+        ComputeEigenvectors::Yes,
+        par,
+        params.into(),
+    ));
+    evd::self_adjoint_evd(
+        a,
+        s.as_mut(),
+        Some(u.as_mut()),
+        par,
+        MemStack::new(&mut mem),
+        params.into(),
+    )?;
+    Ok(((0..n).map(|i| s[i]).collect(), u))
+}
+
+/// $\mathrm{diag}(k)\,x = \mu M x$ for a diagonal stiffness $k$ of widely graded magnitude
+/// (the sheet's $(n\pi)^4$ reaches $10^{15}$ at N = 2048) and symmetric positive definite $M$,
+/// every eigenvalue to a relative accuracy that does not degrade with the grading.
+///
+/// The route of [`symmetric_pencil`] carries an absolute error $\epsilon\max|\mu|$ into every
+/// eigenvalue: at N = 2048 about 1.5, more than the whole unstable $\mu \approx -16$ of the
+/// second mode, which then came out positive. Here the pencil is first scaled by its own
+/// stiffness, $S = \mathrm{diag}(|k|^{-1/2})$, $J = SKS = \mathrm{diag}(\pm1)$,
+/// $M' = SMS = LL^T$ (Cholesky of a matrix whose diagonal scaling is well conditioned: accurate
+/// row by row), and the inverse problem $L^TJL\,z = \nu z$, $\nu = 1/\mu$, is solved: a symmetric
+/// matrix whose absolute error $\epsilon\max|\nu|$ is small against the large $|\nu|$, i.e. the
+/// small $|\mu|$, the modes that matter. The large $|\mu|$ are taken from the direct route,
+/// whose absolute error is small against them: each mode from the route with the smaller error
+/// bound, $|\mu| < (\min|\mu|\max|\mu|)^{1/2}$ from the inverse one. Both lists are ascending and
+/// hold the same eigenvalues, so they pair by index (at the crossover both are accurate to
+/// about $\epsilon^{1/2}$ relative, so only eigenvalues closer than that could swap, and either
+/// is then right). Every returned $\mu$ is the Rayleigh quotient of its vector.
+///
+/// Falls back to [`symmetric_pencil`] alone when some $k_i = 0$ ($\mu = 0$ is then an exact
+/// eigenvalue and $J$ does not exist). Written here because no crate offers a
+/// relative-accuracy solver for graded pencils (a one-sided Jacobi method would, at several
+/// times the cost).
+pub fn graded_pencil(
+    k: &[f64],
+    mass: &DMatrix<f64>,
+    what: &'static str,
+) -> Result<PencilEigen, Error> {
+    let n = k.len();
+    let kd = DMatrix::from_diagonal(&DVector::from_column_slice(k));
+    let direct = symmetric_pencil(&kd, mass, what)?;
+    if n == 0 || k.contains(&0.0) {
+        return Ok(direct);
+    }
+    let s: Vec<f64> = k.iter().map(|v| 1.0 / v.abs().sqrt()).collect();
+    let inverse = faer_call(|| -> Result<(Vec<f64>, DMatrix<f64>), Error> {
+        use faer::linalg::triangular_solve::solve_upper_triangular_in_place;
+        use faer::{Mat, Par, Side};
+        let scaled = Mat::<f64>::from_fn(n, n, |i, j| s[i] * mass[(i, j)] * s[j]);
+        let llt = scaled
+            .llt(Side::Lower)
+            .map_err(|_| Error::NotPositiveDefinite { what })?;
+        let l = llt.L();
+        // M = L^T J L, symmetrized.
+        let jl = Mat::<f64>::from_fn(n, n, |i, j| k[i].signum() * l[(i, j)]);
+        let m = l.transpose() * &jl;
+        let m = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (m[(i, j)] + m[(j, i)]));
+        let (nu, mut y) = symmetric_eigen(m.as_ref()).map_err(|_| Error::NotConverged {
+            what,
+            iterations: MAX_SWEEPS,
+        })?;
+        // y = L^-T z, x = S y.
+        solve_upper_triangular_in_place(l.transpose(), y.as_mut(), Par::Seq);
+        Ok((nu, DMatrix::from_fn(n, n, |i, j| s[i] * y[(i, j)])))
+    })?;
+    let (nu, xs) = inverse;
+    // Ascending mu = 1/nu: the negative nu (ascending mu among them), then the positive ones
+    // in descending nu.
+    let mut order: Vec<usize> = (0..n)
+        .filter(|&j| nu[j] != 0.0 && nu[j].is_finite())
+        .collect();
+    if order.len() != n {
+        return Ok(direct);
+    }
+    order.sort_by(|&a, &b| (1.0 / nu[a]).total_cmp(&(1.0 / nu[b])));
+    let lo = order
+        .iter()
+        .map(|&j| (1.0 / nu[j]).abs())
+        .fold(f64::INFINITY, f64::min);
+    let hi = direct.values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let cut = (lo * hi).sqrt();
+    let mut vectors = DMatrix::zeros(n, n);
+    for (i, &j) in order.iter().enumerate() {
+        if (1.0 / nu[j]).abs() < cut {
+            vectors.set_column(i, &xs.column(j));
+        } else {
+            vectors.set_column(i, &direct.vectors.column(i));
+        }
+    }
+    // Rayleigh quotients and M-normalization; the quotient's error is quadratic in the
+    // vector's.
+    let mx = mul(mass, &vectors);
+    let mut values = DVector::zeros(n);
+    for j in 0..n {
+        let x = vectors.column(j);
+        let kxx: f64 = (0..n).map(|i| k[i] * x[i] * x[i]).sum();
+        let mxx = x.dot(&mx.column(j));
+        if !(mxx > 0.0 && kxx.is_finite()) {
+            return Err(Error::NotConverged {
+                what,
+                iterations: MAX_SWEEPS,
+            });
+        }
+        values[j] = kxx / mxx;
+        vectors.column_mut(j).scale_mut(1.0 / mxx.sqrt());
+    }
+    // Keep the ascending order the contract promises (the quotients can reorder only
+    // eigenvalues equal to working precision).
+    let mut idx: Vec<usize> = (0..n).collect();
+    idx.sort_by(|&a, &b| values[a].total_cmp(&values[b]));
+    Ok(PencilEigen {
+        values: DVector::from_iterator(n, idx.iter().map(|&j| values[j])),
+        vectors: DMatrix::from_fn(n, n, |i, j| vectors[(i, idx[j])]),
+    })
+}
+
+/// A posteriori relative error bounds of approximate eigenpairs $(\mu_j, x_j)$ of
+/// $\mathrm{diag}(k)x = \mu Mx$ ($M$ symmetric positive definite): with the residual
+/// $r = kx - \mu Mx$, some eigenvalue of the pencil lies within $\|r\|_{M^{-1}}/\|x\|_M$ of
+/// $\mu$ (the residual bound of the symmetric-definite pencil: the standard bound for
+/// $M^{-1/2}KM^{-1/2}$ in the variable $M^{1/2}x$), returned divided by $|\mu|$. This is the
+/// pencil's own norm: a low mode computed with the absolute error of the largest eigenvalue
+/// (the failure [`graded_pencil`] exists for) shows a bound of order one, a sound one
+/// $O(N\epsilon)$. $\|r\|_{M^{-1}} = \|L^{-1}r\|$ by one more Cholesky factorization and one
+/// triangular solve for all columns.
+pub fn relative_error_bounds(
+    k: &[f64],
+    mass: &DMatrix<f64>,
+    values: &[f64],
+    x: &DMatrix<f64>,
+    what: &'static str,
+) -> Result<Vec<f64>, Error> {
+    let n = k.len();
+    let m = x.ncols();
+    if n == 0 || m == 0 {
+        return Ok(Vec::new());
+    }
+    let mx = mul(mass, x);
+    let mut r = faer::Mat::<f64>::from_fn(n, m, |i, j| k[i] * x[(i, j)] - values[j] * mx[(i, j)]);
+    faer_call(|| -> Result<(), Error> {
+        use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
+        let f = faer::Mat::<f64>::from_fn(n, n, |i, j| mass[(i, j)]);
+        let llt = f
+            .llt(faer::Side::Lower)
+            .map_err(|_| Error::NotPositiveDefinite { what })?;
+        solve_lower_triangular_in_place(llt.L(), r.as_mut(), faer::Par::Seq);
+        Ok(())
+    })?;
+    Ok((0..m)
+        .map(|j| {
+            let rn: f64 = (0..n).map(|i| r[(i, j)] * r[(i, j)]).sum::<f64>().sqrt();
+            let xm = x.column(j).dot(&mx.column(j)).sqrt();
+            let bound = rn / (xm * values[j].abs());
+            if bound.is_nan() {
+                f64::INFINITY
+            } else {
+                bound
+            }
+        })
+        .collect())
 }
 
 /// The finite eigenpairs of the matrix polynomial $P(\mu) = \sum_{k=0}^{d}\mu^k A_k$, $d \ge 1$,
@@ -190,6 +373,90 @@ pub fn polynomial_eigen(
         out.push((mu, z));
     }
     Ok(out)
+}
+
+/// Refine an approximate eigenpair $(\mu, z)$ of the matrix polynomial
+/// $P(\mu) = \sum_k \mu^k A_k$ (real symmetric $A_k$) by Newton's method on the pair (the
+/// nonlinear inverse iteration: $P(\mu)u = P'(\mu)z$, $\mu \leftarrow \mu - 1/v^Tu$,
+/// $z \leftarrow u/v^Tu$ with $v$ the unit vector of the start's largest entry, quadratic
+/// convergence from a simple root), and return
+/// it with its backward error
+/// $\eta = \max_i |(P(\mu)z)_i| / \sum_k |\mu|^k(|A_k||z|)_i$: the smallest relative
+/// perturbation of each entry of the coefficients that makes the pair exact, row by row, so
+/// neither the largest stiffness nor a small entry of $z$ hides a wrong low root (the
+/// companion solve's error is absolute, $\epsilon$ times its largest root). At most 8 steps,
+/// each one complex LU; the pair with the smallest $\eta$ met is returned.
+pub fn refine_polynomial_eigenpair(
+    coefficients: &[DMatrix<f64>],
+    mu: num_complex::Complex64,
+    z: &DVector<num_complex::Complex64>,
+) -> (num_complex::Complex64, DVector<num_complex::Complex64>, f64) {
+    use num_complex::Complex64 as C;
+    let n = z.len();
+    let eval = |mu: C, derivative: bool| -> DMatrix<C> {
+        let mut p = DMatrix::<C>::zeros(n, n);
+        for (k, a) in coefficients.iter().enumerate() {
+            let w = if derivative {
+                if k == 0 {
+                    continue;
+                }
+                mu.powu(k as u32 - 1) * k as f64
+            } else {
+                mu.powu(k as u32)
+            };
+            p.zip_apply(a, |pv, av| *pv += w * av);
+        }
+        p
+    };
+    let backward = |mu: C, z: &DVector<C>| -> f64 {
+        let r = eval(mu, false) * z;
+        let az = z.map(|c| c.norm());
+        let mut scale = DVector::<f64>::zeros(n);
+        for (k, a) in coefficients.iter().enumerate() {
+            scale += a.abs() * &az * mu.norm().powi(k as i32);
+        }
+        (0..n)
+            .map(|i| {
+                if scale[i] == 0.0 {
+                    if r[i].norm() == 0.0 {
+                        0.0
+                    } else {
+                        f64::INFINITY
+                    }
+                } else {
+                    r[i].norm() / scale[i]
+                }
+            })
+            .fold(0.0, f64::max)
+    };
+    // The normalization v^T z = 1 with v = e_i0, i0 the largest entry of the start.
+    let i0 = z.icamax();
+    if z[i0].norm() == 0.0 {
+        return (mu, z.clone(), f64::INFINITY);
+    }
+    let (mut mu, mut z) = (mu, z / z[i0]);
+    let mut best = (mu, z.clone(), backward(mu, &z));
+    for _ in 0..8 {
+        if best.2 <= 4.0 * f64::EPSILON {
+            break;
+        }
+        let Some(u) = eval(mu, false).lu().solve(&(eval(mu, true) * &z)) else {
+            break; // mu is a root to working precision
+        };
+        if u[i0].norm() == 0.0 {
+            break;
+        }
+        mu -= C::new(1.0, 0.0) / u[i0];
+        z = &u / u[i0];
+        if !(mu.re.is_finite() && mu.im.is_finite()) {
+            break;
+        }
+        let eta = backward(mu, &z);
+        if eta < best.2 {
+            best = (mu, z.clone(), eta);
+        }
+    }
+    best
 }
 
 /// An orthonormal basis $Z$ of the orthogonal complement of the span of the columns of `g`

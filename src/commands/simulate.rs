@@ -147,6 +147,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     }
     let (summary, samples) = result?;
     let samples = to_peak(&args.until, &summary, samples);
+    let drifts = crate::output::warnings(drift_warnings(&summary, 1e3 * args.rtol + 1e-12));
     let n = tr.sheet_modes();
     let setup = Setup {
         model: "small-amplitude",
@@ -167,6 +168,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         warnings: warnings
             .into_iter()
             .chain(crate::output::warnings(v0.delta().warning()))
+            .chain(drifts)
             .collect(),
     };
     let title = format!(
@@ -207,6 +209,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
     let run = run?;
     let samples = to_peak(&args.until, &run.summary, run.samples);
     let summary = run.summary;
+    let drifts = crate::output::warnings(drift_warnings(&summary, FINITE_DRIFT_BOUND));
     let setup = Setup {
         model: "finite",
         n: None,
@@ -223,13 +226,37 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         rtol: None,
         channel: None,
         viscous: None,
-        warnings: Vec::new(),
+        warnings: drifts,
     };
     let title = format!(
         "finite-Delta nonlinear simulation, {} modes, {} panels, lambda = {}, L_y = {}, Delta = {}, v_du(0) = {}",
         res.modes, res.panels, args.lambda, args.model.ly, setup.delta, setup.v0
     );
     Ok(report(format, &setup, &summary, &samples, ("q", 0), title))
+}
+
+/// The relative energy-budget and constraint drift above which a nonlinear run's result is
+/// flagged: RK4 at the default step keeps both near 1e-8 (measured 4e-8 and 6e-10 at lambda =
+/// 0.1), and 1e-5 still leaves the reported energies their four digits.
+const FINITE_DRIFT_BOUND: f64 = 1e-5;
+
+/// A run's own certificate: its energy budget and its constraint held to `bound` (for the
+/// small-amplitude model 1e3 rtol, the step controller's tolerance with room for the steps'
+/// accumulation). Above it, a warning on stderr and in JSON: the values are still the run's,
+/// but less accurate than asked.
+fn drift_warnings(summary: &Summary, bound: f64) -> Vec<String> {
+    let mut out = Vec::new();
+    for (what, value) in [
+        ("energy budget", summary.energy_drift),
+        ("constraint", summary.constraint_drift),
+    ] {
+        if value.is_nan() || value > bound {
+            out.push(format!(
+                "the {what} drifted by {value:e} relative over the run, above its bound {bound:e}: the results are less accurate than requested (tighten --rtol or --dt)"
+            ));
+        }
+    }
+    out
 }
 
 /// The run's parameters in the JSON output.

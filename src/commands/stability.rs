@@ -6,7 +6,7 @@ use fluttering_runtime::matrices::{AddedMass, ModalMatrices, Parity};
 use fluttering_runtime::stability::{compressibility, About, GrowthRates, Spectrum};
 use fluttering_runtime::{Coefficients, Error, Excess};
 use serde::Serialize;
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 
 /// `--about 2|1`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -42,10 +42,11 @@ pub struct Args {
     /// instead of the small-amplitude one.
     #[arg(long)]
     pub finite: bool,
-    /// Cosine modes of the finite model's basis, 4 to 128 (fluid panels: 5 per mode); the
-    /// same name as `simulate --finite --modes` (`--basis` is accepted as an alias).
-    #[arg(long, alias = "basis", default_value_t = 32)]
-    pub modes: usize,
+    /// Cosine modes of the finite model's basis, 4 to 128 (fluid panels: 5 per mode; default
+    /// 32); the same name as `simulate --finite --modes` (`--basis` is accepted as an alias).
+    /// Finite model only: ignored with a warning otherwise, as `--delta` is.
+    #[arg(long, alias = "basis")]
+    pub modes: Option<usize>,
     /// Excess length Delta (finite model only; default 0.01; the small-amplitude eigenvalues
     /// do not depend on it).
     #[arg(long)]
@@ -84,9 +85,10 @@ struct FiniteOutput {
 fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
     use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
     let about = args.about.about();
+    let modes = args.modes.unwrap_or(32);
     let res = Resolution {
-        modes: args.modes,
-        panels: 5 * args.modes,
+        modes,
+        panels: 5 * modes,
         ..Resolution::STABILITY
     };
     let delta = Excess::new(args.delta.unwrap_or(0.01))?;
@@ -98,7 +100,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
             delta,
             chamber,
             about,
-            2 * args.modes,
+            2 * modes,
             res,
         )?;
         Some(sf.rate)
@@ -208,7 +210,24 @@ struct Output {
     class: Option<Parity>,
     beta: Option<f64>,
     amplitudes: Vec<f64>,
+    /// The spectrum's certificate: the principal mode's backward error (`residual`), the
+    /// largest over all modes, and the inertia count it was checked against.
+    #[serde(flatten)]
+    certificate: fluttering_runtime::stability::Certificate,
     warnings: Vec<String>,
+}
+
+/// The warnings for flags of the finite model given to the small-amplitude one: each is
+/// ignored, and each is said alike.
+fn small_model_warnings(args: &Args) -> Vec<String> {
+    let mut found = Vec::new();
+    if let Some(d) = args.delta {
+        found.push(format!("--delta {d} is ignored without --finite: the small-amplitude eigenvalues do not depend on Delta"));
+    }
+    if let Some(m) = args.modes {
+        found.push(format!("--modes {m} is ignored without --finite: the small-amplitude model's truncation is --n (and --fluid-modes)"));
+    }
+    found
 }
 
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
@@ -219,13 +238,23 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     if !losses.is_none() {
         return run_losses(args, format, losses);
     }
-    let warnings = crate::output::warnings(args.delta.map(|d| {
-        format!("--delta {d} is ignored without --finite: the small-amplitude eigenvalues do not depend on Delta")
-    }));
     let tr = args.model.truncation()?;
     let m = ModalMatrices::new(tr, args.model.chamber(args.lambda)?);
     let about = args.about.about();
     let spectrum = Spectrum::new(&m, about, Excess::new(0.01)?)?;
+    let certificate = spectrum.certificate();
+    let mut found = small_model_warnings(args);
+    if certificate.max_residual.is_nan()
+        || certificate.max_residual > fluttering_runtime::stability::ERROR_BOUND
+    {
+        found.push(format!(
+            "the largest eigenvalue error bound over all modes is {:e} (the principal mode's: {:e}): some modes are less accurate than {:e}",
+            certificate.max_residual,
+            certificate.residual,
+            fluttering_runtime::stability::ERROR_BOUND
+        ));
+    }
+    let warnings = crate::output::warnings(found);
     let principal = spectrum.principal().ok_or_else(|| Error::Numerical {
         what: "linear stability",
         why: "no eigenmode of the requested kind".into(),
@@ -251,6 +280,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         class: Some(principal.class),
         beta: compressibility(&m, principal),
         amplitudes: principal.amplitudes.clone(),
+        certificate,
     };
     let title = format!(
         "linear stability about mode {}, N = {}, M = {}, lambda = {}, L_y = {}",
@@ -338,6 +368,8 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     summary.push(("omega", out.omega.map(num).unwrap_or_default()));
     summary.push(("class", format!("{:?}", principal.class).to_lowercase()));
     summary.push(("beta", out.beta.map(num).unwrap_or_default()));
+    summary.push(("residual", num(certificate.residual)));
+    summary.push(("max_residual", num(certificate.max_residual)));
     let summary = Table::one_row("summary", "summary", &summary);
     crate::output::emit(format, &out, &[t, e], &[eig, amp, summary], &args.out)
 }
@@ -367,6 +399,9 @@ struct ChannelOutput {
     class: Option<Parity>,
     amplitudes: Vec<f64>,
     amplitudes_imag: Vec<f64>,
+    /// The principal root's backward error on its polynomial, after refinement (the
+    /// certificate; refused above 1e-8).
+    residual: f64,
     warnings: Vec<String>,
 }
 
@@ -384,9 +419,7 @@ fn run_losses(
 ) -> Result<String, Error> {
     use fluttering_runtime::small::damped::{first_order_shift, DampedSpectrum};
     let channel = losses.channel;
-    let warnings = crate::output::warnings(args.delta.map(|d| {
-        format!("--delta {d} is ignored without --finite: the small-amplitude eigenvalues do not depend on Delta")
-    }));
+    let warnings = crate::output::warnings(small_model_warnings(args));
     let tr = args.model.truncation()?;
     let chamber = ModalMatrices::new(tr, args.model.chamber(args.lambda)?);
     let about = args.about.about();
@@ -438,6 +471,7 @@ fn run_losses(
         class: Some(p.class),
         amplitudes: p.amplitudes.iter().map(|a| a.re).collect(),
         amplitudes_imag: p.amplitudes.iter().map(|a| a.im).collect(),
+        residual: spectrum.residual(),
         warnings,
     };
     let title = format!(
@@ -545,6 +579,7 @@ fn run_losses(
                 "decay_rate_first_order",
                 out.decay_rate_first_order.map(num).unwrap_or_default(),
             ),
+            ("residual", num(out.residual)),
         ],
     );
     crate::output::emit(format, &out, &[t, e], &[eig, amp, summary], &args.out)
@@ -567,6 +602,9 @@ pub struct SweepArgs {
     /// Write only the i-th of k contiguous blocks (1 <= i <= k), e.g. 2/4.
     #[arg(long)]
     pub shard: Option<String>,
+    /// Run more than a million rows (refused without it, with an estimate of the time).
+    #[arg(long)]
+    pub yes: bool,
     #[command(flatten)]
     pub model: ModelFlags,
 }
@@ -590,7 +628,7 @@ fn parse_shard(s: &str, points: usize) -> Result<std::ops::Range<usize>, String>
 /// at the end (an interrupted table sweep prints the rows done so far).
 pub fn sweep(args: &SweepArgs, format: Format) -> Result<(), (String, u8)> {
     // Rows are flushed one by one: Ctrl-C stops after the row in progress.
-    crate::cli::cooperate();
+    crate::interrupt::cooperate();
     let bad = |e: Error| (format!("{e}"), 2u8);
     let (lo, hi) = (args.lambda_min, args.lambda_max);
     if !(lo.is_finite() && lo > 0.0) {
@@ -626,25 +664,37 @@ pub fn sweep(args: &SweepArgs, format: Format) -> Result<(), (String, u8)> {
     let added = AddedMass::new(Coefficients::new(tr), args.model.ly).map_err(bad)?;
     let mut rates = GrowthRates::new(&added).map_err(bad)?;
     let delta = Excess::new(0.01).map_err(bad)?;
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
     let name = if about == About::Second {
         "sigma"
     } else {
         "omega"
     };
     let stream = format == Format::Csv;
-    if stream
-        && writeln!(out, "lambda,{name}")
-            .and_then(|_| out.flush())
-            .is_err()
-    {
+    let total = range.len();
+    if total > MAX_POINTS_UNASKED && !args.yes {
+        // Refused before any work, with the time it would take from one point measured.
+        let start = std::time::Instant::now();
+        let lambda = fluttering_runtime::sampling::logspace_point(lo, hi, args.points, range.start);
+        rates
+            .at(lambda)
+            .map_err(|e| (format!("lambda = {lambda}: {e}"), crate::cli::exit_code(&e)))?;
+        let each = start.elapsed().as_secs_f64();
+        return Err((
+            format!(
+                "--points: {total} rows would take about {} on one core (one measured: {:.2e} s); pass --yes to run them, or --shard to split them",
+                human_duration(each * total as f64),
+                each
+            ),
+            2,
+        ));
+    }
+    if stream && !crate::interrupt::write_stdout(&format!("lambda,{name}\n"))? {
         return Ok(());
     }
     let mut rows: Vec<(f64, f64)> = Vec::new();
-    let finish = |rows: &[(f64, f64)], out: &mut std::io::StdoutLock| {
+    let finish = |rows: &[(f64, f64)]| -> Result<(), (String, u8)> {
         if stream {
-            return;
+            return Ok(());
         }
         let mut t = Table::new(
             format!("sweep about mode {}, L_y = {}", about.mode(), args.model.ly),
@@ -657,14 +707,27 @@ pub fn sweep(args: &SweepArgs, format: Format) -> Result<(), (String, u8)> {
             .iter()
             .map(|(l, v)| serde_json::json!({"lambda": l, name: v}))
             .collect();
-        let _ = write!(out, "{}", crate::output::render(format, &json, &[t]));
+        crate::interrupt::write_stdout(&crate::output::render(format, &json, &[t])).map(|_| ())
     };
-    let progress = std::io::stderr().is_terminal();
-    let total = range.len();
-    let interrupted = crate::cli::interrupt_flag();
+    // Progress with the rate and the time left, on a terminal only, in every format.
+    let bar = if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(total as u64).with_style(
+            indicatif::ProgressStyle::with_template(
+                "sweep {bar:30} {pos}/{len} rows, {per_sec}, {eta} left",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Some(bar)
+    } else {
+        None
+    };
+    let interrupted = crate::interrupt::interrupt_flag();
     for (done, i) in range.enumerate() {
         if interrupted.load(std::sync::atomic::Ordering::Relaxed) {
-            finish(&rows, &mut out);
+            if let Some(b) = &bar {
+                b.abandon();
+            }
+            finish(&rows)?;
             return Err((
                 format!("interrupted after {done} of {total} rows (every row written is complete)"),
                 130,
@@ -688,23 +751,37 @@ pub fn sweep(args: &SweepArgs, format: Format) -> Result<(), (String, u8)> {
                     })
             }),
         }
-        .map_err(|e| (format!("lambda = {lambda}: {e}"), 1u8))?;
-        // A closed pipe ends the sweep quietly; every row written so far is complete.
+        .map_err(|e| (format!("lambda = {lambda}: {e}"), crate::cli::exit_code(&e)))?;
+        // A closed pipe ends the sweep quietly; every row written so far is complete. A full
+        // device is an error.
         if !stream {
             rows.push((lambda, value));
-        } else if writeln!(out, "{lambda:e},{value:e}")
-            .and_then(|_| out.flush())
-            .is_err()
-        {
+        } else if !crate::interrupt::write_stdout(&format!("{lambda:e},{value:e}\n"))? {
             return Ok(());
         }
-        if progress && (done % 64 == 0 || done + 1 == total) {
-            eprint!("\r{} / {total}", done + 1);
+        if let Some(b) = &bar {
+            b.set_position(done as u64 + 1);
         }
     }
-    if progress {
-        eprintln!();
+    if let Some(b) = &bar {
+        b.finish_and_clear();
     }
-    finish(&rows, &mut out);
-    Ok(())
+    finish(&rows)
+}
+
+/// The rows a sweep runs without `--yes`: about a minute at N = 8, more at larger N (the
+/// refusal measures one row and says how long the whole would take).
+pub const MAX_POINTS_UNASKED: usize = 1_000_000;
+
+/// Seconds for people: `42 s`, `17 min`, `3.2 h`, `4.1 days`.
+fn human_duration(s: f64) -> String {
+    if s < 120.0 {
+        format!("{s:.0} s")
+    } else if s < 7200.0 {
+        format!("{:.0} min", s / 60.0)
+    } else if s < 172_800.0 {
+        format!("{:.1} h", s / 3600.0)
+    } else {
+        format!("{:.1} days", s / 86_400.0)
+    }
 }

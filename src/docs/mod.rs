@@ -55,7 +55,7 @@ fn check_out(args: &Args) -> Result<(), (String, u8)> {
             2,
         ));
     }
-    std::fs::create_dir_all(out.join("figures"))
+    crate::interrupt::create_dirs(&out.join("figures"))
         .map_err(|e| (format!("--out {}: cannot create it: {e}", out.display()), 2))?;
     let probe = out.join(format!(".write-probe-{}", std::process::id()));
     std::fs::write(&probe, b"")
@@ -134,11 +134,11 @@ pub fn run(args: &Args, cli: pages::Cli) -> Result<String, (String, u8)> {
     for (path, text) in &files {
         let p = args.out.join(path);
         if let Some(parent) = p.parent() {
-            std::fs::create_dir_all(parent)
+            crate::interrupt::create_dirs(parent)
                 .map_err(|e| (format!("cannot create {}: {e}", parent.display()), 1))?;
         }
         if std::fs::read_to_string(&p).map_or(true, |old| &old != text) {
-            crate::cli::write_atomically(&p, text)
+            crate::interrupt::write_atomically(&p, text)
                 .map_err(|e| (format!("cannot write {}: {e}", p.display()), 1))?;
         }
     }

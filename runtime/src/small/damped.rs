@@ -26,8 +26,9 @@
 //! # Ok::<(), fluttering_runtime::Error>(())
 //! ```
 
-use crate::linalg::{polynomial_eigen, tangent_basis};
+use crate::linalg::{polynomial_eigen, refine_polynomial_eigenpair, tangent_basis};
 use crate::small::matrices::{ModalMatrices, Parity};
+use crate::small::stability::{Spectrum, ERROR_BOUND};
 use crate::small::{fields, stability};
 use crate::{About, Error, Excess};
 use nalgebra::{DMatrix, DVector};
@@ -128,11 +129,55 @@ pub struct DampedMode {
     pub amplitudes: Vec<Complex64>,
 }
 
+/// The parity class of the lifted eigenvector `x` (full coordinates) and its amplitudes
+/// normalized like the undamped modes': $\hat y(x_0) = 1$ at the base state's normalization
+/// point, else unit largest amplitude.
+fn normalized(x: &DVector<Complex64>, about: About) -> (Parity, Vec<Complex64>) {
+    let n = x.len();
+    let mut amplitudes: Vec<Complex64> = x.iter().copied().collect();
+    let odd: f64 = Parity::Odd
+        .indices(n)
+        .map(|i| amplitudes[i].norm_sqr())
+        .sum();
+    let even: f64 = Parity::Even
+        .indices(n)
+        .map(|i| amplitudes[i].norm_sqr())
+        .sum();
+    let class = if odd >= even {
+        Parity::Odd
+    } else {
+        Parity::Even
+    };
+    let x0 = about.normalization_point();
+    let at: Complex64 = amplitudes
+        .iter()
+        .enumerate()
+        .map(|(i, a)| a * (std::f64::consts::PI * (i + 1) as f64 * x0).sin())
+        .sum();
+    let largest = amplitudes.iter().fold(Complex64::new(0.0, 0.0), |b, a| {
+        if a.norm() > b.norm() {
+            *a
+        } else {
+            b
+        }
+    });
+    let scale = if at.norm() > 1e-9 * largest.norm() {
+        at
+    } else {
+        largest
+    };
+    amplitudes.iter_mut().for_each(|a| *a /= scale);
+    (class, amplitudes)
+}
+
 /// Every root about one base state, in descending real part.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DampedSpectrum {
     about: About,
     modes: Vec<DampedMode>,
+    /// The refined, certified principal root's index in `modes`.
+    principal: Option<usize>,
+    residual: f64,
 }
 
 impl DampedSpectrum {
@@ -165,78 +210,126 @@ impl DampedSpectrum {
             // Exactly symmetric.
             (&p + p.transpose()) * 0.5
         };
-        let pairs = match fractional {
-            None => polynomial_eigen(
-                &[project(&k), project(rayleigh), project(m.t())],
-                "damped linear stability",
-            )?,
-            Some(cd) => {
-                let zero = DMatrix::zeros(n - 1, n - 1);
-                polynomial_eigen(
-                    &[
-                        project(&k),
-                        zero,
-                        project(rayleigh),
-                        project(cd),
-                        project(m.t()),
-                    ],
-                    "viscous linear stability",
-                )?
-                .into_iter()
-                // The principal branch of s^(1/2); a root on the imaginary axis of mu (a
-                // negative real s, no mode of this problem) is dropped with the rest.
-                .filter(|(mu, _)| mu.re > 0.0)
-                .map(|(mu, z)| (mu * mu, z))
-                .collect()
+        // The coefficients of the polynomial in its own variable: s for the quadratic,
+        // s^(1/2) for the quartic of the Stokes layers.
+        let coefficients: Vec<DMatrix<f64>> = match fractional {
+            None => vec![project(&k), project(rayleigh), project(m.t())],
+            Some(cd) => vec![
+                project(&k),
+                DMatrix::zeros(n - 1, n - 1),
+                project(rayleigh),
+                project(cd),
+                project(m.t()),
+            ],
+        };
+        let what = if fractional.is_none() {
+            "damped linear stability"
+        } else {
+            "viscous linear stability"
+        };
+        let quartic = fractional.is_some();
+        let pairs: Vec<(Complex64, DVector<Complex64>)> = polynomial_eigen(&coefficients, what)?
+            .into_iter()
+            // The principal branch of s^(1/2); a root on the imaginary axis of mu (a negative
+            // real s, no mode of this problem) is dropped with the rest.
+            .filter(|(mu, _)| !quartic || mu.re > 0.0)
+            .collect();
+        let qc = q.map(|v| Complex64::new(v, 0.0));
+        let mode_of = |variable: Complex64, z: &DVector<Complex64>| {
+            let s = if quartic {
+                variable * variable
+            } else {
+                variable
+            };
+            let (class, amplitudes) = normalized(&(&qc * z), about);
+            DampedMode {
+                s,
+                class,
+                amplitudes,
             }
         };
-        let qc = q.map(|v| Complex64::new(v, 0.0));
-        let mut modes: Vec<DampedMode> = pairs
-            .into_iter()
-            .map(|(s, z)| {
-                let x = &qc * z;
-                let mut amplitudes: Vec<Complex64> = x.iter().copied().collect();
-                let odd: f64 = Parity::Odd
-                    .indices(n)
-                    .map(|i| amplitudes[i].norm_sqr())
-                    .sum();
-                let even: f64 = Parity::Even
-                    .indices(n)
-                    .map(|i| amplitudes[i].norm_sqr())
-                    .sum();
-                let class = if odd >= even {
-                    Parity::Odd
-                } else {
-                    Parity::Even
-                };
-                let x0 = about.normalization_point();
-                let at: Complex64 = amplitudes
-                    .iter()
-                    .enumerate()
-                    .map(|(i, a)| a * (std::f64::consts::PI * (i + 1) as f64 * x0).sin())
-                    .sum();
-                let largest = amplitudes.iter().fold(Complex64::new(0.0, 0.0), |b, a| {
-                    if a.norm() > b.norm() {
-                        *a
-                    } else {
-                        b
-                    }
-                });
-                let scale = if at.norm() > 1e-9 * largest.norm() {
-                    at
-                } else {
-                    largest
-                };
-                amplitudes.iter_mut().for_each(|a| *a /= scale);
-                DampedMode {
-                    s,
-                    class,
-                    amplitudes,
-                }
-            })
-            .collect();
-        modes.sort_by(|a, b| b.s.re.total_cmp(&a.s.re).then(b.s.im.total_cmp(&a.s.im)));
-        Ok(DampedSpectrum { about, modes })
+        let mut order: Vec<usize> = (0..pairs.len()).collect();
+        let mut modes: Vec<DampedMode> = pairs.iter().map(|(v, z)| mode_of(*v, z)).collect();
+        order.sort_by(|&a, &b| {
+            let (a, b) = (&modes[a].s, &modes[b].s);
+            b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im))
+        });
+        modes = order.iter().map(|&j| modes[j].clone()).collect();
+        let mut spectrum = DampedSpectrum {
+            about,
+            modes,
+            principal: None,
+            residual: f64::NAN,
+        };
+        // The principal root refined on the polynomial itself and certified by its backward
+        // error; refused when that stays above the bound.
+        // The principal root refined on the polynomial itself and certified by its backward
+        // error. Two starts: the companion solve's principal root, and the undamped mode of
+        // the same matrices (the certified stiffness-scaled solve), continued into the
+        // losses. The companion's error is absolute (its largest roots'), so at large N its
+        // low roots can be wrong (with Stokes layers at N = 256 its largest real root was
+        // s = 3.3e6, no root at all); the first start that converges to a certified root of
+        // the requested kind is kept, and none is refused.
+        let undamped = Spectrum::new(m, about, delta)?;
+        let plain = undamped
+            .principal()
+            .ok_or(Error::NoPrincipalMode { what, about })?;
+        let s0 = if about == About::Second {
+            Complex64::new(plain.sigma.re, 0.0)
+        } else {
+            Complex64::new(0.0, plain.sigma.im)
+        };
+        let v0 = if quartic { s0.sqrt() } else { s0 };
+        let z0 = qc.transpose()
+            * DVector::from_iterator(n, plain.amplitudes.iter().map(|&a| Complex64::new(a, 0.0)));
+        let mut starts = Vec::new();
+        if let Some(p) = spectrum.companion_principal() {
+            let (v, z) = &pairs[order[p]];
+            starts.push((*v, z.clone()));
+        }
+        starts.push((v0, z0));
+        let mut best_eta = f64::INFINITY;
+        let mut found = None;
+        for (start, z) in &starts {
+            let (v, z, eta) = refine_polynomial_eigenpair(&coefficients, *start, z);
+            best_eta = best_eta.min(eta);
+            let mode = mode_of(v, &z);
+            let kind = match about {
+                About::Second => mode.s.im.abs() <= 1e-9 * mode.s.norm() && mode.s.re > 0.0,
+                About::First => mode.s.im > 1e-9 * mode.s.norm(),
+            };
+            if eta <= ERROR_BOUND && kind {
+                found = Some((mode, eta));
+                break;
+            }
+        }
+        let Some((mode, eta)) = found else {
+            return Err(Error::CertificateFailed {
+                what,
+                quantity: "the principal root's backward error",
+                value: best_eta,
+                bound: ERROR_BOUND,
+            });
+        };
+        // In the list, the refined root replaces the companion's nearest one when that is the
+        // same root (within 1e-6); otherwise it is added, and the list re-sorted.
+        let near = spectrum
+            .modes
+            .iter()
+            .enumerate()
+            .map(|(i, m)| (i, (m.s - mode.s).norm()))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        let target = mode.s;
+        match near {
+            Some((i, d)) if d <= 1e-6 * mode.s.norm() => spectrum.modes[i] = mode,
+            _ => spectrum.modes.push(mode),
+        }
+        spectrum
+            .modes
+            .sort_by(|a, b| b.s.re.total_cmp(&a.s.re).then(b.s.im.total_cmp(&a.s.im)));
+        spectrum.principal = spectrum.modes.iter().position(|m| m.s == target);
+        spectrum.residual = eta;
+        Ok(spectrum)
     }
 
     /// The base state.
@@ -253,19 +346,41 @@ impl DampedSpectrum {
     /// (largest real part); about the first the lowest damped oscillation (smallest
     /// $\omega = \mathrm{Im}\,s > 0$).
     pub fn principal(&self) -> Option<&DampedMode> {
+        self.principal.map(|i| &self.modes[i])
+    }
+
+    /// The principal root among the companion solve's, before refinement: a start.
+    fn companion_principal(&self) -> Option<usize> {
         match self.about {
-            About::Second => self.modes.first(),
+            // The fastest growing real root. A dissipative system keeps its unstable roots real
+            // (one negative stiffness, definite inertia, semi-definite losses), so a complex
+            // root with a positive real part is a high mode the companion solve resolved only
+            // to its absolute error (seen at N = 128 with Stokes layers: s = 1514 - 1.6e5 i), not
+            // the instability.
+            About::Second => self
+                .modes
+                .iter()
+                .position(|m| m.s.im.abs() <= 1e-9 * m.s.norm()),
             About::First => self
                 .modes
                 .iter()
-                .filter(|m| m.s.im > 1e-9 * m.s.norm())
-                .min_by(|a, b| a.s.im.total_cmp(&b.s.im)),
+                .enumerate()
+                .filter(|(_, m)| m.s.im > 1e-9 * m.s.norm())
+                .min_by(|(_, a), (_, b)| a.s.im.total_cmp(&b.s.im))
+                .map(|(i, _)| i),
         }
     }
 
-    /// The growth rate about the second mode: the largest real part, 0 if no root grows.
+    /// The principal root's backward error on its polynomial after refinement (see
+    /// [`refine_polynomial_eigenpair`]); NaN when there is no principal root.
+    pub fn residual(&self) -> f64 {
+        self.residual
+    }
+
+    /// The growth rate about the second mode: the principal (fastest growing real) root, 0 if
+    /// no real root grows.
     pub fn growth_rate(&self) -> f64 {
-        self.modes.first().map_or(0.0, |m| m.s.re.max(0.0))
+        self.principal().map_or(0.0, |m| m.s.re.max(0.0))
     }
 }
 

@@ -26,7 +26,7 @@
 //! ```
 
 use crate::closed_form::{claimed, ids};
-use crate::linalg::{symmetric_pencil, tangent_basis};
+use crate::linalg::{graded_pencil, relative_error_bounds, symmetric_pencil, tangent_basis};
 use crate::small::fields;
 use crate::small::matrices::{AddedMass, ModalMatrices, Parity};
 use crate::{Error, Excess};
@@ -80,6 +80,9 @@ pub struct Eigenmode {
     pub amplitudes: Vec<f64>,
     /// $\bar F_x$ for those amplitudes.
     pub fx_bar: f64,
+    /// A bound on the relative error of $\mu$ from the pair's residual on the constraint's
+    /// tangent space (see [`crate::linalg::relative_error_bounds`]).
+    pub error_bound: f64,
 }
 
 /// All eigenmodes about one base state, ascending in $\mu$ (largest growth rate first).
@@ -87,6 +90,7 @@ pub struct Eigenmode {
 pub struct Spectrum {
     about: About,
     modes: Vec<Eigenmode>,
+    certificate: Certificate,
 }
 
 /// The blocks of the pencil: index sets (0-based mode indices) and whether $c$ lies in them.
@@ -109,77 +113,161 @@ fn tangent_of(c: &DVector<f64>) -> DMatrix<f64> {
     tangent_basis(&DMatrix::from_column_slice(c.len(), 1, c.as_slice()))
 }
 
-/// Solve one block: eigenpairs $(\mu, x)$ with $x$ in the block's full coordinates, $\mu$ the
-/// Rayleigh quotient of $x$: the reduction $L^{-1}K L^{-T}$ carries an absolute error
-/// $\sim\epsilon|K|$ into every eigenvalue, which for the small unstable $\mu$ at large N is
-/// $\sim 10^{-8}$ relative; the quotient's error is quadratic in the vector's.
+/// One block's eigenpairs $(\mu, x)$, $x$ in the block's full coordinates, $\mu$ the Rayleigh
+/// quotient of $x$, with the block's certificate data.
+struct BlockSolution {
+    pairs: Vec<(f64, DVector<f64>)>,
+    /// The componentwise backward error of each pair (same order).
+    backward_errors: Vec<f64>,
+    /// Negative stiffnesses on the block's tangent space: by Sylvester's law of inertia the
+    /// number of negative $\mu$ the block must have.
+    negative_stiffness: usize,
+}
+
+/// Solve one block. About a buckling mode $c$ is a multiple of one coordinate vector $e_j$, so
+/// the tangent space is the other coordinates and the reduced stiffness stays diagonal: solved
+/// by [`graded_pencil`], accurate at any N. A general $c$ (not produced by this model, kept for
+/// the contract) goes through the Householder reduction and the direct route.
 fn solve_block(
     t: &DMatrix<f64>,
     k: &DVector<f64>,
     c: &DVector<f64>,
-) -> Result<Vec<(f64, DVector<f64>)>, Error> {
+) -> Result<BlockSolution, Error> {
     let n = c.len();
-    let norm = c.norm();
-    // The tangent space of c . x = 0: without a constraint the whole block; with one, the
-    // columns 2..n of the Householder reflector H = I - 2vv^T that maps c to a multiple of e_1.
-    // H's structure makes the reduced matrices (H D H)[1:, 1:] and (H T H)[1:, 1:] rank-two
-    // updates and the lift x = H [0; y] a rank-one one: O(n^2) where the dense basis took five
-    // n^3 matrix products (at N = 512, 4 of the 5 ms per block's 7 products).
-    let (kr, tr, v) = if norm == 0.0 {
-        (DMatrix::from_diagonal(k), t.clone(), None)
-    } else {
-        let mut v = c / norm;
-        v[0] += if v[0] >= 0.0 { 1.0 } else { -1.0 };
-        let vn = v.norm();
-        v /= vn;
-        // H A H = A - 2 v w^T - 2 w v^T with w = A v - (v^T A v) v (no product of the huge
-        // v^T A v with v_i v_j: T ~ 1/lambda reaches 1e308 in the massless limit).
-        let reduce = |a: &DMatrix<f64>| {
-            let av = a * &v;
-            let vav = v.dot(&av);
-            let w = &av - &v * vav;
-            DMatrix::from_fn(n - 1, n - 1, |i, j| {
-                let (i, j) = (i + 1, j + 1);
-                a[(i, j)] - 2.0 * (v[i] * w[j] + w[i] * v[j])
-            })
-        };
-        let d = DMatrix::from_diagonal(k);
-        (reduce(&d), reduce(t), Some(v))
-    };
-    if kr.ncols() == 0 {
-        return Ok(Vec::new());
-    }
-    let eig = symmetric_pencil(&kr, &tr, "linear stability")?;
-    // The lift to the block's coordinates, then every Rayleigh quotient by one matrix product.
-    let x = match &v {
-        None => eig.vectors.clone(),
-        Some(v) => {
-            let m = eig.vectors.ncols();
-            let mut x = DMatrix::zeros(n, m);
-            x.rows_mut(1, n - 1).copy_from(&eig.vectors);
-            for j in 0..m {
-                let proj: f64 = (1..n).map(|i| v[i] * x[(i, j)]).sum();
-                for i in 0..n {
-                    x[(i, j)] -= 2.0 * v[i] * proj;
-                }
-            }
-            x
+    let support: Vec<usize> = (0..n).filter(|&i| c[i] != 0.0).collect();
+    if support.len() <= 1 {
+        let keep: Vec<usize> = (0..n).filter(|i| !support.contains(i)).collect();
+        if keep.is_empty() {
+            return Ok(BlockSolution {
+                pairs: Vec::new(),
+                backward_errors: Vec::new(),
+                negative_stiffness: 0,
+            });
         }
+        let kr: Vec<f64> = keep.iter().map(|&i| k[i]).collect();
+        let tr = t.select_rows(&keep).select_columns(&keep);
+        let eig = graded_pencil(&kr, &tr, "linear stability")?;
+        let values: Vec<f64> = eig.values.iter().copied().collect();
+        let backward_errors =
+            relative_error_bounds(&kr, &tr, &values, &eig.vectors, "linear stability")?;
+        let pairs = values
+            .iter()
+            .enumerate()
+            .map(|(j, &mu)| {
+                let mut x = DVector::zeros(n);
+                for (r, &i) in keep.iter().enumerate() {
+                    x[i] = eig.vectors[(r, j)];
+                }
+                (mu, x)
+            })
+            .collect();
+        return Ok(BlockSolution {
+            pairs,
+            backward_errors,
+            negative_stiffness: kr.iter().filter(|&&v| v < 0.0).count(),
+        });
+    }
+    let norm = c.norm();
+    // The tangent space of c . x = 0: the columns 2..n of the Householder reflector
+    // H = I - 2vv^T that maps c to a multiple of e_1. H's structure makes the reduced matrices
+    // (H D H)[1:, 1:] and (H T H)[1:, 1:] rank-two updates and the lift x = H [0; y] a rank-one
+    // one: O(n^2) where a dense basis takes five n^3 matrix products.
+    let mut v = c / norm;
+    v[0] += if v[0] >= 0.0 { 1.0 } else { -1.0 };
+    let vn = v.norm();
+    v /= vn;
+    // H A H = A - 2 v w^T - 2 w v^T with w = A v - (v^T A v) v (no product of the huge
+    // v^T A v with v_i v_j: T ~ 1/lambda reaches 1e308 in the massless limit).
+    let reduce = |a: &DMatrix<f64>| {
+        let av = a * &v;
+        let vav = v.dot(&av);
+        let w = &av - &v * vav;
+        DMatrix::from_fn(n - 1, n - 1, |i, j| {
+            let (i, j) = (i + 1, j + 1);
+            a[(i, j)] - 2.0 * (v[i] * w[j] + w[i] * v[j])
+        })
     };
+    let kr = reduce(&DMatrix::from_diagonal(k));
+    let tr = reduce(t);
+    let eig = symmetric_pencil(&kr, &tr, "linear stability")?;
+    let m = eig.vectors.ncols();
+    let mut x = DMatrix::zeros(n, m);
+    x.rows_mut(1, n - 1).copy_from(&eig.vectors);
+    for j in 0..m {
+        let proj: f64 = (1..n).map(|i| v[i] * x[(i, j)]).sum();
+        for i in 0..n {
+            x[(i, j)] -= 2.0 * v[i] * proj;
+        }
+    }
     let tx = t * &x;
-    Ok((0..x.ncols())
+    let pairs: Vec<(f64, DVector<f64>)> = (0..m)
         .map(|j| {
             let col = x.column(j);
             let kxx: f64 = (0..n).map(|i| k[i] * col[i] * col[i]).sum();
-            let mu = kxx / col.dot(&tx.column(j));
-            (mu, col.into_owned())
+            (kxx / col.dot(&tx.column(j)), col.into_owned())
         })
-        .collect())
+        .collect();
+    // The backward error on the tangent space: the residual projected by H, rows 2..n.
+    let values: Vec<f64> = pairs.iter().map(|p| p.0).collect();
+    let kd: Vec<f64> = kr.diagonal().iter().copied().collect();
+    let off = &kr - DMatrix::from_diagonal(&kr.diagonal());
+    let backward_errors = if off.amax() == 0.0 {
+        relative_error_bounds(&kd, &tr, &values, &eig.vectors, "linear stability")?
+    } else {
+        // A full reduced stiffness: the same bound with the residual formed densely.
+        let r = &kr * &eig.vectors
+            - &tr * &eig.vectors * DMatrix::from_diagonal(&DVector::from_column_slice(&values));
+        let chol = tr.clone().cholesky().ok_or(Error::NotPositiveDefinite {
+            what: "linear stability",
+        })?;
+        let lr = chol
+            .l()
+            .solve_lower_triangular(&r)
+            .ok_or(Error::NotPositiveDefinite {
+                what: "linear stability",
+            })?;
+        (0..m)
+            .map(|j| lr.column(j).norm() / values[j].abs())
+            .collect()
+    };
+    let negative_stiffness = symmetric_pencil(&kr, &DMatrix::identity(n - 1, n - 1), "inertia")?
+        .values
+        .iter()
+        .filter(|&&v| v < 0.0)
+        .count();
+    Ok(BlockSolution {
+        pairs,
+        backward_errors,
+        negative_stiffness,
+    })
 }
+
+/// How far a [`Spectrum`] can be trusted, computed with it (never assumed).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Certificate {
+    /// The bound on the principal eigenvalue's relative error from its residual in the
+    /// pencil's own norm (see [`crate::linalg::relative_error_bounds`]); refused above
+    /// [`ERROR_BOUND`].
+    pub residual: f64,
+    /// The largest such bound over all modes (reported; a warning above [`ERROR_BOUND`]).
+    pub max_residual: f64,
+    /// Negative stiffnesses on the constraint's tangent space: by Sylvester's law of inertia
+    /// exactly the number of unstable modes ($\mu < 0$); a mismatch is refused.
+    pub negative_stiffness: usize,
+    /// The number of modes with $\mu < 0$ returned.
+    pub negative_modes: usize,
+}
+
+/// The largest relative error bound accepted for a principal eigenvalue: far above the
+/// $O(N\epsilon)$ a sound solve reaches, far below the order one of a wrong one.
+pub const ERROR_BOUND: f64 = 1e-8;
 
 impl Spectrum {
     /// Every eigenmode of eq. lin-eqn-app about `about` for the matrices `m`, with $\bar F_x$
-    /// scaled for the excess length `delta` (the eigenvalues do not depend on it).
+    /// scaled for the excess length `delta` (the eigenvalues do not depend on it), certified
+    /// ([`Certificate`]): refused with [`Error::CertificateFailed`] when the count of unstable
+    /// modes differs from the stiffness's inertia or the principal eigenvalue's error bound
+    /// exceeds [`ERROR_BOUND`].
     pub fn new(m: &ModalMatrices, about: About, delta: Excess) -> Result<Spectrum, Error> {
         let n = m.truncation().sheet_modes();
         if n < 2 {
@@ -209,7 +297,7 @@ impl Spectrum {
         };
         // (A caller on a one-thread rayon pool, as the one-core benchmark, gets one thread.)
         let two = rayon::current_num_threads() > 1;
-        let solved: Vec<Vec<(f64, DVector<f64>)>> = if two && n >= 128 && parts.len() == 2 {
+        let solved: Vec<BlockSolution> = if two && n >= 128 && parts.len() == 2 {
             let (a, b) = std::thread::scope(|scope| {
                 let other = scope.spawn(|| solve(&parts[1].1));
                 (solve(&parts[0].1), other.join())
@@ -225,8 +313,17 @@ impl Spectrum {
                 .map(|(_, idx)| solve(idx))
                 .collect::<Result<_, Error>>()?
         };
-        for ((parity, idx), pairs) in parts.into_iter().zip(solved) {
-            for (mu, x) in pairs {
+        let mut certificate = Certificate {
+            residual: f64::NAN,
+            max_residual: 0.0,
+            negative_stiffness: 0,
+            negative_modes: 0,
+        };
+        let mut errors = Vec::with_capacity(n);
+        for ((parity, idx), block) in parts.into_iter().zip(solved) {
+            certificate.negative_stiffness += block.negative_stiffness;
+            errors.extend(block.backward_errors.iter().copied());
+            for (mu, x) in block.pairs {
                 let mut amplitudes = vec![0.0; n];
                 for (j, &i) in idx.iter().enumerate() {
                     amplitudes[i] = x[j];
@@ -270,11 +367,53 @@ impl Spectrum {
                     class,
                     amplitudes,
                     fx_bar,
+                    error_bound: f64::NAN,
                 });
             }
         }
+        for (mode, e) in modes.iter_mut().zip(errors) {
+            mode.error_bound = e;
+        }
         modes.sort_by(|a, b| a.mu.total_cmp(&b.mu));
-        Ok(Spectrum { about, modes })
+        certificate.negative_modes = modes.iter().filter(|m| m.mu < 0.0).count();
+        certificate.max_residual = modes.iter().map(|m| m.error_bound).fold(0.0f64, f64::max);
+        let mut spectrum = Spectrum {
+            about,
+            modes,
+            certificate,
+        };
+        spectrum.certificate.residual = spectrum.principal().map_or(f64::NAN, |p| p.error_bound);
+        spectrum.certify()?;
+        Ok(spectrum)
+    }
+
+    /// Refuse a spectrum whose certificate fails: the count of unstable modes against
+    /// Sylvester's inertia (a root cannot be skipped or invented), and the principal mode's
+    /// backward error against [`ERROR_BOUND`].
+    fn certify(&self) -> Result<(), Error> {
+        let c = &self.certificate;
+        if c.negative_modes != c.negative_stiffness {
+            return Err(Error::CertificateFailed {
+                what: "linear stability",
+                quantity: "unstable modes found against the stiffness's inertia",
+                value: c.negative_modes as f64,
+                bound: c.negative_stiffness as f64,
+            });
+        }
+        if c.residual.is_nan() || c.residual > ERROR_BOUND {
+            return Err(Error::CertificateFailed {
+                what: "linear stability",
+                quantity: "the principal eigenvalue's relative error bound",
+                value: c.residual,
+                bound: ERROR_BOUND,
+            });
+        }
+        Ok(())
+    }
+
+    /// The spectrum's certificate.
+    pub fn certificate(&self) -> Certificate {
+        self.certificate
     }
 
     /// The base state.
