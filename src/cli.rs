@@ -280,7 +280,18 @@ const FLAGS: &[(&str, &str)] = &[
     ("stages", ""),
     ("tol", ""),
     ("qdot0", ""),
+    // The degree of a matrix polynomial the library's damped solvers build themselves.
+    ("degree", ""),
 ];
+
+/// The library's parameter name of `flag` (the inverse of [`FLAGS`]); the flag itself when it
+/// has none.
+pub fn parameter_of(flag: &'static str) -> &'static str {
+    FLAGS
+        .iter()
+        .find(|(_, f)| *f == flag)
+        .map_or(flag, |(n, _)| n)
+}
 
 /// The error in one line, led by the flag it concerns.
 fn flagged(e: &fluttering_runtime::Error) -> String {

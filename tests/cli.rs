@@ -180,7 +180,13 @@ fn finite_simulate_summary_and_csv() {
     let mut bad = base.to_vec();
     bad[5] = "2";
     one_line_error(&bad, "modes");
-    one_line_error(&["simulate", "--lambda", "1", "--dt", "0.1"], "--finite");
+    // A flag of the other model warns (the table in commands/mod.rs).
+    let out = run(&[
+        "simulate", "--lambda", "1", "--dt", "0.1", "--format", "json",
+    ]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr)
+        .contains("warning: --dt is ignored with --model small"));
 }
 
 #[test]
@@ -311,7 +317,7 @@ fn finite_stability_cross_checks_its_two_discretizations() {
     assert!(v["beta"].as_f64().unwrap() > 0.0);
     let plain = json(&["stability", "--finite", "--about", "1", "--lambda", "1"]);
     assert!(plain["strong_form_rate"].is_null() && plain["beta"].is_null());
-    // --cross-check needs --finite.
+    // --cross-check is of the finite model: ignored with a warning by the small one.
     let out = run(&[
         "stability",
         "--about",
@@ -320,7 +326,20 @@ fn finite_stability_cross_checks_its_two_discretizations() {
         "1",
         "--cross-check",
     ]);
-    assert_eq!(out.status.code(), Some(2));
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr)
+        .contains("warning: --cross-check is ignored with --model small"));
+    // --model finite is the same run as its alias --finite.
+    let alias = json(&[
+        "stability",
+        "--model",
+        "finite",
+        "--about",
+        "1",
+        "--lambda",
+        "1",
+    ]);
+    assert_eq!(alias, plain);
 }
 
 /// Ctrl-C (SIGINT) ends a long command within 2 s with status 130 (issue 14), whichever
@@ -380,9 +399,7 @@ fn warnings_reach_stderr_in_every_format() {
         "--delta",
         "0.5",
     ]);
-    assert!(
-        String::from_utf8_lossy(&out.stderr).contains("--delta 0.5 is ignored without --finite")
-    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--delta is ignored with --model small"));
 }
 
 /// Every error names its flag; misspellings get clap's suggestion; a numerical failure is not
@@ -782,8 +799,8 @@ fn unwritable_out_unbounded_sweeps_and_ignored_flags() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(
             err.contains(&format!(
-                "warning: {} {} is ignored without --finite",
-                flag[0], flag[1]
+                "warning: {} is ignored with --model small",
+                flag[0]
             )),
             "{err}"
         );

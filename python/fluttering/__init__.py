@@ -116,7 +116,7 @@ def sweep(lam, n: int = 8, ly: float = 2.0, about: int = 2, fluid_modes: Optiona
     return _core.sweep(_np.ascontiguousarray(lam.ravel()), n, ly, about, fluid_modes).reshape(lam.shape)
 
 
-def simulate(lam: float, n: int = 8, ly: float = 2.0, delta: float = 0.01, v0: Optional[float] = None, v0_ratio: Optional[float] = None, until="peak", finite: bool = False, **kwargs: Any) -> Dict[str, Any]:
+def simulate(lam: float, n: int = 8, ly: float = 2.0, delta: float = 0.01, v0: Optional[float] = None, v0_ratio: Optional[float] = None, until="peak", finite: bool = False, model: str = "small", **kwargs: Any) -> Dict[str, Any]:
     """The moderate-time dynamics (eq. eom-An, sec. moderate-time) from the static shape at
     rest, to ``until`` (``"peak"``: t_p and the first maximum of y(1/2, t); ``"first-max"``; or
     a time). Returns the summary's keys (those of ``fluttering simulate --format json``) and
@@ -124,12 +124,15 @@ def simulate(lam: float, n: int = 8, ly: float = 2.0, delta: float = 0.01, v0: O
     ``p_bar``, ``v_du``, ``y_mid``; ``a`` and ``da`` as 2-D arrays, one column per mode).
     Small-amplitude keywords: ``fluid_modes``, ``rtol``, ``sample_dt``, ``channel_*``,
     ``viscous_eps``, ``viscous_span``, ``integrator`` (``"auto"``, ``"dop853"``,
-    ``"gauss-legendre"``; the summary's ``integrator`` names the one that ran). ``finite=True`` runs the nonlinear model (keywords
+    ``"gauss-legendre"``; the summary's ``integrator`` names the one that ran). ``model="finite"``
+    (or its alias ``finite=True``) runs the nonlinear model (keywords
     ``modes``, ``panels``, ``grid``, ``dt``) and returns its summary and, with
     ``series=True``, its series."""
-    if finite:
+    if model not in ("small", "finite"):
+        raise InputError(f"model: {model!r} is not 'small' or 'finite'")
+    if finite or model == "finite":
         series = kwargs.pop("series", False)
-        args = dict(lam=lam, ly=ly, delta=delta, v0=v0, v0_ratio=v0_ratio, until=until, finite=True, **kwargs)
+        args = dict(lam=lam, ly=ly, delta=delta, v0=v0, v0_ratio=v0_ratio, until=until, model="finite", **kwargs)
         d = _json_of("simulate", args)
         if series:
             argv = _argv("simulate", args)[:-2] + ["--format", "csv"]

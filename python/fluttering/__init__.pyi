@@ -30,7 +30,7 @@ def stability(lam: float, about: int = 2, *, n: int = ..., fluid_modes: Optional
 def sweep(lam: npt.ArrayLike, n: int = 8, ly: float = 2.0, about: int = 2, fluid_modes: Optional[int] = None) -> npt.NDArray[np.float64]:
     """sigma (about = 2) or omega (about = 1) at every lambda of ``lam``, same shape."""
 
-def simulate(lam: float, n: int = 8, ly: float = 2.0, delta: float = 0.01, v0: Optional[float] = None, v0_ratio: Optional[float] = None, until: Union[str, float] = "peak", finite: bool = False, **kwargs: Any) -> Dict[str, Any]:
+def simulate(lam: float, n: int = 8, ly: float = 2.0, delta: float = 0.01, v0: Optional[float] = None, v0_ratio: Optional[float] = None, until: Union[str, float] = "peak", finite: bool = False, model: str = "small", **kwargs: Any) -> Dict[str, Any]:
     """The dynamics of eq. eom-An to t_p: the summary's keys and ``series`` (arrays)."""
 
 def dimensional(**kwargs: Any) -> Dict[str, Any]:

@@ -38,12 +38,18 @@ pyo3::create_exception!(
     "A numerical failure (no convergence, a singular matrix, an event never reached)."
 );
 
-/// The library's error as the Python exception of its kind.
+/// The library's error as the Python exception of its kind: bad input InputError, an
+/// interruption KeyboardInterrupt, a Python callback's own exception re-raised as it was, any
+/// other failure NumericalError.
 fn to_py(e: Error) -> PyErr {
-    if e.is_input() {
-        InputError::new_err(e.to_string())
-    } else {
-        NumericalError::new_err(e.to_string())
+    match &e {
+        Error::Interrupted { .. } => PyKeyboardInterrupt::new_err(e.to_string()),
+        Error::Callback { source, .. } => match source.0.downcast_ref::<PyErr>() {
+            Some(original) => Python::attach(|py| original.clone_ref(py)),
+            None => NumericalError::new_err(e.to_string()),
+        },
+        _ if e.is_input() => InputError::new_err(e.to_string()),
+        _ => NumericalError::new_err(e.to_string()),
     }
 }
 
@@ -152,10 +158,7 @@ fn sweep<'py>(
         let mut out = Vec::with_capacity(lambdas.len());
         for &l in &lambdas {
             if fluttering::interrupt::interrupt_flag().load(std::sync::atomic::Ordering::SeqCst) {
-                return Err(Error::Numerical {
-                    what: "sweep",
-                    why: "interrupted".into(),
-                });
+                return Err(Error::Interrupted { what: "sweep" });
             }
             let chamber = Chamber::new(l, ly)?;
             out.push(match about {
@@ -366,15 +369,15 @@ fn check_claim(
                 .and_then(|_| d.set_item("ly", c.ly))
                 .and_then(|_| d.set_item("delta", c.delta))
                 .and_then(|_| d.set_item("v0_ratio", c.v0_ratio));
-            filled.map_err(|e| Error::Numerical {
+            filled.map_err(|e| Error::Callback {
                 what: "user claim",
-                why: e.to_string(),
+                source: fluttering_runtime::error::Foreign::new(e),
             })?;
             f.call1(py, (d,))
                 .and_then(|v| v.extract::<f64>(py))
-                .map_err(|e| Error::Numerical {
+                .map_err(|e| Error::Callback {
                     what: "user claim",
-                    why: e.to_string(),
+                    source: fluttering_runtime::error::Foreign::new(e),
                 })
         })
     };

@@ -28,8 +28,9 @@ impl std::fmt::Display for Event {
     }
 }
 
-/// What went wrong.
+/// What went wrong. New kinds may be added: match with a wildcard arm.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A parameter outside its allowed range (bad input).
     #[error("{name} = {value} is out of range: {name} must be {range}")]
@@ -170,13 +171,117 @@ pub enum Error {
         #[source]
         source: IoError,
     },
-    /// Any other numerical failure, with its reason.
-    #[error("{what} failed: {why}")]
-    Numerical {
+    /// A value a computation was given or produced is not finite (and where).
+    #[error("{what} failed: non-finite {quantity}{}", at_time(*t))]
+    NonFinite {
         /// The procedure.
         what: &'static str,
-        /// The reason.
-        why: String,
+        /// Which value.
+        quantity: &'static str,
+        /// The time, for a run.
+        t: Option<f64>,
+    },
+    /// An iteration stopped short of its tolerance, with the residual it reached.
+    #[error("{what} failed: {quantity} did not converge{} (residual {residual:e}, tolerance {tolerance:e})", at_time(*t))]
+    NoConvergence {
+        /// The procedure.
+        what: &'static str,
+        /// What was iterated.
+        quantity: &'static str,
+        /// The time, for a run.
+        t: Option<f64>,
+        /// The residual reached.
+        residual: f64,
+        /// The tolerance it had to meet.
+        tolerance: f64,
+    },
+    /// A root finder failed (not bracketed, not converged), its own error kept as the source.
+    #[error("{what} failed: root finding: {source}")]
+    RootFinding {
+        /// The procedure.
+        what: &'static str,
+        /// The root finder's error.
+        #[source]
+        source: Foreign,
+    },
+    /// A quadrature's error estimate is above its tolerance.
+    #[error("{what} failed: quadrature error estimate {estimate:e} on [{a}, {b}] is above {tolerance:e}")]
+    Quadrature {
+        /// The procedure.
+        what: &'static str,
+        /// The error estimate.
+        estimate: f64,
+        /// The tolerance.
+        tolerance: f64,
+        /// The interval's ends.
+        a: f64,
+        /// The interval's ends.
+        b: f64,
+    },
+    /// The values have no solution of the kind asked for (a quantity beyond its bound).
+    #[error("{what} failed: {quantity} is {value:e}, beyond {bound:e}")]
+    Infeasible {
+        /// The procedure.
+        what: &'static str,
+        /// What is out of bounds.
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
+        /// The bound.
+        bound: f64,
+    },
+    /// The losses make the second mode stable: a run to $t_p$ has nothing to grow.
+    #[error(
+        "simulation failed: the second mode is not unstable with these losses (sigma = {sigma:e})"
+    )]
+    NotUnstable {
+        /// The growth rate with the losses.
+        sigma: f64,
+    },
+    /// A run ended without the sample or event a result needs.
+    #[error("{what} failed: {event} not reached")]
+    NotReached {
+        /// The procedure.
+        what: &'static str,
+        /// The sample or event.
+        event: &'static str,
+    },
+    /// A quantity a result divides by vanishes.
+    #[error("{what} failed: {quantity} vanishes")]
+    Vanishes {
+        /// The procedure.
+        what: &'static str,
+        /// The quantity.
+        quantity: &'static str,
+    },
+    /// A worker thread of the procedure panicked.
+    #[error("{what} failed: a worker thread panicked")]
+    Panicked {
+        /// The procedure.
+        what: &'static str,
+    },
+    /// Stopped by the user (Ctrl-C, a Python KeyboardInterrupt).
+    #[error("{what} interrupted")]
+    Interrupted {
+        /// The procedure.
+        what: &'static str,
+    },
+    /// An error raised by code the caller supplied (a Python callback), kept as the source.
+    #[error("{what} failed: {source}")]
+    Callback {
+        /// The procedure.
+        what: &'static str,
+        /// The caller's error.
+        #[source]
+        source: Foreign,
+    },
+    /// An API used out of its order (a programming error of the caller).
+    #[error("{what} misused: {rule}")]
+    Misuse {
+        /// The procedure.
+        what: &'static str,
+        /// The rule broken.
+        rule: &'static str,
     },
 }
 
@@ -198,6 +303,36 @@ impl std::fmt::Display for IoError {
 }
 
 impl std::error::Error for IoError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&*self.0)
+    }
+}
+
+/// A foreign error (a root finder's, a Python exception) kept as a source, shared so that
+/// [`Error`] stays `Clone`; two compare equal when their messages do.
+#[derive(Debug, Clone)]
+pub struct Foreign(pub std::sync::Arc<dyn std::error::Error + Send + Sync>);
+
+impl Foreign {
+    /// Wrap `e`.
+    pub fn new(e: impl std::error::Error + Send + Sync + 'static) -> Foreign {
+        Foreign(std::sync::Arc::new(e))
+    }
+}
+
+impl PartialEq for Foreign {
+    fn eq(&self, other: &Foreign) -> bool {
+        self.0.to_string() == other.0.to_string()
+    }
+}
+
+impl std::fmt::Display for Foreign {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl std::error::Error for Foreign {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         Some(&*self.0)
     }

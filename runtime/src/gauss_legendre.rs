@@ -142,11 +142,11 @@ struct Tableau {
 
 impl Tableau {
     /// The nodes are those of the $s$-point Gauss-Legendre rule on $[0, 1]$ (the project's
-    /// `fields::unit_rule`), and
+    /// `crate::quadrature::unit_rule`), and
     /// $a_{ij} = \int_0^{c_i}\ell_j$ with $\ell_j$ the Lagrange basis on the nodes, integrated
     /// exactly by the same rule on $[0, c_i]$.
     fn new(s: usize) -> Tableau {
-        let mut rule = crate::small::fields::unit_rule(s);
+        let mut rule = crate::quadrature::unit_rule(s);
         rule.sort_by(|x, y| x.0.total_cmp(&y.0));
         let c: Vec<f64> = rule.iter().map(|r| r.0).collect();
         let b: Vec<f64> = rule.iter().map(|r| r.1).collect();
@@ -371,9 +371,10 @@ impl GaussLegendre {
         let mut a = vec![0.0; n];
         f.acceleration(q0, qdot0, &mut a);
         if a.iter().chain(q0).chain(qdot0).any(|x| !x.is_finite()) {
-            return Err(Error::Numerical {
+            return Err(Error::NonFinite {
                 what: "Gauss-Legendre",
-                why: "non-finite initial state or acceleration".into(),
+                quantity: "initial state or acceleration",
+                t: Some(t0),
             });
         }
         let now = Point {
@@ -443,9 +444,10 @@ impl GaussLegendre {
                 id + h * h * aa[i * s + j] * b.matrix[p * m + q]
             });
             if mat.col_iter().any(|col| col.iter().any(|x| !x.is_finite())) {
-                return Err(Error::Numerical {
+                return Err(Error::NonFinite {
                     what: "Gauss-Legendre",
-                    why: "non-finite stiffness".into(),
+                    quantity: "stiffness",
+                    t: None,
                 });
             }
             self.factored.push(Factored {
@@ -642,12 +644,12 @@ impl GaussLegendre {
                 self.factor(f, h, &start)?;
             }
         }
-        Err(Error::Numerical {
+        Err(Error::NoConvergence {
             what: "Gauss-Legendre",
-            why: format!(
-                "the stage equations did not converge at t = {} with h = {h:e}",
-                start.t
-            ),
+            quantity: "the stage equations (after a refactorization)",
+            t: Some(start.t),
+            residual: f64::NAN,
+            tolerance: self.tol,
         })
     }
 
@@ -702,9 +704,10 @@ impl GaussLegendre {
             self.evaluations += s;
             self.iterations += 1;
             if r.iter().any(|x| !x.is_finite()) {
-                return Err(Error::Numerical {
+                return Err(Error::NonFinite {
                     what: "Gauss-Legendre",
-                    why: format!("non-finite stage at t = {}", p.t),
+                    quantity: "stage",
+                    t: Some(p.t),
                 });
             }
             // delta = J^-1 (-G): the blocks' (I + h^2 A^2 (x) M)^-1 and the rank-one rest.

@@ -121,9 +121,10 @@ impl Dop853 {
         f.rhs(&s.y, &mut s.k[0]);
         s.evaluations += 1;
         if s.k[0].iter().chain(s.y.iter()).any(|v| !v.is_finite()) {
-            return Err(Error::Numerical {
+            return Err(Error::NonFinite {
                 what: "DOP853",
-                why: "non-finite initial state or derivative".into(),
+                quantity: "initial state or derivative",
+                t: None,
             });
         }
         s.h = s.initial_step(f);
@@ -199,12 +200,10 @@ impl Dop853 {
         let n = self.n;
         loop {
             if self.steps >= self.max_steps {
-                return Err(Error::Numerical {
+                return Err(Error::TooManySteps {
                     what: "DOP853",
-                    why: format!(
-                        "more than {} steps needed (at t = {})",
-                        self.max_steps, self.x
-                    ),
+                    steps: self.max_steps,
+                    t: self.x,
                 });
             }
             let mut h = self.h;
@@ -299,9 +298,9 @@ impl Dop853 {
             return Ok(());
         }
         if self.dense_stale {
-            return Err(Error::Numerical {
+            return Err(Error::Misuse {
                 what: "DOP853",
-                why: "the dense output of a step is asked for after its state was replaced".into(),
+                rule: "the dense output of a step is asked for after its state was replaced",
             });
         }
         // Back to the step's own stages (k_1 = f(y_start), k_13 = f(y_end)) and start.

@@ -28,6 +28,7 @@ pub mod linalg;
 pub mod memo;
 pub mod modal;
 mod params;
+pub mod quadrature;
 #[cfg(test)]
 mod reference;
 pub mod run;

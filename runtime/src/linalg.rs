@@ -241,15 +241,19 @@ pub fn graded_pencil(
     })
 }
 
-/// A posteriori relative error bounds of approximate eigenpairs $(\mu_j, x_j)$ of
-/// $\mathrm{diag}(k)x = \mu Mx$ ($M$ symmetric positive definite): with the residual
-/// $r = kx - \mu Mx$, some eigenvalue of the pencil lies within $\|r\|_{M^{-1}}/\|x\|_M$ of
-/// $\mu$ (the residual bound of the symmetric-definite pencil: the standard bound for
-/// $M^{-1/2}KM^{-1/2}$ in the variable $M^{1/2}x$), returned divided by $|\mu|$. This is the
-/// pencil's own norm: a low mode computed with the absolute error of the largest eigenvalue
-/// (the failure [`graded_pencil`] exists for) shows a bound of order one, a sound one
-/// $O(N\epsilon)$. $\|r\|_{M^{-1}} = \|L^{-1}r\|$ by one more Cholesky factorization and one
-/// triangular solve for all columns.
+/// A posteriori relative error estimates of approximate eigenpairs $(\mu_j, x_j)$ of
+/// $\mathrm{diag}(k)x = \mu Mx$ ($M$ symmetric positive definite), in the pencil's own norm.
+/// With $\rho_j = \min_\theta\|kx_j - \theta Mx_j\|_{M^{-1}}/\|x_j\|_M$ (attained at the
+/// Rayleigh quotient $\theta_j$), some eigenvalue lies within $\rho_j$ of $\theta_j$ (the
+/// residual bound of $M^{-1/2}KM^{-1/2}$ in the variable $M^{1/2}x$), and, when the other
+/// eigenvalues are at least $g_j$ away, within $\rho_j^2/g_j$ (Kato-Temple). $g_j$ is taken
+/// from the computed neighbours, $\min_{i\ne j}|\theta_i - \theta_j| - \rho_i$: an estimate,
+/// exact when every eigenvalue has a computed pair near it (which the inertia count of the
+/// caller checks for the unstable ones). Returned: $(|\mu_j - \theta_j| + \min(\rho_j,
+/// \rho_j^2/g_j))/|\mu_j|$. A low mode computed with the absolute error of the largest
+/// eigenvalue (the failure [`graded_pencil`] exists for) shows a value of order one.
+/// $\|r\|_{M^{-1}} = \|L^{-1}r\|$ by one Cholesky factorization and one triangular solve for
+/// all columns; pass every computed pair for the gaps (a single pair gets the linear bound).
 pub fn relative_error_bounds(
     k: &[f64],
     mass: &DMatrix<f64>,
@@ -257,13 +261,29 @@ pub fn relative_error_bounds(
     x: &DMatrix<f64>,
     what: &'static str,
 ) -> Result<Vec<f64>, Error> {
-    let n = k.len();
+    let kx = DMatrix::from_fn(k.len(), x.ncols(), |i, j| k[i] * x[(i, j)]);
+    pencil_error_bounds(&kx, mass, values, x, what)
+}
+
+/// [`relative_error_bounds`] for any symmetric stiffness, given as the product `kx` $= KX$.
+pub fn pencil_error_bounds(
+    kx: &DMatrix<f64>,
+    mass: &DMatrix<f64>,
+    values: &[f64],
+    x: &DMatrix<f64>,
+    what: &'static str,
+) -> Result<Vec<f64>, Error> {
+    let n = x.nrows();
     let m = x.ncols();
     if n == 0 || m == 0 {
         return Ok(Vec::new());
     }
     let mx = mul(mass, x);
-    let mut r = faer::Mat::<f64>::from_fn(n, m, |i, j| k[i] * x[(i, j)] - values[j] * mx[(i, j)]);
+    let xmx: Vec<f64> = (0..m).map(|j| x.column(j).dot(&mx.column(j))).collect();
+    let theta: Vec<f64> = (0..m)
+        .map(|j| x.column(j).dot(&kx.column(j)) / xmx[j])
+        .collect();
+    let mut r = faer::Mat::<f64>::from_fn(n, m, |i, j| kx[(i, j)] - theta[j] * mx[(i, j)]);
     faer_call(|| -> Result<(), Error> {
         use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
         let f = faer::Mat::<f64>::from_fn(n, n, |i, j| mass[(i, j)]);
@@ -273,11 +293,30 @@ pub fn relative_error_bounds(
         solve_lower_triangular_in_place(llt.L(), r.as_mut(), faer::Par::Seq);
         Ok(())
     })?;
+    let rho: Vec<f64> = (0..m)
+        .map(|j| (0..n).map(|i| r[(i, j)] * r[(i, j)]).sum::<f64>().sqrt() / xmx[j].sqrt())
+        .collect();
+    // The gaps from the neighbours in ascending order (the values are sorted by the callers;
+    // sorting here keeps the cost O(m log m) for any order).
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&a, &b| theta[a].total_cmp(&theta[b]));
+    let mut gap = vec![f64::INFINITY; m];
+    for w in 0..m {
+        let j = order[w];
+        for v in [w.wrapping_sub(1), w + 1] {
+            if let Some(&i) = order.get(v) {
+                gap[j] = gap[j].min((theta[i] - theta[j]).abs() - rho[i]);
+            }
+        }
+    }
     Ok((0..m)
         .map(|j| {
-            let rn: f64 = (0..n).map(|i| r[(i, j)] * r[(i, j)]).sum::<f64>().sqrt();
-            let xm = x.column(j).dot(&mx.column(j)).sqrt();
-            let bound = rn / (xm * values[j].abs());
+            let temple = if gap[j] > rho[j] && gap[j].is_finite() {
+                rho[j] * rho[j] / gap[j]
+            } else {
+                rho[j]
+            };
+            let bound = ((values[j] - theta[j]).abs() + rho[j].min(temple)) / values[j].abs();
             if bound.is_nan() {
                 f64::INFINITY
             } else {
@@ -309,10 +348,11 @@ pub fn polynomial_eigen(
 > {
     let d = coefficients.len().saturating_sub(1);
     let Some(lead) = coefficients.last().filter(|_| d >= 1) else {
-        return Err(Error::Numerical {
-            what,
-            why: "a matrix polynomial needs degree >= 1".into(),
-        });
+        return Err(Error::out_of_range(
+            "degree",
+            d as f64,
+            format!("at least 1 for a matrix polynomial ({what})"),
+        ));
     };
     let n = lead.nrows();
     if coefficients

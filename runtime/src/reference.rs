@@ -60,9 +60,9 @@ pub(crate) fn stability_routes() -> Vec<StabilityRoute> {
             rate: |about, lambda, _| {
                 let m = small_matrices(8, lambda)?;
                 let s = Spectrum::new(&m, about, Excess::new(0.01)?)?;
-                let p = s.principal().ok_or(Error::Numerical {
+                let p = s.principal().ok_or(Error::NoPrincipalMode {
                     what: "reference",
-                    why: "no principal mode".into(),
+                    about,
                 })?;
                 Ok(p.sigma.re.max(p.sigma.im))
             },

@@ -291,9 +291,9 @@ impl roots::Convergency<f64> for RootTolerance {
 /// The root of `g` in `[a, b]` (a sign change) by Brent's method, to 4 ulp: the one event
 /// locator of both steppers, each passing its own interpolant of the step as `g`.
 pub fn locate(a: f64, b: f64, g: impl FnMut(f64) -> f64) -> Result<f64, Error> {
-    roots::find_root_brent(a, b, g, &mut RootTolerance).map_err(|e| Error::Numerical {
+    roots::find_root_brent(a, b, g, &mut RootTolerance).map_err(|e| Error::RootFinding {
         what: "event location",
-        why: format!("{e:?}"),
+        source: crate::error::Foreign::new(e),
     })
 }
 

@@ -105,11 +105,11 @@ impl Physical {
             scales.velocity,
         ];
         if all.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
-            return Err(Error::Numerical {
+            return Err(Error::NonFinite {
                 what: "SI scales",
-                why:
-                    "the inputs over- or underflow a derived scale (B, t_star, lambda, ...) in f64"
-                        .into(),
+                quantity:
+                    "derived scale (B, t_star, lambda, ...): the inputs over- or underflow f64",
+                t: None,
             });
         }
         Ok(scales)

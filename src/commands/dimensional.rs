@@ -146,12 +146,10 @@ fn lowest_pressure_at_peak(
 ) -> Result<f64, Error> {
     use fluttering_runtime::dynamics::ModalSystem;
     use fluttering_runtime::fields::{Flow, Side};
-    let at = summary
-        .sample_at_peak(samples)
-        .ok_or_else(|| Error::Numerical {
-            what: "simulation",
-            why: "no sample at t_p".into(),
-        })?;
+    let at = summary.sample_at_peak(samples).ok_or(Error::NotReached {
+        what: "simulation",
+        event: "a sample at t_p",
+    })?;
     let mut model = ModalSystem::new(m, delta)?;
     let mut acc = vec![0.0; at.a.len()];
     model.acceleration(&at.a, &at.da, &mut acc);
@@ -218,9 +216,9 @@ pub fn run(a: &Args, format: Format) -> Result<String, Error> {
             ..Options::default()
         },
     )?;
-    let missing = || Error::Numerical {
+    let missing = || Error::NotReached {
         what: "simulation",
-        why: "t_p not reached".into(),
+        event: "t_p",
     };
     let channel = match (
         a.channel_length,

@@ -11,6 +11,111 @@ pub mod verify;
 
 use fluttering_runtime::{Chamber, Error, Excess, InitialVolume, Truncation};
 
+/// The model a command runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModelKind {
+    /// The paper's small-amplitude modal model (any N and M).
+    Small,
+    /// The finite-Delta model: elastica base state, boundary-integral fluid (and, for
+    /// `simulate`, the fully nonlinear dynamics).
+    Finite,
+}
+
+/// `--model small|finite`, shared by `stability`, `simulate` and `statics`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct ModelChoice {
+    /// Which model runs: `small` (the paper's small-amplitude model) or `finite` (the
+    /// finite-Delta elastica with the boundary-integral fluid).
+    #[arg(long, value_enum, default_value_t = ModelKind::Small)]
+    pub model: ModelKind,
+    /// An alias of `--model finite`, kept for scripts written before `--model` existed.
+    #[arg(long, conflicts_with = "model")]
+    pub finite: bool,
+}
+
+impl ModelChoice {
+    /// The model chosen (`--finite` is `--model finite`).
+    pub fn kind(&self) -> ModelKind {
+        if self.finite {
+            ModelKind::Finite
+        } else {
+            self.model
+        }
+    }
+}
+
+/// A flag whose default is 0: `Some(value)` when it was set to anything else.
+fn set(value: f64) -> Option<f64> {
+    (value != 0.0).then_some(value)
+}
+
+/// What a command does with a flag the chosen model does not take.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Misfit {
+    /// Refuse (exit 2): the flag changes the physics, and the model cannot include it (a
+    /// result without it would answer another question).
+    Refuse,
+    /// Warn and ignore: a resolution or output setting of the other model.
+    Warn,
+}
+
+/// Every model-specific flag, the one model that takes it, and what the other does with it
+/// (and why): the one table behind every "does not apply" of `stability`, `simulate` and
+/// `statics`.
+const MODEL_FLAGS: &[(&str, ModelKind, Misfit, &str)] = &[
+    ("--channel-inertance", ModelKind::Small, Misfit::Refuse, "the channel extension is of the small-amplitude model (docs/extensions.md)"),
+    ("--channel-resistance", ModelKind::Small, Misfit::Refuse, "the channel extension is of the small-amplitude model (docs/extensions.md)"),
+    ("--channel-loss", ModelKind::Small, Misfit::Refuse, "the channel extension is of the small-amplitude model (docs/extensions.md)"),
+    ("--viscous-eps", ModelKind::Small, Misfit::Refuse, "the Stokes-layer extension is of the small-amplitude model (docs/extensions.md); the finite-amplitude base shape with losses is not modelled yet"),
+    ("--viscous-span", ModelKind::Small, Misfit::Refuse, "the Stokes-layer extension is of the small-amplitude model (docs/extensions.md)"),
+    ("--sample-dt", ModelKind::Small, Misfit::Warn, "the nonlinear run records every RK4 step"),
+    ("--integrator", ModelKind::Small, Misfit::Warn, "the nonlinear run steps by RK4 with projection"),
+    ("--rtol", ModelKind::Small, Misfit::Warn, "the nonlinear run's accuracy is set by --dt"),
+    ("--delta", ModelKind::Finite, Misfit::Warn, "the small-amplitude eigenvalues do not depend on Delta"),
+    ("--modes", ModelKind::Finite, Misfit::Warn, "the small-amplitude model's truncation is --n (and --fluid-modes)"),
+    ("--panels", ModelKind::Finite, Misfit::Warn, "the small-amplitude model's truncation is --n (and --fluid-modes)"),
+    ("--grid", ModelKind::Finite, Misfit::Warn, "the small-amplitude model's truncation is --n (and --fluid-modes)"),
+    ("--dt", ModelKind::Finite, Misfit::Warn, "the small-amplitude model's step is chosen by --rtol"),
+    ("--cross-check", ModelKind::Finite, Misfit::Warn, "it compares the finite model's two discretizations"),
+];
+
+/// Check the flags a command was given (`given`: each flag and its value where it was set; 1
+/// for a switch) against the model: an error naming the first that must be refused, else one
+/// warning per ignored flag (already noted for stderr and JSON).
+pub fn check_model_flags(
+    kind: ModelKind,
+    given: &[(&'static str, Option<f64>)],
+) -> Result<Vec<String>, Error> {
+    let mut warnings = Vec::new();
+    for &(flag, value) in given {
+        let Some(&(_, takes, misfit, why)) = MODEL_FLAGS.iter().find(|(f, ..)| *f == flag) else {
+            continue;
+        };
+        let Some(value) = value else {
+            continue;
+        };
+        if takes == kind {
+            continue;
+        }
+        let model = match kind {
+            ModelKind::Small => "small",
+            ModelKind::Finite => "finite",
+        };
+        match misfit {
+            Misfit::Refuse => {
+                return Err(Error::OutOfRange {
+                    name: crate::cli::parameter_of(flag),
+                    value,
+                    range: format!("0 (not given) with --model {model}: {why}"),
+                })
+            }
+            Misfit::Warn => warnings.push(format!("{flag} is ignored with --model {model}: {why}")),
+        }
+    }
+    Ok(crate::output::warnings(warnings))
+}
+
 /// The truncation and chamber flags shared by the model's subcommands.
 #[derive(clap::Args, Debug, Clone)]
 pub struct ModelFlags {
@@ -55,29 +160,21 @@ pub struct ChannelFlags {
 }
 
 impl ChannelFlags {
+    /// The flags set, for [`check_model_flags`].
+    pub fn given(&self) -> [(&'static str, Option<f64>); 3] {
+        [
+            ("--channel-inertance", set(self.channel_inertance)),
+            ("--channel-resistance", set(self.channel_resistance)),
+            ("--channel-loss", set(self.channel_loss)),
+        ]
+    }
+
     pub fn channel(&self) -> Result<fluttering_runtime::small::channel::Channel, Error> {
         fluttering_runtime::small::channel::Channel::new(
             self.channel_inertance,
             self.channel_resistance,
             self.channel_loss,
         )
-    }
-
-    /// The channel, refusing one with the finite model (extension A is of the small-amplitude
-    /// model).
-    pub fn small_only(
-        &self,
-        finite: bool,
-    ) -> Result<fluttering_runtime::small::channel::Channel, Error> {
-        let c = self.channel()?;
-        if finite && !c.is_none() {
-            return Err(Error::OutOfRange {
-                name: "channel_inertance",
-                value: c.inertance(),
-                range: "0 with --finite (the channel extension is of the small-amplitude model; see docs/extensions.md)".into(),
-            });
-        }
-        Ok(c)
     }
 }
 
@@ -96,25 +193,27 @@ pub struct ViscousFlags {
 }
 
 impl ViscousFlags {
-    /// The losses of both extensions, refusing them with the finite model.
+    /// The losses of both extensions (the model's table has refused them already where they
+    /// do not apply).
     pub fn losses(
         &self,
         channel: &ChannelFlags,
-        finite: bool,
     ) -> Result<fluttering_runtime::small::damped::Losses, Error> {
-        let viscous =
-            fluttering_runtime::small::stokes::Viscous::new(self.viscous_eps, self.viscous_span)?;
-        if finite && !viscous.is_none() {
-            return Err(Error::OutOfRange {
-                name: "viscous_eps",
-                value: viscous.eps(),
-                range: "0 with --finite (the Stokes-layer extension is of the small-amplitude model; see docs/extensions.md)".into(),
-            });
-        }
         Ok(fluttering_runtime::small::damped::Losses {
-            channel: channel.small_only(finite)?,
-            viscous,
+            channel: channel.channel()?,
+            viscous: fluttering_runtime::small::stokes::Viscous::new(
+                self.viscous_eps,
+                self.viscous_span,
+            )?,
         })
+    }
+
+    /// The flags set, for [`check_model_flags`].
+    pub fn given(&self) -> [(&'static str, Option<f64>); 2] {
+        [
+            ("--viscous-eps", set(self.viscous_eps)),
+            ("--viscous-span", self.viscous_span),
+        ]
     }
 }
 

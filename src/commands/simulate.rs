@@ -27,33 +27,35 @@ pub struct Args {
     /// at a time T.
     #[arg(long, default_value = "peak", value_parser = parse_until)]
     pub until: String,
-    /// Relative tolerance of the integrator (small-amplitude model).
-    #[arg(long, default_value = "1e-12")]
-    pub rtol: f64,
+    /// Relative tolerance of the integrator (small-amplitude model; default 1e-12).
+    #[arg(long)]
+    pub rtol: Option<f64>,
     /// Integrator of the small-amplitude model: `auto` (DOP853 at small N, 8th-order
     /// Gauss-Legendre collocation where its cost model says it is cheaper), `dop853` or
     /// `gauss-legendre`.
-    #[arg(long, default_value = "auto", value_parser = ["auto", "dop853", "gauss-legendre"])]
-    pub integrator: String,
+    #[arg(long, value_parser = ["auto", "dop853", "gauss-legendre"])]
+    pub integrator: Option<String>,
     /// CSV rows every T in time, from the integrator's dense output (small-amplitude model;
     /// default: one row per accepted step).
-    #[arg(long, conflicts_with = "finite")]
-    pub sample_dt: Option<f64>,
-    /// The fully nonlinear finite-Delta model (elastica, boundary-integral fluid re-assembled
-    /// every stage, RK4) instead of eq. eom-An; `--n` and `--fluid-modes` do not apply.
     #[arg(long)]
-    pub finite: bool,
-    /// Cosine modes of theta in the finite model, 4 to 48.
-    #[arg(long, default_value_t = 12, requires = "finite")]
-    pub modes: usize,
-    /// Fluid panels of the finite model, 4 x modes to 512.
-    #[arg(long, default_value_t = 64, requires = "finite")]
-    pub panels: usize,
-    /// Chebyshev degree of the finite model's sheet grid, 2 x modes to 256.
-    #[arg(long, default_value_t = 64, requires = "finite")]
-    pub grid: usize,
+    pub sample_dt: Option<f64>,
+    /// `--model finite`: the fully nonlinear finite-Delta model (elastica, boundary-integral
+    /// fluid re-assembled every stage, RK4) instead of eq. eom-An; `--n` and `--fluid-modes`
+    /// do not apply. Flags of one model given to the other warn or are refused by one table
+    /// (`commands/mod.rs`).
+    #[command(flatten)]
+    pub choice: super::ModelChoice,
+    /// Cosine modes of theta in the finite model, 4 to 48 (default 12).
+    #[arg(long)]
+    pub modes: Option<usize>,
+    /// Fluid panels of the finite model, 4 x modes to 512 (default 64).
+    #[arg(long)]
+    pub panels: Option<usize>,
+    /// Chebyshev degree of the finite model's sheet grid, 2 x modes to 256 (default 64).
+    #[arg(long)]
+    pub grid: Option<usize>,
     /// Fixed RK4 step of the finite model (default 1/omega_max of the initial state).
-    #[arg(long, requires = "finite")]
+    #[arg(long)]
     pub dt: Option<f64>,
 }
 
@@ -93,28 +95,48 @@ fn to_peak(until: &str, summary: &Summary, mut samples: Vec<Sample>) -> Vec<Samp
     samples
 }
 
+/// The flags of this command that one model takes and the other does not.
+fn given(args: &Args) -> Vec<(&'static str, Option<f64>)> {
+    let size = |v: Option<usize>| v.map(|v| v as f64);
+    let mut g = vec![
+        ("--sample-dt", args.sample_dt),
+        ("--rtol", args.rtol),
+        ("--integrator", args.integrator.as_ref().map(|_| 1.0)),
+        ("--modes", size(args.modes)),
+        ("--panels", size(args.panels)),
+        ("--grid", size(args.grid)),
+        ("--dt", args.dt),
+    ];
+    g.extend(args.channel.given());
+    g.extend(args.viscous.given());
+    g
+}
+
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
-    let losses = args.viscous.losses(&args.channel, args.finite)?;
-    let channel = losses.channel;
-    if args.finite {
-        return run_finite(args, format);
+    let kind = args.choice.kind();
+    let ignored = super::check_model_flags(kind, &given(args))?;
+    if kind == super::ModelKind::Finite {
+        return run_finite(args, format, ignored);
     }
+    let losses = args.viscous.losses(&args.channel)?;
+    let channel = losses.channel;
+    let rtol = args.rtol.unwrap_or(1e-12);
     let tr = args.model.truncation()?;
     let m = ModalMatrices::new(tr, args.model.chamber(args.lambda)?);
     let v0 = args.volume.initial()?;
-    if !(args.rtol.is_finite() && (1e-14..=1e-3).contains(&args.rtol)) {
+    if !(rtol.is_finite() && (1e-14..=1e-3).contains(&rtol)) {
         return Err(Error::OutOfRange {
             name: "rtol",
-            value: args.rtol,
+            value: rtol,
             range: "in [1e-14, 1e-3]".into(),
         });
     }
     let options = Options {
         until: until(&args.until)?,
-        rtol: args.rtol,
+        rtol,
         record: format == Format::Csv,
         sample_dt: args.sample_dt,
-        method: match args.integrator.as_str() {
+        method: match args.integrator.as_deref().unwrap_or("auto") {
             "dop853" => Method::Explicit,
             "gauss-legendre" => Method::Implicit,
             _ => Method::Auto,
@@ -147,7 +169,7 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     }
     let (summary, samples) = result?;
     let samples = to_peak(&args.until, &summary, samples);
-    let drifts = crate::output::warnings(drift_warnings(&summary, 1e3 * args.rtol + 1e-12));
+    let drifts = crate::output::warnings(drift_warnings(&summary, 1e3 * rtol + 1e-12));
     let n = tr.sheet_modes();
     let setup = Setup {
         model: "small-amplitude",
@@ -162,11 +184,12 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
         delta: v0.delta().get(),
         v0: v0.get(),
         until: &args.until,
-        rtol: Some(args.rtol),
+        rtol: Some(rtol),
         channel: (!channel.is_none()).then_some(channel),
         viscous: (!losses.viscous.is_none()).then_some(losses.viscous),
-        warnings: warnings
+        warnings: ignored
             .into_iter()
+            .chain(warnings)
             .chain(crate::output::warnings(v0.delta().warning()))
             .chain(drifts)
             .collect(),
@@ -178,13 +201,13 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     Ok(report(format, &setup, &summary, &samples, ("a", 1), title))
 }
 
-fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
+fn run_finite(args: &Args, format: Format, ignored: Vec<String>) -> Result<String, Error> {
     let chamber = args.model.chamber(args.lambda)?;
     let v0 = args.volume.initial()?;
     let res = finite::Resolution {
-        modes: args.modes,
-        panels: args.panels,
-        grid: args.grid,
+        modes: args.modes.unwrap_or(12),
+        panels: args.panels.unwrap_or(64),
+        grid: args.grid.unwrap_or(64),
     }
     .check_dynamics()?;
     let options = finite::Options {
@@ -226,7 +249,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         rtol: None,
         channel: None,
         viscous: None,
-        warnings: drifts,
+        warnings: ignored.into_iter().chain(drifts).collect(),
     };
     let title = format!(
         "finite-Delta nonlinear simulation, {} modes, {} panels, lambda = {}, L_y = {}, Delta = {}, v_du(0) = {}",

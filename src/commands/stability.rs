@@ -38,13 +38,12 @@ pub struct Args {
     pub lambda: f64,
     #[command(flatten)]
     pub model: ModelFlags,
-    /// The finite-Delta model (elastica base state, boundary-integral fluid, Rayleigh-Ritz)
-    /// instead of the small-amplitude one.
-    #[arg(long)]
-    pub finite: bool,
+    #[command(flatten)]
+    pub choice: super::ModelChoice,
     /// Cosine modes of the finite model's basis, 4 to 128 (fluid panels: 5 per mode; default
     /// 32); the same name as `simulate --finite --modes` (`--basis` is accepted as an alias).
-    /// Finite model only: ignored with a warning otherwise, as `--delta` is.
+    /// Finite model only: ignored with a warning otherwise, as `--delta` is (the table of
+    /// model-specific flags in `commands/mod.rs`).
     #[arg(long, alias = "basis")]
     pub modes: Option<usize>,
     /// Excess length Delta (finite model only; default 0.01; the small-amplitude eigenvalues
@@ -59,7 +58,7 @@ pub struct Args {
     pub out: crate::output::OutDir,
     /// Also solve the finite model in strong form (Chebyshev collocation of degree 2 x basis)
     /// and report its rate and the relative difference: the two discretizations' agreement.
-    #[arg(long, requires = "finite")]
+    #[arg(long)]
     pub cross_check: bool,
 }
 
@@ -80,6 +79,8 @@ struct FiniteOutput {
     beta: Option<f64>,
     strong_form_rate: Option<f64>,
     discretization_difference: Option<f64>,
+    /// The principal eigenvalue's relative error bound (the certificate; refused above 1e-8).
+    residual: f64,
 }
 
 fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
@@ -124,6 +125,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
         beta: s.beta,
         strong_form_rate: strong,
         discretization_difference: difference,
+        residual: s.residual,
     };
     let title = format!("finite-Delta linear stability about mode {}, Delta = {}, lambda = {}, L_y = {}, basis {}, fluid panels {}", out.about, out.delta, out.lambda, out.ly, res.modes, res.panels);
     let mut t = Table::new(title, &["quantity", "value"]);
@@ -185,6 +187,7 @@ fn run_finite(args: &Args, format: Format) -> Result<String, Error> {
                 "discretization_difference",
                 difference.map(num).unwrap_or_default(),
             ),
+            ("residual", num(s.residual)),
         ],
     );
     crate::output::emit(format, &out, &[t, sh], &[shape, summary], &args.out)
@@ -217,33 +220,35 @@ struct Output {
     warnings: Vec<String>,
 }
 
-/// The warnings for flags of the finite model given to the small-amplitude one: each is
-/// ignored, and each is said alike.
-fn small_model_warnings(args: &Args) -> Vec<String> {
-    let mut found = Vec::new();
-    if let Some(d) = args.delta {
-        found.push(format!("--delta {d} is ignored without --finite: the small-amplitude eigenvalues do not depend on Delta"));
-    }
-    if let Some(m) = args.modes {
-        found.push(format!("--modes {m} is ignored without --finite: the small-amplitude model's truncation is --n (and --fluid-modes)"));
-    }
-    found
+/// The flags of this command that one model takes and the other does not, for
+/// [`super::check_model_flags`].
+fn given(args: &Args) -> Vec<(&'static str, Option<f64>)> {
+    let mut g = vec![
+        ("--delta", args.delta),
+        ("--modes", args.modes.map(|m| m as f64)),
+        ("--cross-check", args.cross_check.then_some(1.0)),
+    ];
+    g.extend(args.channel.given());
+    g.extend(args.viscous.given());
+    g
 }
 
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
-    let losses = args.viscous.losses(&args.channel, args.finite)?;
-    if args.finite {
+    let kind = args.choice.kind();
+    let warnings = super::check_model_flags(kind, &given(args))?;
+    if kind == super::ModelKind::Finite {
         return run_finite(args, format);
     }
+    let losses = args.viscous.losses(&args.channel)?;
     if !losses.is_none() {
-        return run_losses(args, format, losses);
+        return run_losses(args, format, losses, warnings);
     }
     let tr = args.model.truncation()?;
     let m = ModalMatrices::new(tr, args.model.chamber(args.lambda)?);
     let about = args.about.about();
     let spectrum = Spectrum::new(&m, about, Excess::new(0.01)?)?;
     let certificate = spectrum.certificate();
-    let mut found = small_model_warnings(args);
+    let mut found = Vec::new();
     if certificate.max_residual.is_nan()
         || certificate.max_residual > fluttering_runtime::stability::ERROR_BOUND
     {
@@ -254,10 +259,13 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
             fluttering_runtime::stability::ERROR_BOUND
         ));
     }
-    let warnings = crate::output::warnings(found);
-    let principal = spectrum.principal().ok_or_else(|| Error::Numerical {
+    let warnings: Vec<String> = warnings
+        .into_iter()
+        .chain(crate::output::warnings(found))
+        .collect();
+    let principal = spectrum.principal().ok_or(Error::NoPrincipalMode {
         what: "linear stability",
-        why: "no eigenmode of the requested kind".into(),
+        about,
     })?;
     let out = Output {
         warnings,
@@ -416,18 +424,18 @@ fn run_losses(
     args: &Args,
     format: Format,
     losses: fluttering_runtime::small::damped::Losses,
+    warnings: Vec<String>,
 ) -> Result<String, Error> {
     use fluttering_runtime::small::damped::{first_order_shift, DampedSpectrum};
     let channel = losses.channel;
-    let warnings = crate::output::warnings(small_model_warnings(args));
     let tr = args.model.truncation()?;
     let chamber = ModalMatrices::new(tr, args.model.chamber(args.lambda)?);
     let about = args.about.about();
     let delta = Excess::new(0.01)?;
     let (spectrum, mi, rayleigh, cd) = losses.spectrum(&chamber, about, delta)?;
-    let missing = || Error::Numerical {
+    let missing = || Error::NoPrincipalMode {
         what: "linear stability",
-        why: "no eigenmode of the requested kind".into(),
+        about,
     };
     let p = spectrum.principal().ok_or_else(missing)?;
     let second = about == About::Second;
@@ -745,9 +753,9 @@ pub fn sweep(args: &SweepArgs, format: Format) -> Result<(), (String, u8)> {
             .and_then(|s| {
                 s.principal()
                     .map(|p| p.sigma.im)
-                    .ok_or_else(|| Error::Numerical {
+                    .ok_or(Error::NoPrincipalMode {
                         what: "linear stability",
-                        why: "no oscillatory mode".into(),
+                        about,
                     })
             }),
         }

@@ -13,10 +13,11 @@ pub struct Args {
     /// Sheet modes N of the projection.
     #[arg(long, default_value_t = 8)]
     pub n: usize,
-    /// The finite-Delta elastica (Chebyshev collocation and Newton, on the branch the
-    /// small-amplitude model picks for v_du(0)) instead of the small-amplitude model.
-    #[arg(long)]
-    pub finite: bool,
+    /// `--model finite`: the finite-Delta elastica (Chebyshev collocation and Newton, on the
+    /// branch the small-amplitude model picks for v_du(0)) instead of the small-amplitude
+    /// model.
+    #[command(flatten)]
+    pub choice: super::ModelChoice,
     #[command(flatten)]
     pub out: crate::output::OutDir,
 }
@@ -133,7 +134,7 @@ struct Output {
 }
 
 pub fn run(args: &Args, format: Format) -> Result<String, Error> {
-    if args.finite {
+    if args.choice.kind() == super::ModelKind::Finite {
         return run_finite(args, format);
     }
     let v0 = args.volume.initial()?;

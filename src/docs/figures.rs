@@ -368,9 +368,9 @@ fn principal(n: usize, lambda: f64, about: About) -> Result<stability::Eigenmode
     Spectrum::new(&mm(n, n - 1, lambda, LY)?, about, excess())?
         .principal()
         .cloned()
-        .ok_or_else(|| Error::Numerical {
+        .ok_or(Error::NoPrincipalMode {
             what: "figures",
-            why: "no principal mode".into(),
+            about,
         })
 }
 

@@ -276,10 +276,12 @@ fn finite_lin_section() -> Result<String, fluttering_runtime::Error> {
             Chamber::new(lambda, LY)?,
         );
         let sp = Spectrum::new(&m, about, Excess::new(0.01)?)?;
-        let p = sp.principal().ok_or(fluttering_runtime::Error::Numerical {
-            what: "docs",
-            why: "no principal mode".into(),
-        })?;
+        let p = sp
+            .principal()
+            .ok_or(fluttering_runtime::Error::NoPrincipalMode {
+                what: "docs",
+                about,
+            })?;
         let rate = if about == About::Second {
             p.sigma.re
         } else {

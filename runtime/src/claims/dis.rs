@@ -115,9 +115,9 @@ fn dis1(_: &Case) -> Result<Vec<Entry>, Error> {
             .iter()
             .find(|s| (s.t - t).abs() < 1e-9 * t)
             .map(|s| s.v_du)
-            .ok_or_else(|| Error::Numerical {
+            .ok_or(Error::NotReached {
                 what: "simulation",
-                why: format!("no sample at t = {t}"),
+                event: "a sample at the requested time",
             })
     };
     // About the second mode (v_du = 0) the run from rest at v0 is
@@ -338,15 +338,15 @@ fn dis3(_: &Case) -> Result<Vec<Entry>, Error> {
     let (spectrum, mi, rayleigh, cd) = viscous(eps, None)?.spectrum(&pm, crate::About::First, d)?;
     let exact = spectrum
         .principal()
-        .ok_or_else(|| Error::Numerical {
+        .ok_or(Error::NoPrincipalMode {
             what: "linear stability",
-            why: "no first-mode oscillation".into(),
+            about: crate::About::First,
         })?
         .clone();
     let plain = DampedSpectrum::new(&mi, &rayleigh, crate::About::First, d)?;
-    let p0 = plain.principal().ok_or_else(|| Error::Numerical {
+    let p0 = plain.principal().ok_or(Error::NoPrincipalMode {
         what: "linear stability",
-        why: "no first-mode oscillation".into(),
+        about: crate::About::First,
     })?;
     let first = p0.s + first_order_shift(&mi, &rayleigh, &cd, p0);
     let q_exact = exact.s.im / (-2.0 * exact.s.re);

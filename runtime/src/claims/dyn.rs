@@ -69,9 +69,9 @@ fn peak(case: &Case) -> Result<Summary, Error> {
 
 /// The value of an event a run must have reached, or an error naming it.
 pub(super) fn need(x: Option<f64>, what: &'static str) -> Result<f64, Error> {
-    x.ok_or_else(|| Error::Numerical {
+    x.ok_or(Error::NotReached {
         what: "simulation",
-        why: format!("{what} not reached"),
+        event: what,
     })
 }
 
@@ -174,14 +174,12 @@ fn mean_speed_at_peak(lambda: f64) -> Result<f64, Error> {
     let ly = 2.0;
     let (summary, samples) = sim(2, lambda, ly, 0.01, 0.01, Until::Peak, true)?;
     need(summary.t_peak, "t_p")?;
-    let at = summary
-        .sample_at_peak(&samples)
-        .ok_or_else(|| Error::Numerical {
-            what: "simulation",
-            why: "no sample at t_p".into(),
-        })?;
+    let at = summary.sample_at_peak(&samples).ok_or(Error::NotReached {
+        what: "simulation",
+        event: "a sample at t_p",
+    })?;
     let flow = fields::Flow::new(&Coefficients::new(Truncation::new(2)?), ly, &at.da);
-    let rule = fields::unit_rule(48);
+    let rule = crate::quadrature::unit_rule(48);
     let mut total = 0.0;
     for (side, sign) in [(fields::Side::Upper, 1.0), (fields::Side::Lower, -1.0)] {
         for &(x, wx) in &rule {

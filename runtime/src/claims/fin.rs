@@ -122,9 +122,9 @@ fn fin5(_: &Case) -> Result<Vec<Entry>, Error> {
     for &lambda in &LAMBDAS {
         let run = dynamics::paper_run(lambda, 0.01, Until::Peak, true)?;
         let s = &run.summary;
-        let at_peak = run.samples.last().ok_or_else(|| Error::Numerical {
+        let at_peak = run.samples.last().ok_or(Error::NotReached {
             what: "claims",
-            why: "empty run".into(),
+            event: "a first sample (empty run)",
         })?;
         let model = dynamics::Model::new(
             Excess::new(NONLINEAR_DELTA)?,

@@ -47,9 +47,9 @@ pub(super) fn principal(m: &ModalMatrices, about: About) -> Result<stability::Ei
     Spectrum::new(m, about, Excess::new(0.01)?)?
         .principal()
         .cloned()
-        .ok_or_else(|| Error::Numerical {
+        .ok_or(Error::NoPrincipalMode {
             what: "linear stability",
-            why: "no principal mode".into(),
+            about,
         })
 }
 
@@ -302,9 +302,9 @@ fn lin7(case: &Case) -> Result<Vec<Entry>, Error> {
     let label = case.label();
     let mn = ModalMatrices::new(case.truncation()?, case.chamber()?);
     let p = principal(&mn, About::Second)?;
-    let beta = stability::compressibility(&mn, &p).ok_or_else(|| Error::Numerical {
+    let beta = stability::compressibility(&mn, &p).ok_or(Error::Vanishes {
         what: "LIN-7",
-        why: "zero mean pressure".into(),
+        quantity: "the mean pressure jump",
     })?;
     let sigma = p.sigma.re;
     let mut out = vec![entry(
@@ -340,9 +340,9 @@ fn lin7(case: &Case) -> Result<Vec<Entry>, Error> {
         let (_, fluid, quasi) = stability::compressibility_limits(1e4, 2.0);
         let beta2 = |lambda: f64| -> Result<f64, Error> {
             let m = matrices(2, lambda, 2.0)?;
-            stability::compressibility(&m, &principal(&m, About::Second)?).ok_or(Error::Numerical {
+            stability::compressibility(&m, &principal(&m, About::Second)?).ok_or(Error::Vanishes {
                 what: "LIN-7",
-                why: "zero mean pressure".into(),
+                quantity: "the mean pressure jump",
             })
         };
         let fields = "the N = 2 eigenmode's fields: 2 int y_hat and the mean pressure jump by Gauss-Legendre";

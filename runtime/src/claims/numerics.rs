@@ -61,7 +61,7 @@ impl Chebyshev {
 }
 
 /// Gauss-Legendre rule on $[0, 1]$ with `q` nodes (the fields module's).
-pub(crate) use crate::small::fields::unit_rule as rule;
+pub(crate) use crate::quadrature::unit_rule as rule;
 
 /// $\int_0^1 f$ by a `q`-node Gauss-Legendre rule.
 pub fn integrate(f: impl Fn(f64) -> f64, q: usize) -> f64 {

@@ -288,9 +288,9 @@ fn sta5(_: &Case) -> Result<Vec<Entry>, Error> {
     };
     let z =
         roots::find_root_brent(1.0, 4.0, statics::symmetric_pressure, &mut conv).map_err(|e| {
-            Error::Numerical {
+            Error::RootFinding {
                 what: "STA-5",
-                why: format!("{e:?}"),
+                source: crate::error::Foreign::new(e),
             }
         })?;
     out.push(

@@ -955,7 +955,7 @@ impl FluidOperator {
     /// $\mu$ for a normal velocity given as a function of $s$, its cumulative flux computed by
     /// Gauss-Legendre quadrature between consecutive nodes.
     pub fn mu_of(&self, un: impl Fn(f64) -> f64) -> Option<Vec<f64>> {
-        let rule = crate::small::fields::unit_rule(16);
+        let rule = crate::quadrature::unit_rule(16);
         let mut q = Vec::with_capacity(self.s.len());
         let mut acc = 0.0;
         let mut prev = 0.0;

@@ -29,7 +29,7 @@ use super::fluid::FluidOperator;
 use super::inertia::Pencil;
 use super::sheet::elastica_inside;
 use super::statics::Elastica;
-use crate::linalg::{tangent_basis, MAX_SWEEPS};
+use crate::linalg::{pencil_error_bounds, tangent_basis, MAX_SWEEPS};
 use crate::{About, Chamber, Error, Excess};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
@@ -56,6 +56,9 @@ pub struct FiniteSpectrum {
     pub rate: f64,
     /// $\hat y(s)$ of the principal mode at 41 points $s = i/40$, normalized as the paper.
     pub shape: Vec<(f64, f64)>,
+    /// The principal eigenvalue's relative error bound from its residual in the pencil's own
+    /// norm ([`crate::linalg::pencil_error_bounds`]); refused above 1e-8.
+    pub residual: f64,
     /// $\max|M_f - M_f^T|/\max|M_f|$ of the discrete added mass before symmetrization: round-off
     /// for the consistent kinematics (reciprocity), O(Delta) for the printed one.
     pub mass_asymmetry: f64,
@@ -208,14 +211,32 @@ impl FiniteProblem {
         let pairs: Vec<(f64, DVector<f64>)> = (0..pencil.nu.len())
             .map(|i| (pencil.nu[i], &self.z * pencil.vectors.column(i)))
             .collect();
-        let principal = match self.about {
-            About::Second => pairs.first(),
-            About::First => pairs.iter().find(|p| p.0 > 0.0),
+        let index = match self.about {
+            About::Second => (!pairs.is_empty()).then_some(0),
+            About::First => pairs.iter().position(|p| p.0 > 0.0),
         }
-        .ok_or_else(|| Error::Numerical {
+        .ok_or(Error::NoPrincipalMode {
             what: "finite stability",
-            why: "no eigenvalue of the requested kind".into(),
+            about: self.about,
         })?;
+        // The principal eigenvalue as the Rayleigh quotient of its vector (its error quadratic
+        // in the vector's), and its certificate: the error estimate in the pencil's own norm.
+        let x = &pencil.vectors;
+        let mass = &self.msr * pencil.scale.sheet + &self.mfr * pencil.scale.fluid;
+        let kx = crate::linalg::mul(&self.kr, x);
+        let mut nu: Vec<f64> = pencil.nu.iter().copied().collect();
+        nu[index] = x.column(index).dot(&kx.column(index))
+            / x.column(index).dot(&(&mass * x.column(index)));
+        let residual = pencil_error_bounds(&kx, &mass, &nu, x, "finite stability")?[index];
+        let principal = &(nu[index], pairs[index].1.clone());
+        if residual.is_nan() || residual > crate::small::stability::ERROR_BOUND {
+            return Err(Error::CertificateFailed {
+                what: "finite stability",
+                quantity: "the principal eigenvalue's relative error bound",
+                value: residual,
+                bound: crate::small::stability::ERROR_BOUND,
+            });
+        }
         let rate = pencil.scale.rate(principal.0);
         // beta = v_hat/pbar_hat: v_hat = 2 int eta ds, pbar = int (p_u - p_d) dx along the sheet
         // with p_u - p_d = -(sigma^2/lambda) mu[eta] = (mu_eig/lambda) mu[eta], mu_eig/lambda =
@@ -241,13 +262,14 @@ impl FiniteProblem {
             .map(|s| (s, self.grid.interpolate(&yhat, s) / norm))
             .collect();
         Ok(FiniteSpectrum {
-            mu: pairs.iter().map(|p| p.0 * pencil.scale.sheet).collect(),
+            mu: nu.iter().map(|v| v * pencil.scale.sheet).collect(),
             principal: principal.0 * pencil.scale.sheet,
             rate,
             shape,
             mass_asymmetry: self.mass_asymmetry,
             beta,
             coefficients,
+            residual,
         })
     }
 
@@ -402,7 +424,7 @@ mod tests {
         .unwrap();
         let spec = p.at(lambda).unwrap();
         // (1) The net flux through the sheet, int eta ds, returns through y = +-Ly/2.
-        let rule = crate::small::fields::unit_rule(40);
+        let rule = crate::quadrature::unit_rule(40);
         let lx = 1.0 - 1e-3;
         let top: Vec<(f64, f64)> = rule.iter().map(|&(x, _)| (lx * x, 1.0)).collect();
         let across: f64 = p

@@ -164,9 +164,10 @@ fn solve(
             }
         }
         if !r.amax().is_finite() {
-            return Err(Error::Numerical {
+            return Err(Error::NonFinite {
                 what: "finite statics",
-                why: "Newton diverged (non-finite residual)".into(),
+                quantity: "Newton residual (diverged)",
+                t: None,
             });
         }
         let step = jac.lu().solve(&r).ok_or(Error::Singular {
@@ -367,9 +368,9 @@ impl ExactElastica {
             max_iter: 200,
         };
         let k = roots::find_root_brent(1e-12, 1.0 - 1e-15, g, &mut conv).map_err(|e| {
-            Error::Numerical {
+            Error::RootFinding {
                 what: "exact elastica",
-                why: format!("{e:?}"),
+                source: crate::error::Foreign::new(e),
             }
         })?;
         let (kk, _) = super::elliptic::complete(k);

@@ -50,13 +50,6 @@ pub struct StrongSpectrum {
     pub shape: Vec<(f64, f64)>,
 }
 
-fn numerical(why: &str) -> Error {
-    Error::Numerical {
-        what: "finite stability (strong form)",
-        why: why.into(),
-    }
-}
-
 /// The strong-form solve with `degree` Chebyshev intervals for $\hat\theta$ (measured at
 /// Delta = 0.1: 3e-10 at 32, 1e-11 at 48 to 64) and the base state and fluid resolution of `res` (its `basis` is
 /// not used here). `degree` must be in 8..=256; `res.panels` in 16..=2048.
@@ -126,9 +119,11 @@ pub fn strong_form(
         matrix: "static operator (a neutral base state)",
     })?;
     if !c.iter().all(|v| v.is_finite()) {
-        return Err(numerical(
-            "non-finite operator (is the sheet inside the chamber?)",
-        ));
+        return Err(Error::NonFinite {
+            what: "finite stability (strong form)",
+            quantity: "operator (is the sheet inside the chamber?)",
+            t: None,
+        });
     }
     let mut mus: Vec<f64> = nalgebra::Schur::try_new(c, f64::EPSILON, MAX_SWEEPS)
         .ok_or(Error::NotConverged {
@@ -145,7 +140,10 @@ pub fn strong_form(
         About::Second => mus.first().copied().filter(|&m| m < 0.0),
         About::First => mus.iter().copied().find(|&m| m > 0.0),
     }
-    .ok_or_else(|| numerical("no eigenvalue of the requested kind"))?;
+    .ok_or(Error::NoPrincipalMode {
+        what: "finite stability (strong form)",
+        about,
+    })?;
     // The eigenvector: the null vector of A - sigma^2 B (B and mu both in units of s).
     let svd = (&a + &b * principal)
         .try_svd(false, true, f64::EPSILON, MAX_SWEEPS)
@@ -153,7 +151,10 @@ pub fn strong_form(
             what: "finite stability (strong form): SVD of the eigenvector",
             iterations: MAX_SWEEPS,
         })?;
-    let v_t = svd.v_t.ok_or_else(|| numerical("SVD failed"))?;
+    let v_t = svd.v_t.ok_or(Error::NotConverged {
+        what: "finite stability (strong form): SVD",
+        iterations: MAX_SWEEPS,
+    })?;
     let k = svd.singular_values.imin();
     let theta = &null * v_t.row(k).transpose();
     let yhat = &yh * &theta;

@@ -305,7 +305,8 @@ mod tests {
     /// piece of T, (L_y/(2 lambda)) Q^2: the factor 1/2 that makes iota enter as L_y + iota.
     #[test]
     fn uniform_flow_energy_by_quadrature() {
-        use crate::small::fields::{unit_rule, Flow, Side};
+        use crate::quadrature::unit_rule;
+        use crate::small::fields::{Flow, Side};
         let (lambda, ly) = (0.7, 1.5);
         let tr = Truncation::new(5).unwrap();
         let m = ModalMatrices::new(tr, Chamber::new(lambda, ly).unwrap());

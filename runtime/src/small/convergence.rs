@@ -57,9 +57,9 @@ pub fn rates(n: usize, m: usize, lambda: f64, ly: f64) -> Result<Rates, Error> {
     );
     let d = Excess::new(0.01)?;
     let second = Spectrum::new(&mm, About::Second, d)?;
-    let unstable = second.principal().ok_or_else(|| Error::Numerical {
+    let unstable = second.principal().ok_or(Error::NoPrincipalMode {
         what: "convergence",
-        why: "no unstable mode".into(),
+        about: About::Second,
     })?;
     let first = Spectrum::new(&mm, About::First, d)?;
     Ok(Rates {

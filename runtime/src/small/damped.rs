@@ -667,7 +667,8 @@ mod tests {
     /// lambda int y_t^2, both by quadrature of the mode's flow (N = 4, M = 12).
     #[test]
     fn decay_rate_is_dissipation_over_energy() {
-        use crate::small::fields::{unit_rule, Flow, Side};
+        use crate::quadrature::unit_rule;
+        use crate::small::fields::{Flow, Side};
         let (n, mf, lambda, eps) = (4, 12, 0.2, 1e-3);
         let d = Excess::new(0.01).unwrap();
         let (m, cd) = stokes_parts(n, Some(mf), lambda, eps);

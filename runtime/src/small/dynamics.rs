@@ -683,10 +683,7 @@ pub fn simulate_with_losses(
         losses.growth_rate(m)?
     };
     if sigma.is_nan() || sigma <= 0.0 {
-        return Err(Error::Numerical {
-            what: "simulation",
-            why: format!("the second mode is not unstable with these losses (sigma = {sigma:e})"),
-        });
+        return Err(Error::NotUnstable { sigma });
     }
     // The accelerations at the accepted steps, for the layers' stored energy at t_p.
     let mut history: Vec<(f64, Vec<f64>)> = Vec::new();

@@ -174,16 +174,6 @@ pub fn grid(
     out
 }
 
-/// Gauss-Legendre rule on $[0, 1]$ exact for polynomials of degree $2q - 1$; `q` nodes.
-pub fn unit_rule(q: usize) -> Vec<(f64, f64)> {
-    let q = std::num::NonZeroUsize::new(q.max(1)).unwrap_or(std::num::NonZeroUsize::MIN);
-    gauss_quad::GaussLegendre::new(q)
-        .as_node_weight_pairs()
-        .iter()
-        .map(|&(t, w)| (0.5 * (t + 1.0), 0.5 * w))
-        .collect()
-}
-
 /// $y(x) = \sum_n A_n\sin(\pi n x)$ (eq. ysh-exp).
 pub fn sheet_height(amplitudes: &[f64], x: f64) -> f64 {
     amplitudes
@@ -201,7 +191,7 @@ fn nodes_for(k: usize) -> usize {
 
 /// $v_{du} = 2\int_0^1 y\,dx$ by Gauss-Legendre quadrature of the sheet height.
 pub fn volume_difference(amplitudes: &[f64]) -> f64 {
-    unit_rule(nodes_for(amplitudes.len()))
+    crate::quadrature::unit_rule(nodes_for(amplitudes.len()))
         .iter()
         .map(|&(x, w)| 2.0 * w * sheet_height(amplitudes, x))
         .sum()
@@ -233,7 +223,7 @@ pub fn mean_pressure_difference(
         })
         .collect();
     let uniform = flow.a0 * (su - sd);
-    unit_rule(nodes_for(coefficients.truncation().fluid_modes()))
+    crate::quadrature::unit_rule(nodes_for(coefficients.truncation().fluid_modes()))
         .iter()
         .map(|&(x, w)| {
             let c1 = (PI * x).cos();

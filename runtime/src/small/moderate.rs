@@ -127,12 +127,12 @@ pub fn peak_time_integral(delta: f64, ly: f64, sigma: f64, v0: f64) -> Result<f6
     }
     let check = |out: quadrature::Output, a: f64, b: f64| -> Result<f64, Error> {
         if !out.integral.is_finite() || out.error_estimate > 1e-11 * out.integral.abs().max(1.0) {
-            return Err(Error::Numerical {
+            return Err(Error::Quadrature {
                 what: "peak-time integral",
-                why: format!(
-                    "quadrature error estimate {:e} on [{a}, {b}]",
-                    out.error_estimate
-                ),
+                estimate: out.error_estimate,
+                tolerance: 1e-11 * out.integral.abs().max(1.0),
+                a,
+                b,
             });
         }
         Ok(out.integral)
@@ -140,11 +140,11 @@ pub fn peak_time_integral(delta: f64, ly: f64, sigma: f64, v0: f64) -> Result<f6
     let (r_lo, r_mid) = ((lo * lo - a_star2).sqrt(), (mid * mid - a_star2).sqrt());
     // At most 600 geometric pieces (a ratio of 4^600 between the ends): a bound on the work.
     if !(r_lo > 0.0 && r_mid.is_finite() && r_mid > r_lo && (r_mid / r_lo).log(4.0) < 600.0) {
-        return Err(Error::Numerical {
+        return Err(Error::Infeasible {
             what: "peak-time integral",
-            why: format!(
-                "the integration range [{lo:e}, {hi:e}] is degenerate or spans too many decades"
-            ),
+            quantity: "the decades (base 4) its range spans",
+            value: (r_mid / r_lo).log(4.0),
+            bound: 600.0,
         });
     }
     let mut edges = vec![r_lo];
@@ -263,7 +263,7 @@ pub fn peak_constant_with_inertance(lambda: f64, ly: f64, iota: f64) -> f64 {
             + 2.0 * (((1.0 - r.sqrt()) / (1.0 + r.sqrt())).sqrt() * (u1 / 2.0).tanh()).atanh()
     } else {
         let q = 1.0 - r;
-        -q * crate::small::fields::unit_rule(40)
+        -q * crate::quadrature::unit_rule(40)
             .iter()
             .map(|&(c, w)| w / (1.0 + (r + q * c * c).sqrt()))
             .sum::<f64>()

@@ -302,9 +302,8 @@ impl Spectrum {
                 let other = scope.spawn(|| solve(&parts[1].1));
                 (solve(&parts[0].1), other.join())
             });
-            let b = b.map_err(|_| Error::Numerical {
+            let b = b.map_err(|_| Error::Panicked {
                 what: "linear stability",
-                why: "a block's solve panicked".into(),
             })?;
             vec![a?, b?]
         } else {

@@ -309,13 +309,14 @@ impl StaticState {
             lo *= 4.0;
             tries += 1;
             if tries > 60 {
-                return Err(Error::Numerical {
-                    what: "symmetric static branch",
-                    why: format!(
-                        "v_du(0) = {v} is within round-off of the limit sqrt(2 Delta/3) = {}",
+                return Err(Error::out_of_range(
+                    "v_du(0)",
+                    v,
+                    format!(
+                        "below the limit sqrt(2 Delta/3) = {} by more than round-off",
                         v_limit(delta)
                     ),
-                });
+                ));
             }
         }
         let mut conv = RelativeTolerance {
@@ -323,9 +324,9 @@ impl StaticState {
             max_iter: 400,
         };
         let z =
-            roots::find_root_brent(lo, PI * PI, g, &mut conv).map_err(|e| Error::Numerical {
-                what: "symmetric static branch",
-                why: format!("root finding for F_x failed: {e:?}"),
+            roots::find_root_brent(lo, PI * PI, g, &mut conv).map_err(|e| Error::RootFinding {
+                what: "symmetric static branch: F_x",
+                source: crate::error::Foreign::new(e),
             })?;
         Ok(StaticState {
             delta,
@@ -421,9 +422,11 @@ impl StaticState {
                     .sum();
                 let radicand = (self.delta - rest) / c(2);
                 if radicand < 0.0 {
-                    return Err(Error::Numerical {
+                    return Err(Error::Infeasible {
                         what: "static projection",
-                        why: format!("the odd modes alone exceed the excess length (C A A = {rest} > Delta = {})", self.delta),
+                        quantity: "the odd modes' share C A A of the excess length",
+                        value: rest,
+                        bound: self.delta,
                     });
                 }
                 a[1] = radicand.sqrt();

@@ -220,9 +220,10 @@ impl Stepper {
             Stepper::Explicit(s) => s.step(model, x_limit),
             Stepper::Implicit(s) => {
                 if s.gl.steps >= max_steps {
-                    return Err(Error::Numerical {
+                    return Err(Error::TooManySteps {
                         what: "Gauss-Legendre",
-                        why: format!("more than {max_steps} steps needed (at t = {})", s.gl.t()),
+                        steps: max_steps,
+                        t: s.gl.t(),
                     });
                 }
                 let left = x_limit - s.gl.t();

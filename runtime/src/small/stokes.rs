@@ -284,7 +284,7 @@ fn layer_energy_on(history: &[(f64, Vec<f64>)], t: f64, cd: &DMatrix<f64>, piece
         return 0.0;
     }
     let n = cd.nrows();
-    let rule = crate::small::fields::unit_rule(16);
+    let rule = crate::quadrature::unit_rule(16);
     let mut nodes = Vec::with_capacity(pieces * rule.len());
     for k in 0..pieces {
         for &(x, w) in &rule {
@@ -334,7 +334,7 @@ pub fn half_derivative_l1(samples: &[f64], dt: f64) -> f64 {
 /// $s = t - \theta^2$ gives $\frac{2}{\sqrt\pi}\int_0^{\sqrt t}\dot U(t - \theta^2)\,d\theta$, a smooth
 /// integrand, by Gauss-Legendre on `pieces` pieces of 16 nodes.
 pub fn half_derivative_quadrature(u_dot: impl Fn(f64) -> f64, t: f64, pieces: usize) -> f64 {
-    let rule = crate::small::fields::unit_rule(16);
+    let rule = crate::quadrature::unit_rule(16);
     let r = t.sqrt();
     let h = r / pieces as f64;
     let mut total = 0.0;
@@ -356,7 +356,8 @@ pub fn half_derivative_of_exponential(sigma: f64, t: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::small::fields::{unit_rule, Flow, Side};
+    use crate::quadrature::unit_rule;
+    use crate::small::fields::{Flow, Side};
     use crate::{Chamber, Truncation};
 
     /// Method B10.1: D from its closed form against Gauss-Legendre quadrature of the slip of the

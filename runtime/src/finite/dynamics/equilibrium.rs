@@ -7,7 +7,7 @@ use crate::linalg::tangent_basis;
 use crate::Error;
 use nalgebra::{DMatrix, DVector};
 
-use super::model::{numerical, Model};
+use super::model::{degenerate_constraints, Model};
 
 impl Model {
     /// The discrete equilibrium in this basis holding $v_{du} = $ `v0`:
@@ -49,7 +49,7 @@ impl Model {
         let lam = (&gm * gm.transpose())
             .lu()
             .solve(&(&gm * f))
-            .ok_or_else(|| numerical("degenerate constraints at the start"))?;
+            .ok_or_else(degenerate_constraints)?;
         let mut z = DVector::zeros(nb + 3);
         z.rows_mut(0, nb).copy_from(&q0);
         z.rows_mut(nb, 2).copy_from(&lam);

@@ -102,10 +102,11 @@ pub struct Model {
     pub(super) wf: DVector<f64>,
 }
 
-pub(super) fn numerical(why: impl Into<String>) -> Error {
-    Error::Numerical {
+/// The constraints' Gram matrix is singular (the sheet's configuration is degenerate).
+pub(super) fn degenerate_constraints() -> Error {
+    Error::Singular {
         what: "nonlinear dynamics",
-        why: why.into(),
+        matrix: "constraint Gram matrix (degenerate constraints)",
     }
 }
 
@@ -413,9 +414,11 @@ impl Model {
     pub fn evaluate(&self, q: &DVector<f64>, qd: &DVector<f64>) -> Result<Evaluation, Error> {
         let nb = self.nb;
         if q.len() != nb || qd.len() != nb || q.iter().chain(qd.iter()).any(|v| !v.is_finite()) {
-            return Err(numerical(
-                "the state is not finite (the step diverged: reduce dt)",
-            ));
+            return Err(Error::NonFinite {
+                what: "nonlinear dynamics",
+                quantity: "state (the step diverged: reduce dt)",
+                t: None,
+            });
         }
         let geo = self.geometry(q);
         let fl = self.fluid_terms_on(&geo, qd)?;
@@ -485,10 +488,7 @@ impl Model {
     pub(super) fn project(&self, q: &mut DVector<f64>, qd: &mut DVector<f64>) -> Result<(), Error> {
         let step = |gm: &DMatrix<f64>, r: &DVector<f64>| -> Result<DVector<f64>, Error> {
             let ggt = gm * gm.transpose();
-            let l = ggt
-                .cholesky()
-                .ok_or_else(|| numerical("degenerate constraints"))?
-                .solve(r);
+            let l = ggt.cholesky().ok_or_else(degenerate_constraints)?.solve(r);
             Ok(gm.transpose() * l)
         };
         for _ in 0..3 {
@@ -498,10 +498,13 @@ impl Model {
         let (g, gm) = self.constraints(q);
         let converged = g.amax() <= 1e-10 * self.lx; // false for NaN too
         if !converged {
-            return Err(numerical(format!(
-                "the constraint projection did not converge (|g| = {:e} after 3 Gauss-Newton steps): reduce dt",
-                g.amax()
-            )));
+            return Err(Error::NoConvergence {
+                what: "nonlinear dynamics",
+                quantity: "the constraint projection (3 Gauss-Newton steps: reduce dt)",
+                t: None,
+                residual: g.amax(),
+                tolerance: 1e-10 * self.lx,
+            });
         }
         *qd -= step(&gm, &(&gm * &*qd))?;
         Ok(())
