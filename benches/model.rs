@@ -14,9 +14,9 @@
 //! small-amplitude dynamics to t_p at N = 64 with both integrators and at N = 128, 256 with
 //! the implicit one.
 
-use fluttering_runtime::dynamics::{simulate, Options};
-use fluttering_runtime::matrices::{AddedMass, ModalMatrices};
-use fluttering_runtime::stability::{About, GrowthRates, Spectrum};
+use fluttering_runtime::small::dynamics::{simulate, Options};
+use fluttering_runtime::small::matrices::{AddedMass, ModalMatrices};
+use fluttering_runtime::small::stability::{About, GrowthRates, Spectrum};
 use fluttering_runtime::{Chamber, Coefficients, Excess, InitialVolume, Truncation};
 use std::hint::black_box;
 use std::time::Instant;
@@ -140,8 +140,8 @@ fn finite_sweep() -> f64 {
 
 /// One figure-7 run to the first maximum; returns (seconds, right-hand sides).
 fn nonlinear_run(lambda: f64) -> (f64, usize) {
-    use fluttering_runtime::dynamics::Until;
     use fluttering_runtime::finite::dynamics::{simulate, Options, Resolution};
+    use fluttering_runtime::small::dynamics::Until;
     let v0 = InitialVolume::from_ratio(Excess::new(0.01).unwrap(), 0.01).unwrap();
     let t = Instant::now();
     let run = simulate(

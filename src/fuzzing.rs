@@ -54,8 +54,8 @@ pub fn generator(data: &[u8]) {
 /// refuse). N from the first byte (2..=97, fast enough for a fuzzer), M from the second (1..=2N),
 /// lambda over 1e-6..1e6 and L_y over 1e-2..10^1.5 from the next bytes.
 pub fn stability_routes(data: &[u8]) {
-    use fluttering_runtime::matrices::{AddedMass, ModalMatrices};
-    use fluttering_runtime::stability::{About, GrowthRates, Spectrum};
+    use fluttering_runtime::small::matrices::{AddedMass, ModalMatrices};
+    use fluttering_runtime::small::stability::{About, GrowthRates, Spectrum};
     let byte = |i: usize| data.get(i).copied().unwrap_or(0) as f64 / 255.0;
     let n = 2 + data.first().map_or(0, |b| (*b as usize) % 96);
     let m = 1 + (byte(1) * (2 * n - 1) as f64) as usize;

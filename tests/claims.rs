@@ -157,7 +157,7 @@ fn only_filters_by_claim_and_family() {
     assert_eq!(fam.summary.len(), 6);
 }
 
-/// The mutation guard (issue 12): every counted check that holds must change its verdict when
+/// The mutation guard: every counted check that holds must change its verdict when
 /// the closed form it cites is perturbed beyond its rule; a check that survives its own
 /// mutation, or that holds without citing a closed form, is a defect.
 #[test]

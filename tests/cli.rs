@@ -342,7 +342,7 @@ fn finite_stability_cross_checks_its_two_discretizations() {
     assert_eq!(alias, plain);
 }
 
-/// Ctrl-C (SIGINT) ends a long command within 2 s with status 130 (issue 14), whichever
+/// Ctrl-C (SIGINT) ends a long command within 2 s with status 130, whichever
 /// command it is: the claims table, the convergence study, a nonlinear run.
 #[test]
 fn sigint_stops_long_commands_with_130() {
@@ -461,7 +461,7 @@ fn simulate_reports_both_events_by_default() {
 }
 
 /// Every CSV is one tidy table: one header, every row as wide, numeric columns that parse (the
-/// text columns are named), no blank lines or second tables (issue 14).
+/// text columns are named), no blank lines or second tables.
 #[test]
 fn every_csv_is_one_tidy_table() {
     let text_columns = [

@@ -14,9 +14,9 @@
 //! note of the change that wrote this file reports a run of 10^5.
 
 use fluttering_runtime::linalg::{relative_error_bounds, symmetric_pencil};
-use fluttering_runtime::matrices::ModalMatrices;
 use fluttering_runtime::nalgebra::{DMatrix, DVector};
-use fluttering_runtime::stability::{About, GrowthRates, Spectrum, ERROR_BOUND};
+use fluttering_runtime::small::matrices::ModalMatrices;
+use fluttering_runtime::small::stability::{About, GrowthRates, Spectrum, ERROR_BOUND};
 use fluttering_runtime::{Chamber, Excess, Truncation};
 use proptest::prelude::*;
 
@@ -120,7 +120,7 @@ fn check_routes(
         );
         if about == About::Second {
             prop_assert!(p.mu < 0.0);
-            let added = fluttering_runtime::matrices::AddedMass::new(
+            let added = fluttering_runtime::small::matrices::AddedMass::new(
                 fluttering_runtime::Coefficients::new(mm.truncation()),
                 ly,
             )

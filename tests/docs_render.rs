@@ -6,10 +6,13 @@
 
 use pulldown_cmark::{Event, Options, Parser};
 
+/// Every Markdown page of the book, the method pages in `docs/method/` included.
 fn pages() -> Vec<(String, String)> {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/docs");
-    let mut out: Vec<(String, String)> = std::fs::read_dir(dir)
-        .unwrap()
+    let method = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/method");
+    let mut out: Vec<(String, String)> = [dir, method]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(d).unwrap())
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "md"))
         .map(|p| {
@@ -52,36 +55,37 @@ fn every_formula_is_math_and_matrices_keep_their_rows() {
     assert!(formulas > 100, "only {formulas} formulas found");
 }
 
-/// The labels page's list of the paper's labels is the paper's: every `\label` once, and no
-/// label without a check has no reason (checked when the paper is beside the repository, as in
-/// CI and the developers' checkouts).
+/// The labels page's list of the paper's labels is the paper's: every `\label` once, against
+/// the committed list of the paper's label names (`paper_label_names.txt`, taken from the
+/// paper's source), so the check runs on every checkout and fails when a label goes missing
+/// from either side.
 #[test]
 fn the_label_list_is_the_papers() {
-    let paper = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/paper/fluttering-induced-flow.tex"
-    );
-    let Ok(tex) = std::fs::read_to_string(paper) else {
-        eprintln!("the paper is not beside the repository: skipped");
-        return;
+    let names = |file: &str, column: bool| -> Vec<String> {
+        let path = format!("{}/src/docs/templates/{file}", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let mut out: Vec<String> = text
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+            .map(|l| {
+                if column {
+                    l.split('\t').next().unwrap_or("")
+                } else {
+                    l.trim()
+                }
+            })
+            .map(str::to_string)
+            .collect();
+        out.sort();
+        out
     };
-    let mut in_paper: Vec<&str> = tex
-        .split("\\label{")
-        .skip(1)
-        .filter_map(|rest| rest.split('}').next())
-        .collect();
-    in_paper.sort();
-    in_paper.dedup();
-    let list = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/src/docs/templates/paper_labels.tsv"
-    ))
-    .unwrap();
-    let mut listed: Vec<&str> = list
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.is_empty())
-        .filter_map(|l| l.split('\t').next())
-        .collect();
-    listed.sort();
-    assert_eq!(listed, in_paper);
+    let paper = names("paper_label_names.txt", false);
+    assert!(paper.len() > 50, "only {} labels", paper.len());
+    let mut unique = paper.clone();
+    unique.dedup();
+    assert_eq!(
+        unique, paper,
+        "a label listed twice in paper_label_names.txt"
+    );
+    assert_eq!(names("paper_labels.tsv", true), paper);
 }

@@ -1,10 +1,10 @@
 //! Extensions A (connecting channel) and B (Stokes layers) under random parameters: the energy
 //! budget closes, nothing panics, bad values are typed input errors, and the limits iota, r,
-//! k, eps -> 0 return the paper's model (issue 17).
+//! k, eps -> 0 return the paper's model.
 
-use fluttering_runtime::dynamics::{simulate, simulate_with_losses, Losses, Options};
-use fluttering_runtime::matrices::ModalMatrices;
 use fluttering_runtime::small::channel::Channel;
+use fluttering_runtime::small::dynamics::{simulate, simulate_with_losses, Losses, Options};
+use fluttering_runtime::small::matrices::ModalMatrices;
 use fluttering_runtime::small::stokes::Viscous;
 use fluttering_runtime::{About, Chamber, Excess, InitialVolume, Truncation};
 use proptest::prelude::*;
@@ -58,7 +58,7 @@ proptest! {
         };
         let d = Excess::new(0.01).unwrap();
         let sigma = tiny.growth_rate(&m).unwrap();
-        let paper = fluttering_runtime::stability::growth_rate(&m).unwrap();
+        let paper = fluttering_runtime::small::stability::growth_rate(&m).unwrap();
         prop_assert!((sigma / paper - 1.0).abs() < 1e-9, "{sigma} vs {paper}");
         for about in [About::First, About::Second] {
             let (s, ..) = tiny.spectrum(&m, about, d).unwrap();

@@ -1,4 +1,4 @@
-//! Every generated figure renders (issue 15): each `docs/figures/*.svg` is parsed by usvg and
+//! Every generated figure renders: each `docs/figures/*.svg` is parsed by usvg and
 //! drawn by resvg (pure Rust, no system libraries) into a pixmap at its nominal size, and the
 //! drawing must put ink on the page: enough non-white pixels that a figure whose data failed to
 //! draw (NaN coordinates, an empty series, a placeholder) is caught. Text needs fonts, which

@@ -5,15 +5,17 @@
 //! DOP853 <= `Options::max_steps`, quadrature by its node count), so a hang would show up as a
 //! timeout of this test.
 
-use fluttering_runtime::dynamics::{simulate, Options, Until};
-use fluttering_runtime::fields::{Flow, Side};
-use fluttering_runtime::matrices::{AddedMass, ModalMatrices};
-use fluttering_runtime::stability::{compressibility, growth_rate, About, GrowthRates, Spectrum};
-use fluttering_runtime::statics::{
+use fluttering_runtime::small::dynamics::{simulate, Options, Until};
+use fluttering_runtime::small::fields::{Flow, Side};
+use fluttering_runtime::small::matrices::{AddedMass, ModalMatrices};
+use fluttering_runtime::small::stability::{
+    compressibility, growth_rate, About, GrowthRates, Spectrum,
+};
+use fluttering_runtime::small::statics::{
     symmetric_pressure, symmetric_shape, symmetric_volume, StaticState,
 };
 use fluttering_runtime::{
-    claims, moderate, units, Chamber, Coefficients, Error, Excess, InitialVolume, Truncation,
+    claims, small::moderate, units, Chamber, Coefficients, Error, Excess, InitialVolume, Truncation,
 };
 use proptest::prelude::*;
 
@@ -95,7 +97,7 @@ proptest! {
         let c = Coefficients::new(Truncation::new(n).unwrap());
         let f = Flow::new(&c, ly, &q);
         let _ = (f.potential(x, y, Side::Upper), f.velocity(x, y, Side::Lower), f.a(m), f.a0());
-        let _ = fluttering_runtime::fields::volume_difference(&q);
+        let _ = fluttering_runtime::small::fields::volume_difference(&q);
         prop_assert!(AddedMass::new(c, ly).is_ok() == (ly.is_finite() && ly > 0.0));
     }
 }

@@ -1,4 +1,4 @@
-//! The two integrators of the small-amplitude dynamics against each other (issue 16): the
+//! The two integrators of the small-amplitude dynamics against each other: the
 //! 8th-order Gauss-Legendre collocation against DOP853 at rtol 1e-12, the automatic choice,
 //! and the implicit method's refusal of losses.
 //!
@@ -8,9 +8,11 @@
 //! are set by the phases of the high modes' free oscillations, which the implicit method does
 //! not follow at h omega_N >> 1 (module docs of `small::stepper`), not by its order.
 
-use fluttering_runtime::dynamics::{simulate, simulate_with_losses, Losses, Options, Summary};
-use fluttering_runtime::matrices::ModalMatrices;
 use fluttering_runtime::small::channel::Channel;
+use fluttering_runtime::small::dynamics::{
+    simulate, simulate_with_losses, Losses, Options, Summary,
+};
+use fluttering_runtime::small::matrices::ModalMatrices;
 use fluttering_runtime::small::stepper::Method;
 use fluttering_runtime::{Chamber, Excess, InitialVolume, Truncation};
 
@@ -91,7 +93,7 @@ fn auto_keeps_dop853_at_small_n_and_switches_at_large_n() {
     );
     let v0 = InitialVolume::from_ratio(Excess::new(0.01).unwrap(), 0.01).unwrap();
     let options = Options {
-        until: fluttering_runtime::dynamics::Until::Time(0.01),
+        until: fluttering_runtime::small::dynamics::Until::Time(0.01),
         ..Options::default()
     };
     let (s, _) = simulate(&m, v0, options).unwrap();

@@ -2,8 +2,8 @@
 //! kinetic energy of the modal potentials (eq. phi-exp), integrated over both halves of the
 //! chamber by 2-D quadrature, equals $\dot A^T (T - \frac14 I)\dot A$ from the assembled T.
 
-use fluttering_runtime::fields::{Flow, Side};
-use fluttering_runtime::matrices::ModalMatrices;
+use fluttering_runtime::small::fields::{Flow, Side};
+use fluttering_runtime::small::matrices::ModalMatrices;
 use fluttering_runtime::{Chamber, Coefficients, Truncation};
 
 /// Relative tolerance: the quadrature is run at 1e-13 of the energy scale; 1e-10 leaves room

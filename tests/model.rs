@@ -2,13 +2,13 @@
 //! parameters (proptest), eigenvalues against a perturbation grown by the ODE, the integrator
 //! against `ode_solvers`' Dop853, fields against the kinematic condition and Bernoulli.
 
-use fluttering_runtime::dynamics::{simulate, ModalSystem, Options, Until};
-use fluttering_runtime::fields::{mean_pressure_difference, Flow, Side};
 use fluttering_runtime::integrator::System;
-use fluttering_runtime::matrices::ModalMatrices;
 use fluttering_runtime::nalgebra::DVector;
-use fluttering_runtime::stability::{About, Spectrum};
-use fluttering_runtime::statics::{v_critical, Branch, StaticState};
+use fluttering_runtime::small::dynamics::{simulate, ModalSystem, Options, Until};
+use fluttering_runtime::small::fields::{mean_pressure_difference, Flow, Side};
+use fluttering_runtime::small::matrices::ModalMatrices;
+use fluttering_runtime::small::stability::{About, Spectrum};
+use fluttering_runtime::small::statics::{v_critical, Branch, StaticState};
 use fluttering_runtime::{Chamber, Coefficients, Excess, InitialVolume, Truncation};
 use proptest::prelude::*;
 use std::f64::consts::PI;

@@ -1,4 +1,4 @@
-//! Proofs of the paper's closed forms from the generator's exact matrices (issue 19).
+//! Proofs of the paper's closed forms from the generator's exact matrices.
 //!
 //! Each [`Proof`] builds the quantity from the exact T, V, C and W of [`crate::coefficients`]
 //! (rationals times powers of pi; lambda, L_y, tanh(pi m L_y/2) and Delta^(1/2) as

@@ -1,5 +1,5 @@
 //! Exact rational functions over Q in a few indeterminates, for proving the paper's closed
-//! forms from the generator's exact matrices (issue 19).
+//! forms from the generator's exact matrices.
 //!
 //! Scope, stated: Laurent polynomials (integer exponents of either sign) with `BigRational`
 //! coefficients in the indeterminates of [`Var`]; rational functions as unreduced pairs

@@ -12,11 +12,11 @@
 //! other finishes in the background and its result is dropped.
 
 use fluttering_runtime::claims::{self, guard, Case, Rule, Scope};
-use fluttering_runtime::dynamics::{simulate_with_losses, Losses, Options, Until};
-use fluttering_runtime::matrices::{AddedMass, ModalMatrices};
 use fluttering_runtime::small::channel::Channel;
+use fluttering_runtime::small::dynamics::{simulate_with_losses, Losses, Options, Until};
+use fluttering_runtime::small::matrices::{AddedMass, ModalMatrices};
+use fluttering_runtime::small::stability::{About, GrowthRates, Spectrum};
 use fluttering_runtime::small::stokes::Viscous;
-use fluttering_runtime::stability::{About, GrowthRates, Spectrum};
 use fluttering_runtime::{Chamber, Coefficients, Error, Excess, InitialVolume, Truncation};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};

@@ -14,7 +14,7 @@
 //!
 //! Data flows one way: validated parameters -> matrices or operators -> solvers -> derived
 //! quantities -> claims. The modules of [`small`] are also reachable at their former paths
-//! (`fluttering_runtime::stability`, `::dynamics`, ...), so code written against them keeps
+//! (`fluttering_runtime::small::stability`, `::dynamics`, ...), so code written against them keeps
 //! working.
 
 pub mod claims;
@@ -41,4 +41,3 @@ pub use fluttering_derive::{Coefficients, Truncation};
 /// The linear-algebra crate of the public API (matrices are `nalgebra::DMatrix`).
 pub use nalgebra;
 pub use params::{About, Chamber, Excess, InitialVolume, SMALL_AMPLITUDE_DELTA_LIMIT};
-pub use small::{convergence, dynamics, fields, matrices, moderate, stability, statics};

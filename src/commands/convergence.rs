@@ -2,7 +2,7 @@
 //! the effect of the paper's fluid-sum cut over lambda and L_y.
 
 use crate::output::{num, Format, Table};
-use fluttering_runtime::convergence::{dynamics_in_n, in_n, truncation_effect};
+use fluttering_runtime::small::convergence::{dynamics_in_n, in_n, truncation_effect};
 use fluttering_runtime::Error;
 
 #[derive(clap::Args, Debug)]
@@ -243,9 +243,9 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     #[derive(serde::Serialize)]
     struct Out<'a> {
         ly: f64,
-        convergence: &'a [fluttering_runtime::convergence::ConvergenceRow],
-        truncation_effect: &'a [fluttering_runtime::convergence::TruncationEffect],
-        dynamics: &'a [fluttering_runtime::convergence::DynamicsRow],
+        convergence: &'a [fluttering_runtime::small::convergence::ConvergenceRow],
+        truncation_effect: &'a [fluttering_runtime::small::convergence::TruncationEffect],
+        dynamics: &'a [fluttering_runtime::small::convergence::DynamicsRow],
     }
     crate::output::emit(
         format,

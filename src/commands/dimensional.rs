@@ -1,9 +1,9 @@
 //! `fluttering dimensional`: a physical chamber in SI units (sec. discussion).
 
 use crate::output::{num, render, Format, Table};
-use fluttering_runtime::dynamics::{simulate, Options};
-use fluttering_runtime::matrices::ModalMatrices;
-use fluttering_runtime::stability::{growth_rate, About, Spectrum};
+use fluttering_runtime::small::dynamics::{simulate, Options};
+use fluttering_runtime::small::matrices::ModalMatrices;
+use fluttering_runtime::small::stability::{growth_rate, About, Spectrum};
 use fluttering_runtime::units::{reynolds, Physical};
 use fluttering_runtime::{Chamber, Error, Excess, InitialVolume, Truncation};
 use serde::Serialize;
@@ -141,11 +141,11 @@ struct Output {
 fn lowest_pressure_at_peak(
     m: &ModalMatrices,
     delta: Excess,
-    summary: &fluttering_runtime::dynamics::Summary,
-    samples: &[fluttering_runtime::dynamics::Sample],
+    summary: &fluttering_runtime::small::dynamics::Summary,
+    samples: &[fluttering_runtime::small::dynamics::Sample],
 ) -> Result<f64, Error> {
-    use fluttering_runtime::dynamics::ModalSystem;
-    use fluttering_runtime::fields::{Flow, Side};
+    use fluttering_runtime::small::dynamics::ModalSystem;
+    use fluttering_runtime::small::fields::{Flow, Side};
     let at = summary.sample_at_peak(samples).ok_or(Error::NotReached {
         what: "simulation",
         event: "a sample at t_p",
@@ -227,8 +227,10 @@ pub fn run(a: &Args, format: Format) -> Result<String, Error> {
         a.viscosity,
     ) {
         (Some(length), Some(gap), Some(width), Some(mu)) => {
-            use fluttering_runtime::dynamics::{growth_rate_with_channel, simulate_with_channel};
             use fluttering_runtime::small::channel::{Channel, SlitChannel};
+            use fluttering_runtime::small::dynamics::{
+                growth_rate_with_channel, simulate_with_channel,
+            };
             let slit = SlitChannel {
                 length,
                 gap,
@@ -268,7 +270,7 @@ pub fn run(a: &Args, format: Format) -> Result<String, Error> {
     };
     let viscous = match a.viscosity {
         Some(mu) => {
-            use fluttering_runtime::dynamics::{simulate_with_losses, Losses};
+            use fluttering_runtime::small::dynamics::{simulate_with_losses, Losses};
             use fluttering_runtime::small::stokes::Viscous;
             // reynolds() checks the viscosity (finite, > 0).
             let _ = reynolds(&p, &s, mu)?;

@@ -2,7 +2,7 @@
 
 use crate::output::{num, render, Format, Table};
 use fluttering_derive::Exact;
-use fluttering_runtime::matrices::ModalMatrices;
+use fluttering_runtime::small::matrices::ModalMatrices;
 use fluttering_runtime::{Chamber, Coefficients, Error, Truncation};
 use serde::Serialize;
 

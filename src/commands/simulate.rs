@@ -3,9 +3,9 @@
 
 use super::{ModelFlags, Volume};
 use crate::output::{num, render, Format, Table};
-use fluttering_runtime::dynamics::{simulate_with_losses, Options, Sample, Summary, Until};
 use fluttering_runtime::finite::dynamics as finite;
-use fluttering_runtime::matrices::ModalMatrices;
+use fluttering_runtime::small::dynamics::{simulate_with_losses, Options, Sample, Summary, Until};
+use fluttering_runtime::small::matrices::ModalMatrices;
 use fluttering_runtime::small::stepper::Method;
 use fluttering_runtime::Error;
 use std::io::IsTerminal;

@@ -2,8 +2,8 @@
 
 use super::ModelFlags;
 use crate::output::{num, Format, Table};
-use fluttering_runtime::matrices::{AddedMass, ModalMatrices, Parity};
-use fluttering_runtime::stability::{compressibility, About, GrowthRates, Spectrum};
+use fluttering_runtime::small::matrices::{AddedMass, ModalMatrices, Parity};
+use fluttering_runtime::small::stability::{compressibility, About, GrowthRates, Spectrum};
 use fluttering_runtime::{Coefficients, Error, Excess};
 use serde::Serialize;
 use std::io::IsTerminal;
@@ -216,7 +216,7 @@ struct Output {
     /// The spectrum's certificate: the principal mode's backward error (`residual`), the
     /// largest over all modes, and the inertia count it was checked against.
     #[serde(flatten)]
-    certificate: fluttering_runtime::stability::Certificate,
+    certificate: fluttering_runtime::small::stability::Certificate,
     warnings: Vec<String>,
 }
 
@@ -250,13 +250,13 @@ pub fn run(args: &Args, format: Format) -> Result<String, Error> {
     let certificate = spectrum.certificate();
     let mut found = Vec::new();
     if certificate.max_residual.is_nan()
-        || certificate.max_residual > fluttering_runtime::stability::ERROR_BOUND
+        || certificate.max_residual > fluttering_runtime::small::stability::ERROR_BOUND
     {
         found.push(format!(
             "the largest eigenvalue error bound over all modes is {:e} (the principal mode's: {:e}): some modes are less accurate than {:e}",
             certificate.max_residual,
             certificate.residual,
-            fluttering_runtime::stability::ERROR_BOUND
+            fluttering_runtime::small::stability::ERROR_BOUND
         ));
     }
     let warnings: Vec<String> = warnings

@@ -2,7 +2,7 @@
 
 use super::Volume;
 use crate::output::{num, Format, Table};
-use fluttering_runtime::statics::{v_critical, Branch, StaticState};
+use fluttering_runtime::small::statics::{v_critical, Branch, StaticState};
 use fluttering_runtime::{Error, Truncation};
 use serde::Serialize;
 

@@ -5,15 +5,14 @@
 use super::plot::{
     self, Chart, FieldMap, Legend, Series, Style, BLUE_, GREEN_, GREY_, ORANGE_, PURPLE_, RED_,
 };
-use fluttering_runtime::convergence::converged_fluid_modes;
-use fluttering_runtime::dynamics::{simulate, Options, Sample, Until};
 use fluttering_runtime::finite;
-use fluttering_runtime::matrices::{AddedMass, ModalMatrices};
 use fluttering_runtime::sampling::logspace;
-use fluttering_runtime::stability::{self, compressibility, About, GrowthRates, Spectrum};
-use fluttering_runtime::{
-    fields, moderate, statics, Chamber, Coefficients, Error, Excess, InitialVolume, Truncation,
-};
+use fluttering_runtime::small::convergence::converged_fluid_modes;
+use fluttering_runtime::small::dynamics::{simulate, Options, Sample, Until};
+use fluttering_runtime::small::matrices::{AddedMass, ModalMatrices};
+use fluttering_runtime::small::stability::{self, compressibility, About, GrowthRates, Spectrum};
+use fluttering_runtime::small::{fields, moderate, statics};
+use fluttering_runtime::{Chamber, Coefficients, Error, Excess, InitialVolume, Truncation};
 use std::f64::consts::PI;
 
 /// One figure: file name (under docs/figures/), caption, SVG text.
@@ -733,7 +732,7 @@ fn sigma_first() -> Result<Vec<Figure>, Error> {
     let hat = principal(8, 0.1, About::First)?.amplitudes;
     let base_height = 2.0 * DELTA.sqrt() / PI;
     let hat_max = (0..=100)
-        .map(|i| fluttering_runtime::fields::sheet_height(&hat, i as f64 / 100.0).abs())
+        .map(|i| fluttering_runtime::small::fields::sheet_height(&hat, i as f64 / 100.0).abs())
         .fold(0.0, f64::max);
     let scale = 0.25 * base_height / hat_max;
     let shape = |sign: f64| -> Vec<(f64, f64)> {
@@ -741,7 +740,7 @@ fn sigma_first() -> Result<Vec<Figure>, Error> {
             .map(|i| {
                 let x = i as f64 / 100.0;
                 let y = base_height * (PI * x).sin()
-                    + sign * scale * fluttering_runtime::fields::sheet_height(&hat, x);
+                    + sign * scale * fluttering_runtime::small::fields::sheet_height(&hat, x);
                 (x, y)
             })
             .collect()
@@ -843,7 +842,10 @@ fn midpoint() -> Result<Vec<Figure>, Error> {
                     let y: Vec<(f64, f64)> = (0..=100)
                         .map(|i| {
                             let xx = i as f64 / 100.0;
-                            (xx, fluttering_runtime::fields::sheet_height(&x.a, xx))
+                            (
+                                xx,
+                                fluttering_runtime::small::fields::sheet_height(&x.a, xx),
+                            )
                         })
                         .collect();
                     Series::new(
@@ -1214,7 +1216,7 @@ fn sheet_pressure() -> Result<Figure, Error> {
     ))
 }
 
-/// The figures of docs/extensions.md (issue 17): not counterparts of the paper's figures, so
+/// The figures of docs/extensions.md: not counterparts of the paper's figures, so
 /// [`all`] does not list them and the figures page leaves them out.
 pub fn extension_figures() -> Result<Vec<Figure>, Error> {
     Ok(vec![
@@ -1228,7 +1230,7 @@ pub fn extension_figures() -> Result<Vec<Figure>, Error> {
 /// The dissipated fraction by t_p and the relative changes of sigma and t_p against eps
 /// (extension B), N = 4 (the runs in parallel).
 fn viscous_losses() -> Result<Figure, Error> {
-    use fluttering_runtime::dynamics::{simulate_with_losses, Losses};
+    use fluttering_runtime::small::dynamics::{simulate_with_losses, Losses};
     use fluttering_runtime::small::stokes::Viscous;
     use rayon::prelude::*;
     let epsilons = logspace(1e-4, 3e-2, 6);
@@ -1350,8 +1352,8 @@ fn viscous_validity() -> Result<Figure, Error> {
 
 /// sigma against lambda with a connecting channel, N = 8 (extension A).
 fn channel_sigma() -> Result<Figure, Error> {
-    use fluttering_runtime::dynamics::growth_rate_with_channel;
     use fluttering_runtime::small::channel::Channel;
+    use fluttering_runtime::small::dynamics::growth_rate_with_channel;
     let lambdas = logspace(1e-3, 1e3, 49);
     let cases = [
         ("paper (no channel)", 0.0, 0.0, Style::Solid, BLACK_),
@@ -1389,8 +1391,8 @@ fn channel_sigma() -> Result<Figure, Error> {
 
 /// t_p and |pbar(t_p)| against the inertance, relative to the paper's chamber (extension A).
 fn channel_peak() -> Result<Figure, Error> {
-    use fluttering_runtime::dynamics::simulate_with_channel;
     use fluttering_runtime::small::channel::Channel;
+    use fluttering_runtime::small::dynamics::simulate_with_channel;
     let iotas: Vec<f64> = (0..=20).map(|i| i as f64 * 0.5).collect();
     let mut series = Vec::new();
     for (lambda, color) in [(0.1, BLUE_), (10.0, RED_)] {

@@ -80,7 +80,15 @@ pub fn pages(
         ("extensions.md".into(), extensions_page(&report, extensions, cli)?),
         ("guide.md".into(), guide_page(cli)?),
         ("convergence.md".into(), format!("{HEADER}# Convergence in N and the fluid-sum cut\n\nOutput of `fluttering convergence --format md`.\n\nThe dynamics tables run each N to t_p with the integrator the cost model picks (`integrator` column; `runtime/src/small/stepper.rs`): DOP853 at small N, the 8th-order Gauss-Legendre collocation from N of about 24 to 64, whose step is set by the growth rate (682-702 steps at every N) rather than by the stiffest bending mode (DOP853 would take 45 549 steps at N = 64, lambda = 0.1, and about 16 times more at N = 256). Against DOP853 at the same N (N = 16..64, rtol 1e-12) the implicit runs differ by at most 2.1e-8 in t_p, 6.6e-8 in E_f(t_p) and 1.1e-5 in pbar(t_p) (relative): the last is the phase of the free oscillations of the modes with h omega >~ 1 (at N = 64, lambda = 0.1 the fluid-loaded modes at omega ~ 300-1600), which pbar weighs by omega^2 and the implicit step does not follow (2.2e-8 takes 16 times the steps), and it is below the change of pbar(t_p) from N = 32 to 64 at lambda = 0.01 and 0.1. t_p and the energies converge to 9 or 10 digits by N = 128; pbar(t_p) moves by 4e-4 (lambda = 0.01) and 2e-4 (lambda = 0.1) relative from N = 16 to 256 and by 5e-7 and 1e-8 from N = 128 to 256; at lambda = 100 its last changes (2e-6 from N = 64 to 256) are of the size of the implicit method's phase error, so there pbar(t_p) is converged to about 1e-5, not further.\n\n{}", computed.convergence?)),
-        ("SUMMARY.md".into(), "# Summary\n\n- [Guide](guide.md)\n- [Claims](claims.md)\n- [Equation labels](labels.md)\n- [Figures](figures.md)\n- [Matrices](matrices.md)\n- [Convergence](convergence.md)\n- [Proofs](proofs.md)\n- [Extensions](extensions.md)\n- [Derivations](derivations.md)\n".into()),
+        ("SUMMARY.md".into(), "# Summary\n\n- [Guide](guide.md)\n- [Claims](claims.md)\n- [Equation labels](labels.md)\n- [Figures](figures.md)\n- [Matrices](matrices.md)\n- [Convergence](convergence.md)\n- [Proofs](proofs.md)\n- [Extensions](extensions.md)\n- [Derivations](derivations.md)\n- [Methods](method/README.md)\n  - [The small-amplitude model](method/small-amplitude.md)\n  - [The finite-amplitude model](method/finite-amplitude.md)\n  - [The nonlinear dynamics](method/nonlinear-dynamics.md)\n  - [The channel and the Stokes layers](method/extensions.md)\n  - [Claims and verdicts](method/claims-and-verdicts.md)\n".into()),
+        // The method pages, written by hand (templates/method/): how each model is computed
+        // and checked, the pages code comments cite.
+        ("method/README.md".into(), include_str!("templates/method/README.md").into()),
+        ("method/small-amplitude.md".into(), include_str!("templates/method/small-amplitude.md").into()),
+        ("method/finite-amplitude.md".into(), include_str!("templates/method/finite-amplitude.md").into()),
+        ("method/nonlinear-dynamics.md".into(), include_str!("templates/method/nonlinear-dynamics.md").into()),
+        ("method/extensions.md".into(), include_str!("templates/method/extensions.md").into()),
+        ("method/claims-and-verdicts.md".into(), include_str!("templates/method/claims-and-verdicts.md").into()),
         ("book.toml".into(), include_str!("templates/book.toml").into()),
     ])
 }
@@ -221,8 +229,8 @@ fn departure_section() -> Result<String, fluttering_runtime::Error> {
 fn finite_lin_section() -> Result<String, fluttering_runtime::Error> {
     use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
     use fluttering_runtime::finite::statics::{Elastica, DEFAULT_DEGREE};
-    use fluttering_runtime::matrices::ModalMatrices;
-    use fluttering_runtime::stability::{self as st, About, Spectrum};
+    use fluttering_runtime::small::matrices::ModalMatrices;
+    use fluttering_runtime::small::stability::{self as st, About, Spectrum};
     use fluttering_runtime::{Chamber, Excess, Truncation};
     const LY: f64 = 2.0;
     let deltas = [0.001, 0.01, 0.1];
@@ -443,7 +451,7 @@ fn labels_page(registry: &[claims::Claim], report: &claims::Report) -> String {
     s
 }
 
-/// docs/extensions.md (issue 17): the template's equations, a computed table of growth rates
+/// docs/extensions.md: the template's equations, a computed table of growth rates
 /// with a channel, the DIS claims' checks from the report, and the extension figures.
 fn extensions_page(
     report: &claims::Report,
@@ -451,9 +459,9 @@ fn extensions_page(
     cli: Cli,
 ) -> Result<String, String> {
     let e = |e: fluttering_runtime::Error| e.to_string();
-    use fluttering_runtime::dynamics::growth_rate_with_channel;
-    use fluttering_runtime::matrices::ModalMatrices;
     use fluttering_runtime::small::channel::{growth_rate_n2, Channel};
+    use fluttering_runtime::small::dynamics::growth_rate_with_channel;
+    use fluttering_runtime::small::matrices::ModalMatrices;
     use fluttering_runtime::{Chamber, Truncation};
     let mut table = String::from("sigma about the second mode, L_y = 2: the N = 2 closed form (A.5), the quadratic eigenproblem at N = 2 and at N = 8 (M = N - 1).\n\n| lambda | iota | r | (A.5) | N = 2 | N = 8 | N = 8, no channel |\n| --- | --- | --- | --- | --- | --- | --- |\n");
     for lambda in [0.01, 0.1, 1.0, 10.0] {
@@ -620,7 +628,7 @@ fn latex_matrix(
     )
 }
 
-/// The characteristic polynomials of the projected pencils at N = 3 and 4 (issue 19).
+/// The characteristic polynomials of the projected pencils at N = 3 and 4.
 fn characteristic_section() -> String {
     use fluttering_derive::proofs::characteristic;
     let mut s = String::from("\n## Characteristic polynomials of the projected pencils\n\nAbout a pure buckling mode k the constraint's tangent space is spanned by the other coordinate vectors, so the projected pencil is $K + sT$ with row and column k deleted, $K = V - \\pi^2k^2C$; its determinant, with $x = s = \\sigma^2 = -\\mu$ and $\\tau_m = \\tanh(\\pi mL_y/2)$, from `fluttering_derive::proofs::characteristic` (M = N - 1). It factors by parity.\n\n");
@@ -635,7 +643,7 @@ fn characteristic_section() -> String {
     s
 }
 
-/// docs/proofs.md: every symbolic proof with its certificate (issue 19).
+/// docs/proofs.md: every symbolic proof with its certificate.
 fn proofs_page(report: &claims::Report) -> String {
     use fluttering_derive::proofs::{proofs, COMPLETE};
     let mut s = String::from(HEADER);

@@ -92,7 +92,7 @@ pub fn register_font() {
 
 /// The drawing scale: plotters' SVG backend writes whole-pixel coordinates, so the charts are
 /// drawn on a canvas S times larger and shown at the nominal size through the SVG's viewBox
-/// (curves without stair-steps, issue 15); every pixel size below is multiplied by S.
+/// (curves without stair-steps); every pixel size below is multiplied by S.
 const S: u32 = 3;
 
 fn px(v: i32) -> i32 {

@@ -1,5 +1,5 @@
 //! DIS: the Discussion's caveats (sec. discussion) as computed statements, with the extension
-//! models of `small/channel.rs` and `small/damped.rs` (issue 17, part C).
+//! models of `small/channel.rs` and `small/damped.rs`.
 //!
 //! The paper anticipates, without computing it, that "a narrow transition channel will slow
 //! down the dynamics and decrease the growth rate" and that "if the pressure drop in the

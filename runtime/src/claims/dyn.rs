@@ -129,7 +129,7 @@ fn dyn2(case: &Case) -> Result<Vec<Entry>, Error> {
 }
 
 /// DYN-11: the limits $\delta_1$ and $\delta_2$ of eq. energies-Ek-Ef, each along a sequence of
-/// $\lambda$ approaching its limit (issue 12: an asymptotic claim is tested in its limit, at
+/// $\lambda$ approaching its limit (an asymptotic claim is tested in its limit, at
 /// the N = 2 the formula is written for, with the paper's L_y = 2 and Delta = 0.01). The
 /// runs start at v_du(0) = 10^-3 v_cr so that the O(v_du(0)^2) departure of the
 /// simulation from the t_p approximations (10^-4 at 10^-2 v_cr, see DYN-2) stays below the

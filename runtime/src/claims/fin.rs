@@ -9,7 +9,8 @@ use crate::finite::stability::{rayleigh_ritz, Kinematics, Resolution};
 use crate::small::dynamics::{Summary, Until};
 use crate::small::matrices::ModalMatrices;
 use crate::small::stability::About;
-use crate::{moderate as closed, statics, Chamber, Error, Excess, InitialVolume, Truncation};
+use crate::small::{moderate as closed, statics};
+use crate::{Chamber, Error, Excess, InitialVolume, Truncation};
 use std::f64::consts::PI;
 
 const DELTAS: [f64; 4] = [0.001, 0.01, 0.05, 0.1];

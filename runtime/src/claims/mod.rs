@@ -1,4 +1,4 @@
-//! The claims registry: every closed form of the paper (../shared/CLAIMS.md) against an
+//! The claims registry: every closed form of the paper (`docs/method/claims-and-verdicts.md`) against an
 //! independent numerical route, with a verdict under rules fixed before measuring.
 //!
 //! Each claim is a [`Claim`]: an id, the equation labels, a statement, and a function that for
@@ -594,7 +594,7 @@ pub fn custom(
     }
 }
 
-/// Every claim of ../shared/CLAIMS.md, in order.
+/// Every claim of the registry (`docs/method/claims-and-verdicts.md#claim-families`), in order.
 pub fn registry() -> Vec<Claim> {
     let mut all = Vec::new();
     all.extend(mat::claims());

@@ -1,4 +1,4 @@
-//! The fluid added-mass operator on a fixed curved sheet (FINITE-METHOD §3): normal velocity
+//! The fluid added-mass operator on a fixed curved sheet (`docs/method/finite-amplitude.md#the-fluid-operator`): normal velocity
 //! $u_n(s)$ on the sheet $\mapsto$ potential jump $\mu = \phi_u - \phi_d$, by the first-kind
 //! log-kernel boundary integral equation for the vortex-sheet strength $\gamma = \mu'$ with the
 //! walled ($x = 0$, $x = L_x$), $y$-periodic Green's function and Dirichlet wall images,

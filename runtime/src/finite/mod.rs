@@ -1,11 +1,12 @@
-//! The finite-amplitude model (the paper's eqs. continuity-benoulli to bc-sheet), following
-//! ../shared/FINITE-METHOD.md: the finite-Δ statics (§2), the boundary-integral fluid operator
-//! (§3) and linear stability by Rayleigh–Ritz and in strong form (§4).
+//! The finite-amplitude model (the paper's eqs. continuity-benoulli to bc-sheet), as
+//! `docs/method/finite-amplitude.md` describes it: the finite-Δ statics (#static-base-states),
+//! the boundary-integral fluid operator (#the-fluid-operator) and linear stability by
+//! Rayleigh–Ritz and in strong form (#linear-stability).
 //!
 //! ```
 //! use fluttering_runtime::finite::stability::{rayleigh_ritz, Kinematics, Resolution};
 //! use fluttering_runtime::finite::statics::{Elastica, ExactElastica};
-//! use fluttering_runtime::stability::About;
+//! use fluttering_runtime::small::stability::About;
 //! use fluttering_runtime::{Chamber, Excess};
 //! let d = Excess::new(0.1)?;
 //! // The buckled elastica against the exact elliptic-integral one.

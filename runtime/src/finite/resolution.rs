@@ -18,7 +18,7 @@ pub struct Resolution {
 
 impl Resolution {
     /// The stability solves' default: 32 modes, 160 panels, degree 64 (Rayleigh–Ritz and the
-    /// strong form agree there to 2e-11..5e-9, FINITE-METHOD §8).
+    /// strong form agree there to 2e-11..5e-9, `docs/method/finite-amplitude.md#resolution`).
     pub const STABILITY: Resolution = Resolution {
         modes: 32,
         panels: 160,
@@ -44,7 +44,7 @@ impl Resolution {
 
     /// For a stability solve: a typed error unless `modes` is in 4..=128, `panels` in
     /// max(16, 4 modes)..=2048 (the dense BIE is O(n^2) in memory; below 4 panels per mode the
-    /// discrete added mass loses definiteness, FINITE-METHOD §8.6) and `grid` in 8..=256.
+    /// discrete added mass loses definiteness, `docs/method/finite-amplitude.md#pitfalls`, item 6) and `grid` in 8..=256.
     pub fn check_stability(self) -> Result<Resolution, Error> {
         within("modes", self.modes, 4, 128)?;
         within("fluid panels", self.panels, 16.max(4 * self.modes), 2048)?;

@@ -1,4 +1,4 @@
-//! Linear stability at finite Δ by Rayleigh–Ritz (FINITE-METHOD §4b): about a buckled elastica
+//! Linear stability at finite Δ by Rayleigh–Ritz (`docs/method/finite-amplitude.md#rayleigh-ritz`): about a buckled elastica
 //! $\theta_0$ with $\mathbf F = (F_x, 0)$, perturbations $\hat\theta = \sum_k c_k\cos(k\pi s)$ (natural
 //! hinged conditions built in) solve $K c = \mu\,(M_s + M_f/\lambda)\,c$, $\mu = -\sigma^2$, on the
 //! null space of the end conditions $\hat x(1) = \hat y(1) = 0$:
@@ -15,7 +15,7 @@
 //!
 //! ```
 //! use fluttering_runtime::finite::stability::{FiniteProblem, Kinematics, Resolution};
-//! use fluttering_runtime::stability::About;
+//! use fluttering_runtime::small::stability::About;
 //! use fluttering_runtime::Excess;
 //! // Assembled once per (Delta, L_y); each lambda is then one small eigen-solve.
 //! let p = FiniteProblem::new(Excess::new(0.1)?, 2.0, About::First, Resolution::STABILITY, Kinematics::Consistent)?;
@@ -282,7 +282,7 @@ impl FiniteProblem {
     /// at this `lambda`) at `points` in the chamber, off the sheet, with the convention of
     /// [`crate::small::fields::grid`]: $\phi$, $u$, $v$ per unit $\sigma$ ($u_n = \hat\eta$), and
     /// $p = -(\sigma^2/\lambda)[\phi - \phi(\mathbf x_{ref})]$ with the reference point
-    /// $((1 - \Delta)/2, -L_y/2)$ of FINITE-METHOD §1 (the potential's constant is arbitrary
+    /// $((1 - \Delta)/2, -L_y/2)$ of `docs/method/finite-amplitude.md#model-and-conventions` (the potential's constant is arbitrary
     /// here, unlike the small-amplitude Fourier solution). Accurate a few panel lengths away from
     /// the sheet; closer, the nodes' quadrature of the double layer is not.
     pub fn fields(

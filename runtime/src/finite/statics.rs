@@ -1,5 +1,5 @@
 //! Finite-Δ statics: the inextensible hinged elastica between $x = 0$ and $x = 1 - \Delta$
-//! under a uniform pressure difference $p_{ud}$ (FINITE-METHOD §2, §7), by Chebyshev collocation
+//! under a uniform pressure difference $p_{ud}$ (`docs/method/finite-amplitude.md#static-base-states`), by Chebyshev collocation
 //! and Newton's method with the analytic Jacobian.
 //!
 //! With $\mathbf F(s) = (F_{0x} + p\,y,\; F_{0y} - p\,x)$ (from $\mathbf F' = -p_{ud}\mathbf n$), the
@@ -24,7 +24,7 @@ use crate::Error;
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
 
-/// Default collocation degree (FINITE-METHOD: 48–64 converge to 1e-12).
+/// Default collocation degree (48–64 converge to 1e-12: `docs/method/finite-amplitude.md#static-base-states`).
 pub const DEFAULT_DEGREE: usize = 64;
 /// Newton iterations at most.
 pub const MAX_NEWTON: usize = 60;
@@ -423,7 +423,7 @@ mod tests {
 
     #[test]
     fn small_delta_approaches_the_small_amplitude_shape_linearly() {
-        // max |y - y_small| / A ~ 0.31 Delta (FINITE-METHOD sec. 2): the ratio at two Deltas.
+        // max |y - y_small| / A ~ 0.31 Delta (`docs/method/finite-amplitude.md#static-base-states`): the ratio at two Deltas.
         let dev = |d: f64| {
             let e = Elastica::mode(Excess::new(d).unwrap(), 1, 64).unwrap();
             let a = 2.0 * d.sqrt() / PI;

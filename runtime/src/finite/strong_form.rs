@@ -1,4 +1,4 @@
-//! Linear stability at finite Δ in strong form (FINITE-METHOD §4a, the paper's appendix
+//! Linear stability at finite Δ in strong form (`docs/method/finite-amplitude.md#strong-form`, the paper's appendix
 //! LS-finite-Delta with the consistent kinematic condition): the second, independent sheet
 //! discretization, by Chebyshev collocation of $\hat\theta$, checked against the Rayleigh–Ritz
 //! solve of [`super::stability`].
@@ -22,7 +22,7 @@
 //! ```
 //! use fluttering_runtime::finite::stability::Resolution;
 //! use fluttering_runtime::finite::strong_form::strong_form;
-//! use fluttering_runtime::stability::About;
+//! use fluttering_runtime::small::stability::About;
 //! use fluttering_runtime::{Chamber, Excess};
 //! let s = strong_form(Excess::new(0.1)?, Chamber::new(0.1, 2.0)?, About::Second, 48, Resolution::STABILITY)?;
 //! assert!((s.rate - 4.72935714872).abs() < 1e-9);

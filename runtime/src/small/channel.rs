@@ -1,5 +1,5 @@
 //! A connecting channel between the two halves (the Discussion's first caveat), as a lumped
-//! element: the method of `shared/EXTENSIONS-METHOD.md`, part A.
+//! element: the method of `docs/method/extensions.md#part-a-a-connecting-channel`.
 //!
 //! Fluid leaves the upper half uniformly through $y = L_y/2$, passes a one-dimensional channel
 //! and re-enters the lower half through $y = -L_y/2$; the paper's periodic condition is the
@@ -20,7 +20,7 @@
 //! ```
 //! use fluttering_runtime::small::channel::{growth_rate_n2, Channel};
 //! // No channel: the paper's eq. growth-rate-2nd-app.
-//! let paper = fluttering_runtime::stability::growth_rate_n2(0.1, 2.0);
+//! let paper = fluttering_runtime::small::stability::growth_rate_n2(0.1, 2.0);
 //! assert!((growth_rate_n2(0.1, 2.0, Channel::none()) - paper).abs() < 1e-15);
 //! // A resistance lowers the growth rate.
 //! let slow = growth_rate_n2(0.1, 2.0, Channel::new(0.0, 5.0, 0.0)?);

@@ -6,7 +6,7 @@
 //! [`crate::Truncation`]'s largest M).
 //!
 //! ```
-//! let r = fluttering_runtime::convergence::rates(8, 7, 0.1, 2.0)?;
+//! let r = fluttering_runtime::small::convergence::rates(8, 7, 0.1, 2.0)?;
 //! assert!((r.sigma - 4.0607523).abs() < 1e-6);
 //! # Ok::<(), fluttering_runtime::Error>(())
 //! ```

@@ -1,5 +1,5 @@
 //! Linear stability with dissipation: the quadratic eigenproblem of a Rayleigh damping
-//! (a connecting channel's resistance, `shared/EXTENSIONS-METHOD.md` A4) and the quartic one
+//! (a connecting channel's resistance, `docs/method/extensions.md#a4-linear-stability-with-damping`) and the quartic one
 //! of Stokes layers (B6).
 //!
 //! About a base state $A_0$ ($F_0 = \pi^2$ or $4\pi^2$), $A = A_0 + xe^{st}$,

@@ -28,8 +28,8 @@
 //! * the first maximum of $y(1/2, t)$ with $y(1/2, t) > y(1/2, 0)$.
 //!
 //! ```
-//! use fluttering_runtime::dynamics::{simulate, Options};
-//! use fluttering_runtime::matrices::ModalMatrices;
+//! use fluttering_runtime::small::dynamics::{simulate, Options};
+//! use fluttering_runtime::small::matrices::ModalMatrices;
 //! use fluttering_runtime::{Chamber, Excess, InitialVolume, Truncation};
 //! let m = ModalMatrices::new(Truncation::new(2)?, Chamber::new(100.0, 2.0)?);
 //! let v0 = InitialVolume::from_ratio(Excess::new(0.01)?, 0.01)?;

@@ -13,7 +13,7 @@
 //! $L_y$ and $M$ work.
 //!
 //! ```
-//! use fluttering_runtime::fields::{Flow, Side};
+//! use fluttering_runtime::small::fields::{Flow, Side};
 //! use fluttering_runtime::{Coefficients, Truncation};
 //! let c = Coefficients::new(Truncation::new(4)?);
 //! let flow = Flow::new(&c, 2.0, &[1.0, 0.0, 0.0, 0.0]);

@@ -6,7 +6,7 @@
 //! depend on $\lambda$, so a sweep in $\lambda$ builds it once per $L_y$.
 //!
 //! ```
-//! use fluttering_runtime::{matrices::ModalMatrices, Chamber, Truncation};
+//! use fluttering_runtime::{small::matrices::ModalMatrices, Chamber, Truncation};
 //! let m = ModalMatrices::new(Truncation::new(2)?, Chamber::new(100.0, 2.0)?);
 //! // N = 2: T_11 = 1/4 + 2 L_y/(pi^2 lambda), the added mass of growth-rate-2nd-app.
 //! let t11 = 0.25 + 2.0 * 2.0 / (std::f64::consts::PI.powi(2) * 100.0);

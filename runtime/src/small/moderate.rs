@@ -2,7 +2,7 @@
 //! energies and pressure at the peak time, the peak-time integral and its logarithmic law.
 //!
 //! ```
-//! use fluttering_runtime::moderate::{derived_peak_constant, discussion_peak_constant};
+//! use fluttering_runtime::small::moderate::{derived_peak_constant, discussion_peak_constant};
 //! assert!((derived_peak_constant() - 1.8912436).abs() < 1e-6);
 //! assert!((discussion_peak_constant() - 2.0).abs() < 1e-14);
 //! ```

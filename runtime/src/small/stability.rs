@@ -15,8 +15,8 @@
 //! growth rate skip blocks that cannot be unstable ([`growth_rate`]).
 //!
 //! ```
-//! use fluttering_runtime::matrices::ModalMatrices;
-//! use fluttering_runtime::stability::{growth_rate, growth_rate_n2, About, Spectrum};
+//! use fluttering_runtime::small::matrices::ModalMatrices;
+//! use fluttering_runtime::small::stability::{growth_rate, growth_rate_n2, About, Spectrum};
 //! use fluttering_runtime::{Chamber, Excess, Truncation};
 //! let m = ModalMatrices::new(Truncation::new(2)?, Chamber::new(0.1, 2.0)?);
 //! assert!((growth_rate(&m)? - growth_rate_n2(0.1, 2.0)).abs() < 1e-12);

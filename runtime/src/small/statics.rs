@@ -24,7 +24,7 @@
 //! integrate by parts (hinged ends), then use the constraint and $\int y = v_{du}/2$.
 //!
 //! ```
-//! use fluttering_runtime::statics::{Branch, StaticState};
+//! use fluttering_runtime::small::statics::{Branch, StaticState};
 //! use fluttering_runtime::{Excess, InitialVolume};
 //! let v0 = InitialVolume::from_ratio(Excess::new(0.01)?, 0.5)?;
 //! let s = StaticState::solve(v0)?;

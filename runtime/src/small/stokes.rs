@@ -1,5 +1,5 @@
 //! Viscous losses to first order: Stokes layers on the no-slip boundaries (the Discussion's
-//! second caveat), the method of `shared/EXTENSIONS-METHOD.md`, part B.
+//! second caveat), the method of `docs/method/extensions.md#part-b-stokes-layers-to-first-order`.
 //!
 //! With $\varepsilon = Re_*^{-1/2} = (\nu t_\star)^{1/2}/L$, a thin laminar Stokes layer on every
 //! no-slip boundary (both faces of the sheet, the side walls $x = 0, 1$, optionally the front

@@ -14,7 +14,7 @@ impl Model {
     /// $Kq + G^T\Lambda + p_{ud}\nabla_qA = 0$, $g = 0$, $2A = v_0$ with $A = \int y\cos\theta$,
     /// by Newton (difference Jacobian; no fluid enters) from the cosine projection of `start`
     /// (a Chebyshev elastica): a projected Chebyshev shape is not an equilibrium of the
-    /// truncated model (NONLINEAR-METHOD §5.2). Returns $q$ and $p_{ud}$.
+    /// truncated model (`docs/method/nonlinear-dynamics.md#initial-state`). Returns $q$ and $p_{ud}$.
     pub fn equilibrium(&self, start: &Elastica, v0: f64) -> Result<(DVector<f64>, f64), Error> {
         let nb = self.nb;
         let theta =
@@ -101,7 +101,7 @@ impl Model {
     /// The spectrum of the stepper's own linearization about the equilibrium `q0` (at rest):
     /// central differences of $\ddot q$ along an orthonormal basis $Z$ of the constraints'
     /// tangent space (perturbations off it give spurious zero eigenvalues,
-    /// NONLINEAR-METHOD §5.3), the eigenvalues of $Z^T\partial\ddot q/\partial q\,Z$ ascending
+    /// `docs/method/nonlinear-dynamics.md#pitfalls`, item 3), the eigenvalues of $Z^T\partial\ddot q/\partial q\,Z$ ascending
     /// ($\sigma^2 > 0$ for growth, $-\omega^2$ for oscillation).
     pub fn linearized_spectrum(&self, q0: &DVector<f64>) -> Result<Vec<f64>, Error> {
         let (_, gm) = self.constraints(q0);

@@ -1,5 +1,5 @@
 //! The fully nonlinear dynamics at finite Δ (the paper's eqs. continuity-benoulli to bc-sheet,
-//! energy eq. energy-tot) by the Lagrangian route of ../shared/NONLINEAR-METHOD.md.
+//! energy eq. energy-tot) by the Lagrangian route of `docs/method/nonlinear-dynamics.md`.
 //!
 //! The sheet angle is $\theta = \sum_{k<N_b} q_k\cos(k\pi s)$ (moment-free ends built in) and the
 //! sheet $\mathbf x = \int_0^s(\cos\theta, \sin\theta)$ on a Chebyshev grid. With

@@ -13,7 +13,7 @@ use crate::{Chamber, Error, Excess};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
 
-/// Grading order of the fluid panels (FINITE-METHOD §3).
+/// Grading order of the fluid panels (`docs/method/finite-amplitude.md#discretization`).
 const GRADING: f64 = 6.0;
 
 /// The shape quantities of one $q$ on the grid.
