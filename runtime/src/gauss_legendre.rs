@@ -687,10 +687,17 @@ impl GaussLegendre {
         let mut fq = vec![0.0; s * n];
         let mut r = vec![0.0; s * n];
         let mut previous = f64::INFINITY;
-        let scale =
-            p.q.iter()
-                .fold(0.0f64, |m, x| m.max(x.abs()))
-                .max(f64::MIN_POSITIVE);
+        // The size of the state the tolerance is relative to: the position's; at a position of
+        // exactly zero (a start at rest position with a velocity) the step's displacement, which
+        // the stage increments are measured against (with MIN_POSITIVE there, no step from
+        // q = 0 converged: found by the integrator harness).
+        let q_size = p.q.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let scale = if q_size > 0.0 {
+            q_size
+        } else {
+            h * p.v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+        }
+        .max(f64::MIN_POSITIVE);
         let aa = &self.tab.aa;
         for it in 0..MAX_ITERATIONS {
             self.stages(h, p, z, &mut q, &mut v);

@@ -198,8 +198,9 @@ pub struct Summary {
 }
 
 impl Summary {
-    /// A run at growth rate `sigma` that has reached nothing yet.
-    pub(crate) fn new(sigma: f64) -> Summary {
+    /// A run at growth rate `sigma` that has reached nothing yet (a new model starts its
+    /// summary here and hands it to [`drive`]).
+    pub fn new(sigma: f64) -> Summary {
         Summary {
             sigma,
             t_peak: None,
@@ -356,6 +357,133 @@ pub fn in_time_order<T>(events: &mut [T], key: impl Fn(&T) -> (f64, Event)) {
         a.0.total_cmp(&b.0)
             .then_with(|| (a.1 == Event::FirstMax).cmp(&(b.1 == Event::FirstMax)))
     });
+}
+
+/// An event located inside the pending step of an [`Integration`], with what the detector
+/// reads there and the model's own state at it.
+pub struct Located<S> {
+    /// Its time.
+    pub t: f64,
+    /// Which event.
+    pub event: Event,
+    /// $E^p_{sh}$ there.
+    pub potential: f64,
+    /// $y(1/2)$ there.
+    pub midpoint: f64,
+    /// The model's state there.
+    pub state: S,
+}
+
+/// One model's time integration as the run driver [`drive`] sees it: a step that stays
+/// pending until it is accepted, the event rates at both of its ends, event location inside it,
+/// and what the model records at an event and at an accepted step. A new model (or a new
+/// integrator of an existing one) implements this and runs under the same loop, stop rules and
+/// event detector as the others.
+pub trait Integration {
+    /// The state an event is located at.
+    type State;
+    /// The integrator's name, for errors.
+    fn name(&self) -> &'static str;
+    /// The time of the accepted state.
+    fn time(&self) -> f64;
+    /// Whether the accepted state has reached the bound `t_end` (a fixed-step integrator may
+    /// count a time within round-off of it).
+    fn reached(&self, t_end: f64) -> bool {
+        self.time() >= t_end
+    }
+    /// Accepted steps so far.
+    fn steps(&self) -> usize;
+    /// Take one step towards `t_end` (never past it) and update the drifts in `summary`; the
+    /// step's end stays pending until [`Integration::accept`].
+    fn step(&mut self, t_end: f64, summary: &mut Summary) -> Result<(), Error>;
+    /// The event rates at the accepted state and at the pending step's end.
+    fn rates(&self) -> (Rates, Rates);
+    /// Locate `event`, whose rate changes sign in the pending step.
+    fn locate(&mut self, event: Event) -> Result<Located<Self::State>, Error>;
+    /// Record a counted event in `summary` (and a sample with `record`); `stops`: the run ends
+    /// at it.
+    fn observe(
+        &mut self,
+        at: Located<Self::State>,
+        stops: bool,
+        record: bool,
+        summary: &mut Summary,
+        samples: &mut Vec<Sample>,
+    ) -> Result<(), Error>;
+    /// Accept the pending step: project it onto the constraints, record its samples.
+    fn accept(&mut self, record: bool, samples: &mut Vec<Sample>) -> Result<(), Error>;
+}
+
+/// When the driver stops: the rule, the time within which it must be met ([`stop_time`]), the
+/// bound on steps, and whether samples are recorded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stop {
+    /// The rule.
+    pub until: Until,
+    /// The bounded time.
+    pub bound: f64,
+    /// Record samples at the steps and events.
+    pub record: bool,
+    /// The bound on accepted steps.
+    pub max_steps: usize,
+}
+
+/// The one run loop of every model: step, detect and locate the events of the step in time
+/// order, stop at the one the rule asks for, else accept the step; calls `progress(t, bound)`
+/// after every accepted step. `summary` and `samples` are filled in place (the model's
+/// integrator fills in its counts afterwards).
+pub fn drive<I: Integration>(
+    model: &mut I,
+    stop: Stop,
+    detector: EventDetector,
+    summary: &mut Summary,
+    samples: &mut Vec<Sample>,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<(), Error> {
+    loop {
+        if model.steps() >= stop.max_steps {
+            return Err(Error::TooManySteps {
+                what: model.name(),
+                steps: stop.max_steps,
+                t: model.time(),
+            });
+        }
+        if model.reached(stop.bound) {
+            match stop.until.awaited(summary) {
+                None => break,
+                Some(event) => {
+                    return Err(Error::NeverPeaks {
+                        event,
+                        t_end: stop.bound,
+                    })
+                }
+            }
+        }
+        model.step(stop.bound, summary)?;
+        let (r0, r1) = model.rates();
+        let mut events = Vec::new();
+        for event in detector.bracketed(summary, r0, r1) {
+            let at = model.locate(event)?;
+            if detector.counts(event, at.potential, at.midpoint) {
+                events.push(at);
+            }
+        }
+        in_time_order(&mut events, |e| (e.t, e.event));
+        for at in events {
+            let stops = stop.until.stops_at(summary, at.event);
+            let t = at.t;
+            model.observe(at, stops, stop.record, summary, samples)?;
+            if stops {
+                summary.t_end = t;
+                return Ok(());
+            }
+        }
+        model.accept(stop.record, samples)?;
+        summary.t_end = model.time();
+        progress(model.time(), stop.bound);
+    }
+    summary.t_end = model.time();
+    Ok(())
 }
 
 #[cfg(test)]

@@ -673,7 +673,6 @@ pub fn simulate_with_losses(
     options: Options,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<(Summary, Vec<Sample>), Error> {
-    let channel = losses.channel;
     let delta = v0.delta();
     let mut model = ModalSystem::with_losses(m, delta, losses)?;
     let n = model.sheet_modes();
@@ -693,18 +692,6 @@ pub fn simulate_with_losses(
     let mut y = vec![0.0; len];
     y[..n].copy_from_slice(&a0);
     let e0 = model.energies(&y[..n], &y[n..2 * n]).total;
-    // The budget: E + W_r + W_k + W_v (the works follow A, A' with any dissipation).
-    let works = |y: &[f64]| -> f64 {
-        if losses.dissipates() {
-            y[2 * n..2 * n + 3].iter().sum()
-        } else {
-            0.0
-        }
-    };
-    let budget = |model: &ModalSystem, y: &[f64]| {
-        let e = model.energies(&y[..n], &y[n..2 * n]).total;
-        e + works(y)
-    };
     let detector = EventDetector::new(e0, model.midpoint(&y[..n]), delta.get());
     if !losses.viscous.is_none() {
         history.push((0.0, model.state_acceleration(&y)));
@@ -721,7 +708,7 @@ pub fn simulate_with_losses(
             crate::gauss_legendre::SecondOrder::stiffness(&mut model, &y[..n], &y[n..2 * n]);
         stepper::choose(options.method, &blocks, sigma, options.rtol)
     };
-    let mut solver = Stepper::new(
+    let solver = Stepper::new(
         method,
         &mut model,
         &y,
@@ -731,31 +718,6 @@ pub fn simulate_with_losses(
         sigma,
     )?;
 
-    let mut samples = Vec::new();
-    let record = |model: &mut ModalSystem, t: f64, y: &[f64], out: &mut Vec<Sample>| {
-        model.set_memory(y);
-        let (a, da) = y[..2 * n].split_at(n);
-        let fx = model.fx(a, da);
-        let (p_bar, v_du) = model.pressure_and_volume(a, da);
-        out.push(Sample {
-            t,
-            a: a.to_vec(),
-            da: da.to_vec(),
-            fx,
-            energies: model.energies(a, da),
-            p_bar,
-            v_du,
-            y_mid: model.midpoint(a),
-        });
-    };
-    if options.record {
-        record(&mut model, 0.0, &y, &mut samples);
-    }
-    let rates = |model: &ModalSystem, s: &[f64]| Rates {
-        potential: model.potential_rate(&s[..n], &s[n..2 * n]),
-        midpoint: model.midpoint_rate(&s[n..2 * n]),
-    };
-    let mut summary = Summary::new(sigma);
     if let Some(dt) = options.sample_dt {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(Error::out_of_range(
@@ -765,126 +727,244 @@ pub fn simulate_with_losses(
             ));
         }
     }
-    let mut next_sample: u64 = 1;
-    let mut start = y.clone();
-    let mut buf = vec![0.0; len];
-    let mut done = false;
-    while !done {
-        if solver.x() >= t_end {
-            match options.until.awaited(&summary) {
-                None => break,
-                Some(event) => return Err(Error::NeverPeaks { event, t_end }),
-            }
-        }
-        solver.step(&mut model, t_end, options.max_steps)?;
-        progress(solver.x(), t_end);
-        let end = solver.y();
-        // Drifts, before projection.
-        let e = budget(&model, &end);
-        summary.energy_drift = summary.energy_drift.max(((e - e0) / e0).abs());
-        let cd = ((model.constraint(&end[..n]) - delta.get()) / delta.get()).abs();
-        summary.constraint_drift = summary.constraint_drift.max(cd);
-
-        let mut events: Vec<(f64, Event, Vec<f64>)> = Vec::new();
-        for event in detector.bracketed(&summary, rates(&model, &start), rates(&model, &end)) {
-            let (t, state) =
-                solver.event(&mut model, len, |m, s| stepper::event_rate(event, m, s))?;
-            let potential = model
-                .energies(&state[..n], &state[n..2 * n])
-                .sheet_potential;
-            if detector.counts(event, potential, model.midpoint(&state[..n])) {
-                events.push((t, event, state));
-            }
-        }
-        run::in_time_order(&mut events, |e| (e.0, e.1));
-        // Dense samples at k sample_dt up to `upto` (inclusive), from the step's interpolant.
-        let mut flush = |solver: &mut Stepper,
-                         model: &mut ModalSystem,
-                         upto: f64,
-                         samples: &mut Vec<Sample>|
-         -> Result<(), Error> {
-            let Some(dt) = options.sample_dt.filter(|_| options.record) else {
-                return Ok(());
-            };
-            if (next_sample as f64) * dt <= upto {
-                // Allocated only in the steps that hold a sample.
-                let mut b = vec![0.0; len];
-                solver.prepare_dense(model)?;
-                while (next_sample as f64) * dt <= upto {
-                    let t = next_sample as f64 * dt;
-                    solver.dense(t, &mut b);
-                    record(model, t, &b, samples);
-                    next_sample += 1;
-                }
-            }
-            Ok(())
-        };
-        for (t, event, state) in events {
-            flush(
-                &mut solver,
-                &mut model,
-                t * (1.0 - 4.0 * f64::EPSILON),
-                &mut samples,
-            )?;
-            buf.copy_from_slice(&state);
-            model.set_memory(&buf);
-            let (a, da) = buf[..2 * n].split_at(n);
-            match event {
-                Event::Peak => {
-                    let en = model.energies(a, da);
-                    let (p, _) = model.pressure_and_volume(a, da);
-                    summary.record_peak(t, en, p);
-                    let scale = 3.0 * std::f64::consts::PI.powi(2) * delta.get();
-                    let mut acc = vec![0.0; n];
-                    model.acceleration(a, da, &mut acc);
-                    if !channel.is_none() {
-                        summary.channel_pressure_drop_peak =
-                            Some(model.channel_pressure_drop(da, &acc));
-                    }
-                    if !losses.is_none() {
-                        summary.dissipated_fraction = Some(works(&buf) / scale);
-                    }
-                    if !losses.viscous.is_none() {
-                        summary.viscous_work_fraction = Some(buf[2 * n + 2] / scale);
-                        history.push((t, acc.clone()));
-                        summary.layer_energy_fraction = Some(
-                            crate::small::stokes::layer_energy(&history, t, model.stokes_matrix())
-                                / scale,
-                        );
-                    }
-                }
-                Event::FirstMax => summary.record_max(t, model.midpoint(a)),
-            }
-            if options.record {
-                let state = buf.clone();
-                record(&mut model, t, &state, &mut samples);
-            }
-            if options.until.stops_at(&summary, event) {
-                summary.t_end = t;
-                done = true;
-                break;
-            }
-        }
-        if done {
-            break;
-        }
-        let step_end = solver.x();
-        flush(&mut solver, &mut model, step_end, &mut samples)?;
-        let mut projected = end;
-        model.project(&mut projected);
-        solver.replace_state(&mut model, &projected);
-        if !losses.viscous.is_none() {
-            history.push((solver.x(), model.state_acceleration(&projected)));
-        }
-        if options.record && options.sample_dt.is_none() {
-            record(&mut model, solver.x(), &projected, &mut samples);
-        }
-        start = projected;
-        summary.t_end = solver.x();
+    let mut samples = Vec::new();
+    let mut summary = Summary::new(sigma);
+    let mut run = ModalRun {
+        model: &mut model,
+        solver,
+        n,
+        len,
+        losses,
+        delta: delta.get(),
+        e0,
+        options,
+        history,
+        next_sample: 1,
+        start: y.clone(),
+        end: y,
+        buf: vec![0.0; len],
+    };
+    if options.record {
+        let y0 = run.start.clone();
+        run.record(0.0, &y0, &mut samples);
     }
-    (summary.steps, summary.evaluations) = solver.counts();
-    summary.integrator = solver.method().name();
+    let stop = run::Stop {
+        until: options.until,
+        bound: t_end,
+        record: options.record,
+        max_steps: options.max_steps,
+    };
+    run::drive(
+        &mut run,
+        stop,
+        detector,
+        &mut summary,
+        &mut samples,
+        progress,
+    )?;
+    (summary.steps, summary.evaluations) = run.solver.counts();
+    summary.integrator = run.solver.method().name();
     Ok((summary, samples))
+}
+
+/// The small-amplitude model under the run driver: DOP853 or Gauss-Legendre collocation
+/// ([`Stepper`]), the state projected onto the constraint after every step, the extensions'
+/// works carried in the state, dense samples at `sample_dt` from the step's interpolant.
+struct ModalRun<'a> {
+    model: &'a mut ModalSystem,
+    solver: Stepper,
+    n: usize,
+    len: usize,
+    losses: Losses,
+    delta: f64,
+    e0: f64,
+    options: Options,
+    /// The accelerations at the accepted steps, for the layers' stored energy at $t_p$.
+    history: Vec<(f64, Vec<f64>)>,
+    /// The index of the next dense sample.
+    next_sample: u64,
+    /// The accepted state and the pending step's end (before projection).
+    start: Vec<f64>,
+    end: Vec<f64>,
+    buf: Vec<f64>,
+}
+
+impl ModalRun<'_> {
+    /// The works of the losses carried in the state (zero without dissipation).
+    fn works(&self, y: &[f64]) -> f64 {
+        let n = self.n;
+        if self.losses.dissipates() {
+            y[2 * n..2 * n + 3].iter().sum()
+        } else {
+            0.0
+        }
+    }
+
+    /// The sample of state `y` at `t`.
+    fn record(&mut self, t: f64, y: &[f64], out: &mut Vec<Sample>) {
+        let n = self.n;
+        self.model.set_memory(y);
+        let (a, da) = y[..2 * n].split_at(n);
+        let fx = self.model.fx(a, da);
+        let (p_bar, v_du) = self.model.pressure_and_volume(a, da);
+        out.push(Sample {
+            t,
+            a: a.to_vec(),
+            da: da.to_vec(),
+            fx,
+            energies: self.model.energies(a, da),
+            p_bar,
+            v_du,
+            y_mid: self.model.midpoint(a),
+        });
+    }
+
+    fn rates_at(&self, s: &[f64]) -> Rates {
+        let n = self.n;
+        Rates {
+            potential: self.model.potential_rate(&s[..n], &s[n..2 * n]),
+            midpoint: self.model.midpoint_rate(&s[n..2 * n]),
+        }
+    }
+
+    /// Dense samples at $k\,\Delta t$ up to `upto` (inclusive), from the step's interpolant.
+    fn flush(&mut self, upto: f64, samples: &mut Vec<Sample>) -> Result<(), Error> {
+        let Some(dt) = self.options.sample_dt.filter(|_| self.options.record) else {
+            return Ok(());
+        };
+        if (self.next_sample as f64) * dt <= upto {
+            // Allocated only in the steps that hold a sample.
+            let mut b = vec![0.0; self.len];
+            self.solver.prepare_dense(self.model)?;
+            while (self.next_sample as f64) * dt <= upto {
+                let t = self.next_sample as f64 * dt;
+                self.solver.dense(t, &mut b);
+                self.record(t, &b, samples);
+                self.next_sample += 1;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl run::Integration for ModalRun<'_> {
+    type State = Vec<f64>;
+
+    fn name(&self) -> &'static str {
+        self.solver.method().name()
+    }
+
+    fn time(&self) -> f64 {
+        self.solver.x()
+    }
+
+    fn steps(&self) -> usize {
+        self.solver.counts().0
+    }
+
+    fn step(&mut self, t_end: f64, summary: &mut Summary) -> Result<(), Error> {
+        self.solver
+            .step(self.model, t_end, self.options.max_steps)?;
+        let n = self.n;
+        let end = self.solver.y();
+        // Drifts, before projection: the budget E + W_r + W_k + W_v.
+        let e = self.model.energies(&end[..n], &end[n..2 * n]).total + self.works(&end);
+        summary.energy_drift = summary.energy_drift.max(((e - self.e0) / self.e0).abs());
+        let cd = ((self.model.constraint(&end[..n]) - self.delta) / self.delta).abs();
+        summary.constraint_drift = summary.constraint_drift.max(cd);
+        self.end = end;
+        Ok(())
+    }
+
+    fn rates(&self) -> (Rates, Rates) {
+        (self.rates_at(&self.start), self.rates_at(&self.end))
+    }
+
+    fn locate(&mut self, event: Event) -> Result<run::Located<Vec<f64>>, Error> {
+        let n = self.n;
+        let (t, state) = self.solver.event(self.model, self.len, |m, s| {
+            stepper::event_rate(event, m, s)
+        })?;
+        let potential = self
+            .model
+            .energies(&state[..n], &state[n..2 * n])
+            .sheet_potential;
+        let midpoint = self.model.midpoint(&state[..n]);
+        Ok(run::Located {
+            t,
+            event,
+            potential,
+            midpoint,
+            state,
+        })
+    }
+
+    fn observe(
+        &mut self,
+        at: run::Located<Vec<f64>>,
+        _stops: bool,
+        record: bool,
+        summary: &mut Summary,
+        samples: &mut Vec<Sample>,
+    ) -> Result<(), Error> {
+        let (n, t) = (self.n, at.t);
+        self.flush(t * (1.0 - 4.0 * f64::EPSILON), samples)?;
+        self.buf.copy_from_slice(&at.state);
+        let buf = self.buf.clone();
+        self.model.set_memory(&buf);
+        let (a, da) = buf[..2 * n].split_at(n);
+        match at.event {
+            Event::Peak => {
+                let en = self.model.energies(a, da);
+                let (p, _) = self.model.pressure_and_volume(a, da);
+                summary.record_peak(t, en, p);
+                let scale = 3.0 * std::f64::consts::PI.powi(2) * self.delta;
+                let mut acc = vec![0.0; n];
+                self.model.acceleration(a, da, &mut acc);
+                if !self.losses.channel.is_none() {
+                    summary.channel_pressure_drop_peak =
+                        Some(self.model.channel_pressure_drop(da, &acc));
+                }
+                if !self.losses.is_none() {
+                    summary.dissipated_fraction = Some(self.works(&buf) / scale);
+                }
+                if !self.losses.viscous.is_none() {
+                    summary.viscous_work_fraction = Some(buf[2 * n + 2] / scale);
+                    self.history.push((t, acc.clone()));
+                    summary.layer_energy_fraction = Some(
+                        crate::small::stokes::layer_energy(
+                            &self.history,
+                            t,
+                            self.model.stokes_matrix(),
+                        ) / scale,
+                    );
+                }
+            }
+            Event::FirstMax => summary.record_max(t, self.model.midpoint(a)),
+        }
+        if record {
+            self.record(t, &buf, samples);
+        }
+        Ok(())
+    }
+
+    fn accept(&mut self, record: bool, samples: &mut Vec<Sample>) -> Result<(), Error> {
+        let step_end = self.solver.x();
+        self.flush(step_end, samples)?;
+        let mut projected = std::mem::take(&mut self.end);
+        self.model.project(&mut projected);
+        self.solver.replace_state(self.model, &projected);
+        if !self.losses.viscous.is_none() {
+            self.history
+                .push((self.solver.x(), self.model.state_acceleration(&projected)));
+        }
+        if record && self.options.sample_dt.is_none() {
+            let t = self.solver.x();
+            self.record(t, &projected, samples);
+        }
+        self.start = projected;
+        Ok(())
+    }
 }
 
 #[cfg(test)]

@@ -132,7 +132,7 @@ pub fn simulate_with_progress(
     let ev0 = model.evaluate(&q0, &qd0)?;
     let e0 = ev0.energies.total;
     let detector = EventDetector::new(ev0.energies.sheet_potential, ev0.y_mid, delta.get());
-    let mut cur = Point {
+    let cur = Point {
         t: 0.0,
         q: q0,
         qd: qd0,
@@ -145,35 +145,101 @@ pub fn simulate_with_progress(
     let mut summary = Summary::new(sigma);
     summary.integrator = "rk4";
     summary.evaluations = 1;
-    let bending_rate = |q: &DVector<f64>, qd: &DVector<f64>| q.dot(&model.k.component_mul(qd));
-    let mid_rate = |q: &DVector<f64>, qd: &DVector<f64>| model.midpoint(q, qd).1;
-    let rates = |p: &Point| Rates {
-        potential: bending_rate(&p.q, &p.qd),
-        midpoint: mid_rate(&p.q, &p.qd),
+    let mut integration = Rk4Run {
+        model: &model,
+        dt,
+        e0,
+        delta: delta.get(),
+        cur,
+        next: None,
+        steps: 0,
     };
-    loop {
-        if summary.steps >= options.max_steps {
-            return Err(Error::TooManySteps {
-                what: "nonlinear dynamics",
-                steps: options.max_steps,
-                t: cur.t,
-            });
+    let stop = run::Stop {
+        until: options.until,
+        bound: t_end,
+        record: options.record,
+        max_steps: options.max_steps,
+    };
+    run::drive(
+        &mut integration,
+        stop,
+        detector,
+        &mut summary,
+        &mut samples,
+        progress,
+    )?;
+    Ok(Run {
+        summary,
+        samples,
+        dt,
+    })
+}
+
+/// The nonlinear model under the run driver: fixed-step RK4 with projection, events on the
+/// quintic Hermite interpolant of the step.
+struct Rk4Run<'a> {
+    model: &'a Model,
+    dt: f64,
+    /// The energy at the start, for the drift.
+    e0: f64,
+    delta: f64,
+    /// The accepted state.
+    cur: Point,
+    /// The pending step's end (projected and evaluated).
+    next: Option<Point>,
+    steps: usize,
+}
+
+impl Rk4Run<'_> {
+    fn pending(&self) -> &Point {
+        self.next.as_ref().unwrap_or(&self.cur)
+    }
+
+    fn bending_rate(&self, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
+        q.dot(&self.model.k.component_mul(qd))
+    }
+
+    fn point_rates(&self, p: &Point) -> Rates {
+        Rates {
+            potential: self.bending_rate(&p.q, &p.qd),
+            midpoint: self.model.midpoint(&p.q, &p.qd).1,
         }
-        if cur.t >= t_end * (1.0 - 1e-12) {
-            match options.until.awaited(&summary) {
-                None => break,
-                Some(event) => return Err(Error::NeverPeaks { event, t_end }),
-            }
-        }
-        let h = dt.min(t_end - cur.t);
-        let (mut q, mut qd) = rk4(&model, &cur, h)?;
-        let drift = model.constraints(&q).0.amax() / delta.get();
+    }
+}
+
+impl run::Integration for Rk4Run<'_> {
+    type State = (DVector<f64>, DVector<f64>);
+
+    fn name(&self) -> &'static str {
+        "nonlinear dynamics"
+    }
+
+    fn time(&self) -> f64 {
+        self.cur.t
+    }
+
+    /// Within 1e-12 of the bound counts as reached (the fixed steps sum to it in round-off).
+    fn reached(&self, t_end: f64) -> bool {
+        self.cur.t >= t_end * (1.0 - 1e-12)
+    }
+
+    fn steps(&self) -> usize {
+        self.steps
+    }
+
+    fn step(&mut self, t_end: f64, summary: &mut Summary) -> Result<(), Error> {
+        let model = self.model;
+        let cur = &self.cur;
+        let h = self.dt.min(t_end - cur.t);
+        let (mut q, mut qd) = rk4(model, cur, h)?;
+        let drift = model.constraints(&q).0.amax() / self.delta;
         summary.constraint_drift = summary.constraint_drift.max(drift);
         model.project(&mut q, &mut qd)?;
         model.inside(&q, Some(cur.t + h))?;
         let ev = model.evaluate(&q, &qd)?;
         summary.evaluations += 4;
         summary.steps += 1;
+        self.steps += 1;
         let next = Point {
             t: cur.t + h,
             q,
@@ -182,63 +248,69 @@ pub fn simulate_with_progress(
         };
         summary.energy_drift = summary
             .energy_drift
-            .max((next.ev.energies.total - e0).abs() / e0);
-        // Events in (cur, next], in time order.
-        let mut events: Vec<(f64, Event, DVector<f64>, DVector<f64>)> = Vec::new();
-        for event in detector.bracketed(&summary, rates(&cur), rates(&next)) {
-            let t = match event {
-                Event::Peak => locate(&cur, &next, bending_rate)?,
-                Event::FirstMax => locate(&cur, &next, mid_rate)?,
-            };
-            let (q, qd) = hermite(&cur, &next, t);
-            if detector.counts(event, model.bending(&q), model.midpoint(&q, &qd).0) {
-                events.push((t, event, q, qd));
-            }
-        }
-        run::in_time_order(&mut events, |e| (e.0, e.1));
-        let mut stop = None;
-        for (t, event, q, qd) in events {
-            let stops = options.until.stops_at(&summary, event);
-            if event == Event::FirstMax && !stops && !options.record {
-                // Only the midpoint is needed: no fluid solve.
-                summary.record_max(t, model.midpoint(&q, &qd).0);
-                continue;
-            }
-            let ev = model.evaluate(&q, &qd)?;
-            summary.evaluations += 1;
-            match event {
-                Event::Peak => summary.record_peak(t, ev.energies, ev.p_bar),
-                Event::FirstMax => summary.record_max(t, ev.y_mid),
-            }
-            let p = Point { t, q, qd, ev };
-            if options.record {
-                samples.push(sample(&p));
-            }
-            if stops {
-                stop = Some(p);
-                break;
-            }
-        }
-        if let Some(p) = stop {
-            summary.t_end = p.t;
-            return Ok(Run {
-                summary,
-                samples,
-                dt,
-            });
-        }
-        if options.record {
-            samples.push(sample(&next));
-        }
-        cur = next;
-        progress(cur.t, t_end);
+            .max((next.ev.energies.total - self.e0).abs() / self.e0);
+        self.next = Some(next);
+        Ok(())
     }
-    summary.t_end = cur.t;
-    Ok(Run {
-        summary,
-        samples,
-        dt,
-    })
+
+    fn rates(&self) -> (Rates, Rates) {
+        (
+            self.point_rates(&self.cur),
+            self.point_rates(self.pending()),
+        )
+    }
+
+    fn locate(&mut self, event: Event) -> Result<run::Located<Self::State>, Error> {
+        let (cur, next) = (&self.cur, self.pending());
+        let t = match event {
+            Event::Peak => locate(cur, next, |q, qd| self.bending_rate(q, qd))?,
+            Event::FirstMax => locate(cur, next, |q, qd| self.model.midpoint(q, qd).1)?,
+        };
+        let (q, qd) = hermite(cur, next, t);
+        Ok(run::Located {
+            t,
+            event,
+            potential: self.model.bending(&q),
+            midpoint: self.model.midpoint(&q, &qd).0,
+            state: (q, qd),
+        })
+    }
+
+    fn observe(
+        &mut self,
+        at: run::Located<Self::State>,
+        stops: bool,
+        record: bool,
+        summary: &mut Summary,
+        samples: &mut Vec<Sample>,
+    ) -> Result<(), Error> {
+        let (q, qd) = at.state;
+        if at.event == Event::FirstMax && !stops && !record {
+            // Only the midpoint is needed: no fluid solve.
+            summary.record_max(at.t, self.model.midpoint(&q, &qd).0);
+            return Ok(());
+        }
+        let ev = self.model.evaluate(&q, &qd)?;
+        summary.evaluations += 1;
+        match at.event {
+            Event::Peak => summary.record_peak(at.t, ev.energies, ev.p_bar),
+            Event::FirstMax => summary.record_max(at.t, ev.y_mid),
+        }
+        if record {
+            samples.push(sample(&Point { t: at.t, q, qd, ev }));
+        }
+        Ok(())
+    }
+
+    fn accept(&mut self, record: bool, samples: &mut Vec<Sample>) -> Result<(), Error> {
+        if let Some(next) = self.next.take() {
+            if record {
+                samples.push(sample(&next));
+            }
+            self.cur = next;
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]
