@@ -11,6 +11,7 @@ pub mod cli;
 mod commands;
 #[cfg(feature = "docs")]
 mod docs;
+mod errors;
 #[doc(hidden)]
 pub mod fuzzing;
 pub mod interrupt;

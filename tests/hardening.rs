@@ -247,7 +247,7 @@ proptest! {
         let (Ok(d), Ok(ch)) = (Excess::new(delta), Chamber::new(lambda, ly)) else { return Ok(()) };
         let Ok(v0) = InitialVolume::from_ratio(d, ratio) else { return Ok(()) };
         let res = Resolution { modes, panels: fluid, grid: 32 };
-        let options = Options { until: Until::Time(0.02), dt, record: false, max_steps: 200, ..Options::default() };
+        let options = Options { until: Until::Time(0.02), dt, record: false, max_steps: 200 };
         finite_or_err(simulate(ch, v0, res, options), |r| {
             vec![r.summary.energy_drift, r.summary.constraint_drift, r.dt]
         })?;

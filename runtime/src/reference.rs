@@ -232,7 +232,7 @@ mod tests {
         }
         for lambda in [0.1, 100.0] {
             let ch = Chamber::new(lambda, 2.0).unwrap();
-            let options = crate::run::Options {
+            let options = crate::finite::dynamics::Options {
                 until: crate::run::Until::FirstMax,
                 ..Default::default()
             };

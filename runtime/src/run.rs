@@ -81,49 +81,6 @@ impl Until {
     }
 }
 
-/// How a run is integrated and when it stops, for both steppers: the small-amplitude model's
-/// adaptive DOP853 reads `rtol` and `atol_scale`, the nonlinear model's fixed-step RK4 reads
-/// `dt`; both read `until`, `record` and `max_steps`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Options {
-    /// Stop condition (default: at $t_p$).
-    pub until: Until,
-    /// Record the state at every accepted step and event.
-    pub record: bool,
-    /// Bound on accepted steps (default $10^6$: a paper-size run takes 50 to 5000; the bound turns
-    /// a run that cannot finish, e.g. very large N at a tiny tolerance, into an error, not a hang).
-    pub max_steps: usize,
-    /// Relative tolerance of the adaptive integrator (default $10^{-12}$).
-    pub rtol: f64,
-    /// Absolute tolerance of the adaptive integrator relative to $\sqrt\Delta$ (default
-    /// $10^{-14}$).
-    pub atol_scale: f64,
-    /// Fixed step of the nonlinear stepper; `None` for $1/\omega_{max}$ of the initial state.
-    pub dt: Option<f64>,
-    /// With `record`: samples at $t = k\,\Delta t$ from the integrator's dense output (and at the
-    /// events) instead of at its accepted steps (small-amplitude model; the nonlinear stepper
-    /// records its fixed steps).
-    pub sample_dt: Option<f64>,
-    /// The small-amplitude model's integrator ([`crate::small::stepper::Method`]; default
-    /// `Auto`: DOP853 at small N, Gauss-Legendre collocation where it is cheaper).
-    pub method: crate::small::stepper::Method,
-}
-
-impl Default for Options {
-    fn default() -> Self {
-        Options {
-            until: Until::Peak,
-            record: false,
-            max_steps: 1_000_000,
-            rtol: 1e-12,
-            atol_scale: 1e-14,
-            dt: None,
-            sample_dt: None,
-            method: crate::small::stepper::Method::Auto,
-        }
-    }
-}
-
 /// A recorded state with its derived quantities.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Sample {

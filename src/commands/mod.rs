@@ -105,7 +105,7 @@ pub fn check_model_flags(
         match misfit {
             Misfit::Refuse => {
                 return Err(Error::OutOfRange {
-                    name: crate::cli::parameter_of(flag),
+                    name: crate::errors::parameter_of(flag),
                     value,
                     range: format!("0 (not given) with --model {model}: {why}"),
                 })

@@ -683,9 +683,12 @@ pub fn sweep(args: &SweepArgs, format: Format) -> Result<(), (String, u8)> {
         // Refused before any work, with the time it would take from one point measured.
         let start = std::time::Instant::now();
         let lambda = fluttering_runtime::sampling::logspace_point(lo, hi, args.points, range.start);
-        rates
-            .at(lambda)
-            .map_err(|e| (format!("lambda = {lambda}: {e}"), crate::cli::exit_code(&e)))?;
+        rates.at(lambda).map_err(|e| {
+            (
+                format!("lambda = {lambda}: {e}"),
+                crate::errors::exit_code(&e),
+            )
+        })?;
         let each = start.elapsed().as_secs_f64();
         return Err((
             format!(
@@ -759,7 +762,12 @@ pub fn sweep(args: &SweepArgs, format: Format) -> Result<(), (String, u8)> {
                     })
             }),
         }
-        .map_err(|e| (format!("lambda = {lambda}: {e}"), crate::cli::exit_code(&e)))?;
+        .map_err(|e| {
+            (
+                format!("lambda = {lambda}: {e}"),
+                crate::errors::exit_code(&e),
+            )
+        })?;
         // A closed pipe ends the sweep quietly; every row written so far is complete. A full
         // device is an error.
         if !stream {

@@ -137,8 +137,11 @@ pub fn dynamics_in_n(ns: &[usize], lambdas: &[f64], ly: f64) -> Result<Vec<Dynam
                 Chamber::new(lambda, ly)?,
             );
             let start = std::time::Instant::now();
-            let (summary, _) =
-                crate::small::dynamics::simulate(&mm, v0, crate::run::Options::default())?;
+            let (summary, _) = crate::small::dynamics::simulate(
+                &mm,
+                v0,
+                crate::small::dynamics::Options::default(),
+            )?;
             Ok(DynamicsRow {
                 lambda,
                 n,

@@ -22,6 +22,7 @@ pub mod stability;
 pub mod statics;
 pub mod stepper;
 pub mod stokes;
+pub mod system;
 
 #[cfg(test)]
 mod generated_tests;

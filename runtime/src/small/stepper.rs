@@ -39,7 +39,7 @@ use crate::error::Event;
 use crate::gauss_legendre::{GaussLegendre, SecondOrder, StiffnessBlock};
 use crate::integrator::Dop853;
 use crate::run;
-use crate::small::dynamics::ModalSystem;
+use crate::small::system::ModalSystem;
 use crate::Error;
 
 /// Which integrator a run uses.

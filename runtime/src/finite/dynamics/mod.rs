@@ -72,10 +72,46 @@ use stepper::{hermite, locate, rk4, sample, Point};
 
 use super::statics::Elastica;
 use crate::error::Event;
+pub use crate::run::Until;
 use crate::run::{self, stop_time, EventDetector, Rates, Sample, Summary};
-pub use crate::run::{Options, Until};
 use crate::{Chamber, Error, InitialVolume};
 use nalgebra::DVector;
+
+/// How a nonlinear run is stepped and when it stops.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// Stop condition (default: at $t_p$).
+    pub until: Until,
+    /// Record the state at every step and event.
+    pub record: bool,
+    /// Bound on steps (default $10^6$).
+    pub max_steps: usize,
+    /// The fixed RK4 step; `None` for $1/\omega_{max}$ of the initial state.
+    pub dt: Option<f64>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            until: Until::Peak,
+            record: false,
+            max_steps: 1_000_000,
+            dt: None,
+        }
+    }
+}
+
+impl Options {
+    /// The driver's stop within the bounded time `bound`.
+    fn stop(&self, bound: f64) -> run::Stop {
+        run::Stop {
+            until: self.until,
+            bound,
+            record: self.record,
+            max_steps: self.max_steps,
+        }
+    }
+}
 
 /// A finished run.
 #[derive(Clone, Debug)]
@@ -154,12 +190,7 @@ pub fn simulate_with_progress(
         next: None,
         steps: 0,
     };
-    let stop = run::Stop {
-        until: options.until,
-        bound: t_end,
-        record: options.record,
-        max_steps: options.max_steps,
-    };
+    let stop = options.stop(t_end);
     run::drive(
         &mut integration,
         stop,

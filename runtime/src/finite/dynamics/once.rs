@@ -11,9 +11,10 @@
 //! figures: a few dozen runs, each a summary and at most a few thousand samples); a key with a
 //! NaN never equals itself and is computed each time.
 
+use super::Options;
 use super::{simulate, Resolution, Run};
 use crate::memo::Memo;
-use crate::run::{Options, Until};
+use crate::run::Until;
 use crate::{Chamber, Error, Excess, InitialVolume};
 
 /// Everything that decides a run.
