@@ -40,7 +40,7 @@ proptest! {
         let v0 = InitialVolume::from_ratio(Excess::new(0.01).unwrap(), 0.05).unwrap();
         let (s, _) = simulate_with_losses(&m, losses, v0, Options::default(), &mut |_, _| {}).unwrap();
         prop_assert!(s.energy_drift < 1e-8, "budget residual {:e}", s.energy_drift);
-        let w = s.dissipated_fraction.unwrap();
+        let w = s.loss(|l| l.dissipated_fraction).unwrap();
         prop_assert!((0.0..1.0).contains(&w), "dissipated {w}");
         let (paper, _) = simulate(&m, v0, Options::default()).unwrap();
         prop_assert!(s.t_peak.unwrap() > paper.t_peak.unwrap());

@@ -47,8 +47,10 @@ pub struct PencilEigen {
 /// $M = LL^T$, the symmetric $L^{-1}KL^{-T}$ by two triangular solves (no explicit inverse),
 /// its eigen-decomposition, and $x = L^{-T}y$ by one more. The dense steps are faer's (its
 /// Cholesky, triangular solves and self-adjoint eigen-solver run at LAPACK's speed in pure Rust;
-/// the eigen-solve is [`symmetric_eigen`], not faer's default). `what` names the caller in the typed errors: [`Error::NotPositiveDefinite`] when $M$
-/// is not definite, [`Error::NotConverged`] when the eigen-solve fails.
+/// the eigen-solve is [`symmetric_eigen`], not faer's default). `what` names the caller in the
+/// typed errors: [`Error::NotPositiveDefinite`] when $M$ is not definite,
+/// [`Error::NotConverged`] when the eigen-solve fails. Its eigenvalues carry the absolute error
+/// $\epsilon\max|\mu|$: for graded diagonal stiffnesses use [`graded_pencil`].
 pub fn symmetric_pencil(
     k: &DMatrix<f64>,
     mass: &DMatrix<f64>,

@@ -137,12 +137,20 @@ pub struct Summary {
     /// The integrator that ran: `dop853` or `gauss-legendre-8` (small amplitude), `rk4` (the
     /// nonlinear model's fixed-step stepper).
     pub integrator: &'static str,
+    /// What the extensions' losses did by $t_p$: absent in the paper's loss-free model (its
+    /// keys then are not in the JSON at all).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub losses: Option<LossReport>,
+}
+
+/// What the extensions' losses did by $t_p$ (one optional block of [`Summary`]).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct LossReport {
     /// The channel's pressure drop $\Delta p_{ch}(t_p)$ (extension A; absent without a
     /// channel).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub channel_pressure_drop_peak: Option<f64>,
-    /// The energy dissipated by $t_p$ over the released $3\pi^2\Delta$ (absent in the
-    /// paper's loss-free model).
+    /// The energy dissipated by $t_p$ over the released $3\pi^2\Delta$.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dissipated_fraction: Option<f64>,
     /// The work taken by the Stokes layers by $t_p$, $W_v(t_p)/(3\pi^2\Delta)$ (extension B).
@@ -174,10 +182,7 @@ impl Summary {
             steps: 0,
             evaluations: 0,
             integrator: "dop853",
-            channel_pressure_drop_peak: None,
-            dissipated_fraction: None,
-            viscous_work_fraction: None,
-            layer_energy_fraction: None,
+            losses: None,
         }
     }
 
@@ -201,6 +206,11 @@ impl Summary {
     pub(crate) fn record_max(&mut self, t: f64, y_mid: f64) {
         self.midpoint_max_t = Some(t);
         self.midpoint_max = Some(y_mid);
+    }
+
+    /// The losses' block, `None` in the paper's model.
+    pub fn loss(&self, pick: impl Fn(&LossReport) -> Option<f64>) -> Option<f64> {
+        self.losses.as_ref().and_then(pick)
     }
 
     /// Whether `event` has been recorded.

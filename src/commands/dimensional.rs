@@ -262,8 +262,9 @@ pub fn run(a: &Args, format: Format) -> Result<String, Error> {
                 sigma_si: growth_rate_with_channel(&m, ch)? / s.t_star,
                 t_peak_si: run.t_peak.ok_or_else(missing)? * s.t_star,
                 p_bar_peak_si: run.p_bar_peak.ok_or_else(missing)? * s.pressure,
-                pressure_drop_peak_si: run.channel_pressure_drop_peak.unwrap_or(0.0) * s.pressure,
-                dissipated_fraction: run.dissipated_fraction.unwrap_or(0.0),
+                pressure_drop_peak_si: run.loss(|l| l.channel_pressure_drop_peak).unwrap_or(0.0)
+                    * s.pressure,
+                dissipated_fraction: run.loss(|l| l.dissipated_fraction).unwrap_or(0.0),
             })
         }
         _ => None,
@@ -305,7 +306,7 @@ pub fn run(a: &Args, format: Format) -> Result<String, Error> {
                 sigma_change: sv / sigma - 1.0,
                 t_peak_si: tp * s.t_star,
                 t_peak_change: tp / tp0 - 1.0,
-                dissipated_fraction: run.dissipated_fraction.unwrap_or(0.0),
+                dissipated_fraction: run.loss(|l| l.dissipated_fraction).unwrap_or(0.0),
                 layer_thickness_at_peak_si: thickness,
                 thickness_over_decay_length: over_l,
                 thickness_over_half_height: over_h,

@@ -383,16 +383,16 @@ fn report(
         ("energy drift", num(summary.energy_drift)),
     ];
     let mut rows = rows;
-    if let Some(d) = summary.channel_pressure_drop_peak {
+    if let Some(d) = summary.loss(|l| l.channel_pressure_drop_peak) {
         rows.push(("channel pressure drop at t_p", num(d)));
     }
-    if let Some(w) = summary.dissipated_fraction {
+    if let Some(w) = summary.loss(|l| l.dissipated_fraction) {
         rows.push(("dissipated by t_p / (3 pi^2 Delta)", num(w)));
     }
-    if let Some(w) = summary.viscous_work_fraction {
+    if let Some(w) = summary.loss(|l| l.viscous_work_fraction) {
         rows.push(("  of it by the Stokes layers", num(w)));
     }
-    if let Some(k) = summary.layer_energy_fraction {
+    if let Some(k) = summary.loss(|l| l.layer_energy_fraction) {
         rows.push(("  still in the layers' kinetic energy", num(k)));
     }
     rows.extend([

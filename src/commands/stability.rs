@@ -41,9 +41,8 @@ pub struct Args {
     #[command(flatten)]
     pub choice: super::ModelChoice,
     /// Cosine modes of the finite model's basis, 4 to 128 (fluid panels: 5 per mode; default
-    /// 32); the same name as `simulate --finite --modes` (`--basis` is accepted as an alias).
-    /// Finite model only: ignored with a warning otherwise, as `--delta` is (the table of
-    /// model-specific flags in `commands/mod.rs`).
+    /// 32); the same name as `simulate --model finite --modes` (`--basis` is accepted as an
+    /// alias). Finite model only: the small one ignores it with a warning, as it does `--delta`.
     #[arg(long, alias = "basis")]
     pub modes: Option<usize>,
     /// Excess length Delta (finite model only; default 0.01; the small-amplitude eigenvalues

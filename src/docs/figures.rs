@@ -1252,7 +1252,7 @@ fn viscous_losses() -> Result<Figure, Error> {
             let (p, _) = simulate(&m, v0, Options::default())?;
             let need = |x: Option<f64>| x.unwrap_or(f64::NAN);
             Ok((
-                need(s.dissipated_fraction),
+                need(s.loss(|l| l.dissipated_fraction)),
                 1.0 - s.sigma / p.sigma,
                 need(s.t_peak) / need(p.t_peak) - 1.0,
             ))

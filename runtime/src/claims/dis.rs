@@ -294,9 +294,9 @@ fn dis3(_: &Case) -> Result<Vec<Entry>, Error> {
     )?;
     let need = |v: Option<f64>| super::dyn_claims::need(v, "t_p");
     let label = format!("PET in water, mu = 1e-3 Pa s: eps = {eps:.5}, N = 8, v0 = 0.01 v_cr");
-    let lost = need(wet.dissipated_fraction)?;
+    let lost = need(wet.loss(|l| l.dissipated_fraction))?;
     out.push(
-        entry("DIS-3b", "discussion", &label, &format!("energy dissipation is rather small: (W_v/(3 pi^2 Delta))(t_p) <= 5% (of it {:.4} still in the layers' kinetic energy)", need(wet.layer_energy_fraction)?), Rule::Bound, 0.05, lost)
+        entry("DIS-3b", "discussion", &label, &format!("energy dissipation is rather small: (W_v/(3 pi^2 Delta))(t_p) <= 5% (of it {:.4} still in the layers' kinetic energy)", need(wet.loss(|l| l.layer_energy_fraction))?), Rule::Bound, 0.05, lost)
             .route("DOP853 integration of eq. eom-An with the Stokes layers' fractional term (sum of exponentials, 93 nodes), to t_p")
             .statement(),
     );
@@ -329,7 +329,7 @@ fn dis3(_: &Case) -> Result<Vec<Entry>, Error> {
         &mut |_, _| {},
     )?;
     out.push(
-        entry("DIS-3d", "discussion", &format!("{label}, span W = {span:.4} L"), &format!("with the front and back walls (not in the paper's 2-D model) the dissipation is still rather small: <= 5% ({:.2}x the 2-D model's {lost:.4})", need(walls.dissipated_fraction)? / lost), Rule::Bound, 0.05, need(walls.dissipated_fraction)?)
+        entry("DIS-3d", "discussion", &format!("{label}, span W = {span:.4} L"), &format!("with the front and back walls (not in the paper's 2-D model) the dissipation is still rather small: <= 5% ({:.2}x the 2-D model's {lost:.4})", need(walls.loss(|l| l.dissipated_fraction))? / lost), Rule::Bound, 0.05, need(walls.loss(|l| l.dissipated_fraction))?)
             .route("DOP853 integration with the Stokes layers of the sheet, the side walls and the front and back walls")
             .statement()
             .beyond_the_paper(),

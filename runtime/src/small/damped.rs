@@ -1,6 +1,8 @@
-//! Linear stability with dissipation: the quadratic eigenproblem of a Rayleigh damping
-//! (a connecting channel's resistance, `docs/method/extensions.md#a4-linear-stability-with-damping`) and the quartic one
-//! of Stokes layers (B6).
+//! Linear stability with dissipation: the quadratic eigenproblem of a Rayleigh damping (a
+//! connecting channel's resistance, `docs/method/extensions.md#a4-linear-stability-with-damping`)
+//! and the quartic one of Stokes layers (B6). The companion solve gives every root; the
+//! principal one is then refined by Newton on the polynomial and certified by its backward
+//! error (`docs/method/extensions.md#the-damped-eigenproblems`).
 //!
 //! About a base state $A_0$ ($F_0 = \pi^2$ or $4\pi^2$), $A = A_0 + xe^{st}$,
 //! $F_x = F_0 + \bar Fe^{st}$ gives $(s^2T + sR + K)x = b\bar F$, $b^Tx = 0$, with

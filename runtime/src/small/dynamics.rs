@@ -402,17 +402,22 @@ impl run::Integration for ModalRun<'_> {
                 let scale = 3.0 * std::f64::consts::PI.powi(2) * self.delta;
                 let mut acc = vec![0.0; n];
                 self.model.acceleration(a, da, &mut acc);
-                if !self.losses.channel.is_none() {
-                    summary.channel_pressure_drop_peak =
-                        Some(self.model.channel_pressure_drop(da, &acc));
-                }
                 if !self.losses.is_none() {
-                    summary.dissipated_fraction = Some(self.works(&buf) / scale);
+                    summary.losses = Some(run::LossReport {
+                        dissipated_fraction: Some(self.works(&buf) / scale),
+                        ..run::LossReport::default()
+                    });
                 }
-                if !self.losses.viscous.is_none() {
-                    summary.viscous_work_fraction = Some(buf[2 * n + 2] / scale);
+                if !self.losses.channel.is_none() {
+                    let drop = self.model.channel_pressure_drop(da, &acc);
+                    if let Some(l) = summary.losses.as_mut() {
+                        l.channel_pressure_drop_peak = Some(drop);
+                    }
+                }
+                if let (false, Some(l)) = (self.losses.viscous.is_none(), summary.losses.as_mut()) {
+                    l.viscous_work_fraction = Some(buf[2 * n + 2] / scale);
                     self.history.push((t, acc.clone()));
-                    summary.layer_energy_fraction = Some(
+                    l.layer_energy_fraction = Some(
                         crate::small::stokes::layer_energy(
                             &self.history,
                             t,
@@ -549,7 +554,7 @@ mod tests {
         let rel = |a: Option<f64>, b: Option<f64>| (a.unwrap() / b.unwrap() - 1.0).abs();
         assert!(rel(t.t_peak, paper.t_peak) < 1e-9);
         assert!(rel(t.p_bar_peak, paper.p_bar_peak) < 1e-9);
-        assert!(t.dissipated_fraction.unwrap() < 1e-11);
+        assert!(t.loss(|l| l.dissipated_fraction).unwrap() < 1e-11);
     }
 
     /// Method A8.6: the energy budget E + W_r + W_k = E(0) closes at the integrator's
@@ -564,7 +569,7 @@ mod tests {
             let channel = Channel::new(ch.0, ch.1, ch.2).unwrap();
             let (s, _) = run_channel(n, 0.1, 0.01, channel, Options::default());
             assert_drifts(&s, 1e-9, &format!("N={n} {ch:?}"));
-            let w = s.dissipated_fraction.unwrap();
+            let w = s.loss(|l| l.dissipated_fraction).unwrap();
             assert!(w > 1e-3 && w < 1.0, "N={n} {ch:?}: dissipated fraction {w}");
         }
     }
@@ -589,12 +594,18 @@ mod tests {
                 (ep / (PI * PI * delta) - 1.0).abs() < 1e-4,
                 "{ch:?}: E_p = {ep}"
             );
-            let ratio = s.channel_pressure_drop_peak.unwrap() / s.p_bar_peak.unwrap();
+            let ratio = s.loss(|l| l.channel_pressure_drop_peak).unwrap() / s.p_bar_peak.unwrap();
             assert!(
                 (ratio / pressure_drop_ratio(2.0, ch) - 1.0).abs() < 1e-4,
                 "{ch:?}: R = {ratio}"
             );
-            let closed = peak_pressure_n2(0.1, 2.0, delta, ch, s.dissipated_fraction.unwrap());
+            let closed = peak_pressure_n2(
+                0.1,
+                2.0,
+                delta,
+                ch,
+                s.loss(|l| l.dissipated_fraction).unwrap(),
+            );
             assert!(
                 (s.p_bar_peak.unwrap() / closed - 1.0).abs() < 3e-4,
                 "{ch:?}: {} vs {closed}",
@@ -710,7 +721,7 @@ mod tests {
         let t_cut = grid.last().unwrap().t;
         // The run's W_v at t_p, less the last bit of the interval (t_cut, t_p].
         let scale = 3.0 * PI * PI * 0.01;
-        let run_wv = s.viscous_work_fraction.unwrap() * scale;
+        let run_wv = s.loss(|l| l.viscous_work_fraction).unwrap() * scale;
         let tail = last * (s.t_peak.unwrap() - t_cut);
         assert!(
             ((w_v + tail) / run_wv - 1.0).abs() < 2e-3,
@@ -721,7 +732,7 @@ mod tests {
         let w = |eps: f64| {
             run_viscous(n, lambda, 0.01, eps, Options::default())
                 .0
-                .viscous_work_fraction
+                .loss(|l| l.viscous_work_fraction)
                 .unwrap()
                 / eps
         };
@@ -732,8 +743,11 @@ mod tests {
         let (plain, _) = run(n, lambda, 0.01, Options::default());
         assert!((tiny.t_peak.unwrap() / plain.t_peak.unwrap() - 1.0).abs() < 1e-9);
         // The layers' stored energy is a part of W_v, positive.
-        let k = s.layer_energy_fraction.unwrap();
-        assert!(k > 0.0 && k < s.viscous_work_fraction.unwrap(), "K = {k}");
+        let k = s.loss(|l| l.layer_energy_fraction).unwrap();
+        assert!(
+            k > 0.0 && k < s.loss(|l| l.viscous_work_fraction).unwrap(),
+            "K = {k}"
+        );
     }
 
     /// Method B10.6: the growth rate measured in the linear phase of a viscous run (v0 = 1e-6

@@ -117,8 +117,8 @@ fn tangent_of(c: &DVector<f64>) -> DMatrix<f64> {
 /// quotient of $x$, with the block's certificate data.
 struct BlockSolution {
     pairs: Vec<(f64, DVector<f64>)>,
-    /// The componentwise backward error of each pair (same order).
-    backward_errors: Vec<f64>,
+    /// The relative error bound of each pair (same order).
+    error_bounds: Vec<f64>,
     /// Negative stiffnesses on the block's tangent space: by Sylvester's law of inertia the
     /// number of negative $\mu$ the block must have.
     negative_stiffness: usize,
@@ -140,7 +140,7 @@ fn solve_block(
         if keep.is_empty() {
             return Ok(BlockSolution {
                 pairs: Vec::new(),
-                backward_errors: Vec::new(),
+                error_bounds: Vec::new(),
                 negative_stiffness: 0,
             });
         }
@@ -148,7 +148,7 @@ fn solve_block(
         let tr = t.select_rows(&keep).select_columns(&keep);
         let eig = graded_pencil(&kr, &tr, "linear stability")?;
         let values: Vec<f64> = eig.values.iter().copied().collect();
-        let backward_errors =
+        let error_bounds =
             relative_error_bounds(&kr, &tr, &values, &eig.vectors, "linear stability")?;
         let pairs = values
             .iter()
@@ -163,7 +163,7 @@ fn solve_block(
             .collect();
         return Ok(BlockSolution {
             pairs,
-            backward_errors,
+            error_bounds,
             negative_stiffness: kr.iter().filter(|&&v| v < 0.0).count(),
         });
     }
@@ -207,14 +207,14 @@ fn solve_block(
             (kxx / col.dot(&tx.column(j)), col.into_owned())
         })
         .collect();
-    // The backward error on the tangent space: the residual projected by H, rows 2..n.
+    // The error bounds on the tangent space (the reduced pencil's own residuals).
     let values: Vec<f64> = pairs.iter().map(|p| p.0).collect();
     let kd: Vec<f64> = kr.diagonal().iter().copied().collect();
     let off = &kr - DMatrix::from_diagonal(&kr.diagonal());
-    let backward_errors = if off.amax() == 0.0 {
+    let error_bounds = if off.amax() == 0.0 {
         relative_error_bounds(&kd, &tr, &values, &eig.vectors, "linear stability")?
     } else {
-        // A full reduced stiffness: the same bound with the residual formed densely.
+        // A full reduced stiffness: the linear residual bound, the residual formed densely.
         let r = &kr * &eig.vectors
             - &tr * &eig.vectors * DMatrix::from_diagonal(&DVector::from_column_slice(&values));
         let chol = tr.clone().cholesky().ok_or(Error::NotPositiveDefinite {
@@ -237,7 +237,7 @@ fn solve_block(
         .count();
     Ok(BlockSolution {
         pairs,
-        backward_errors,
+        error_bounds,
         negative_stiffness,
     })
 }
@@ -321,7 +321,7 @@ impl Spectrum {
         let mut errors = Vec::with_capacity(n);
         for ((parity, idx), block) in parts.into_iter().zip(solved) {
             certificate.negative_stiffness += block.negative_stiffness;
-            errors.extend(block.backward_errors.iter().copied());
+            errors.extend(block.error_bounds.iter().copied());
             for (mu, x) in block.pairs {
                 let mut amplitudes = vec![0.0; n];
                 for (j, &i) in idx.iter().enumerate() {
@@ -387,8 +387,8 @@ impl Spectrum {
     }
 
     /// Refuse a spectrum whose certificate fails: the count of unstable modes against
-    /// Sylvester's inertia (a root cannot be skipped or invented), and the principal mode's
-    /// backward error against [`ERROR_BOUND`].
+    /// Sylvester's inertia (a root cannot be skipped or invented), and the principal
+    /// eigenvalue's error bound against [`ERROR_BOUND`].
     fn certify(&self) -> Result<(), Error> {
         let c = &self.certificate;
         if c.negative_modes != c.negative_stiffness {
