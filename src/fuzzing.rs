@@ -50,8 +50,8 @@ pub fn generator(data: &[u8]) {
 }
 
 /// The two growth-rate routes of the small-amplitude model on one drawn case: the certified
-/// dense spectrum and the sweep's secular equation must agree to 1e-10 relative (or both
-/// refuse). N from the first byte (2..=97, fast enough for a fuzzer), M from the second (1..=2N),
+/// dense spectrum and the sweep's secular equation must agree to 1e-10 relative wherever both
+/// return (a refusal is a typed error, checked for no panic only). N from the first byte (2..=97, fast enough for a fuzzer), M from the second (1..=2N),
 /// lambda over 1e-6..1e6 and L_y over 1e-2..10^1.5 from the next bytes.
 pub fn stability_routes(data: &[u8]) {
     use fluttering_runtime::small::matrices::{AddedMass, ModalMatrices};

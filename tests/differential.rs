@@ -29,7 +29,8 @@ fn matrices(n: usize, m: usize, lambda: f64, ly: f64) -> ModalMatrices {
 
 /// The principal mu by shifted inverse iteration on the unscaled pencil restricted to the
 /// constraint's tangent space (about mode b, the coordinate b is removed): start vector and
-/// shift from the N = 16 spectrum, then Rayleigh-quotient updates of the shift, LU each time.
+/// fixed shift from the N = 16 spectrum (accurate there by either route), one LU, Rayleigh
+/// quotients of the iterates. Shares with [`Spectrum`] at large N nothing but the matrices.
 fn inverse_iteration(m: &ModalMatrices, about: About) -> f64 {
     let n = m.truncation().sheet_modes();
     let b = about.mode() - 1;
@@ -102,9 +103,7 @@ fn check_routes(
             TestCaseError::fail(format!("N={n} M={m} lambda={lambda:e} L_y={ly}: {e}"))
         })?;
         let p = s.principal().unwrap();
-        let c = s.certificate();
-        prop_assert!(c.residual <= ERROR_BOUND);
-        prop_assert_eq!(c.negative_modes, c.negative_stiffness);
+        // (Its certificate held: Spectrum::new refuses otherwise.)
         let spectrum = rate(p.mu);
         let inverse = rate(inverse_iteration(&mm, about));
         prop_assert!(

@@ -362,7 +362,7 @@ impl Error {
 
     /// Whether the error is bad input (a parameter or truncation out of range, a path that
     /// cannot be written), as opposed to a numerical failure on valid input. The CLI exits 2
-    /// for the first, 1 for the second.
+    /// for the first, 3 for the second.
     pub fn is_input(&self) -> bool {
         matches!(
             self,

@@ -142,19 +142,19 @@ pub fn symmetric_eigen(
 /// (the sheet's $(n\pi)^4$ reaches $10^{15}$ at N = 2048) and symmetric positive definite $M$,
 /// every eigenvalue to a relative accuracy that does not degrade with the grading.
 ///
-/// The route of [`symmetric_pencil`] carries an absolute error $\epsilon\max|\mu|$ into every
-/// eigenvalue: at N = 2048 about 1.5, more than the whole unstable $\mu \approx -16$ of the
-/// second mode, which then came out positive. Here the pencil is first scaled by its own
+/// The route of [`symmetric_pencil`] carries an absolute error of order $\epsilon\max|\mu|$
+/// (times a modest factor of the size) into every eigenvalue: at N = 2048 $\epsilon\max|\mu|$
+/// alone is 1.5, and the unstable $\mu \approx -16.5$ of the second mode came out positive. Here the pencil is first scaled by its own
 /// stiffness, $S = \mathrm{diag}(|k|^{-1/2})$, $J = SKS = \mathrm{diag}(\pm1)$,
 /// $M' = SMS = LL^T$ (Cholesky of a matrix whose diagonal scaling is well conditioned: accurate
 /// row by row), and the inverse problem $L^TJL\,z = \nu z$, $\nu = 1/\mu$, is solved: a symmetric
 /// matrix whose absolute error $\epsilon\max|\nu|$ is small against the large $|\nu|$, i.e. the
 /// small $|\mu|$, the modes that matter. The large $|\mu|$ are taken from the direct route,
 /// whose absolute error is small against them: each mode from the route with the smaller error
-/// bound, $|\mu| < (\min|\mu|\max|\mu|)^{1/2}$ from the inverse one. Both lists are ascending and
-/// hold the same eigenvalues, so they pair by index (at the crossover both are accurate to
-/// about $\epsilon^{1/2}$ relative, so only eigenvalues closer than that could swap, and either
-/// is then right). Every returned $\mu$ is the Rayleigh quotient of its vector.
+/// bound, the direct route's for $|\mu| \ge (\min|\mu|\max|\mu|)^{1/2}$ and the inverse route's
+/// for as many of the smallest $|\mu|$ as remain (by set: at the crossover both routes are
+/// accurate to about $\epsilon(\max|\mu|/\min|\mu|)^{1/2}$ relative). Every returned $\mu$ is
+/// the Rayleigh quotient of its vector, and [`relative_error_bounds`] certifies each.
 ///
 /// Falls back to [`symmetric_pencil`] alone when some $k_i = 0$ ($\mu = 0$ is then an exact
 /// eigenvalue and $J$ does not exist). Written here because no crate offers a
@@ -201,20 +201,22 @@ pub fn graded_pencil(
     if order.len() != n {
         return Ok(direct);
     }
-    order.sort_by(|&a, &b| (1.0 / nu[a]).total_cmp(&(1.0 / nu[b])));
-    let lo = order
-        .iter()
-        .map(|&j| (1.0 / nu[j]).abs())
-        .fold(f64::INFINITY, f64::min);
+    // Each mode from the route with the smaller error bound, chosen by set, not by position:
+    // the direct route's modes with |mu| >= cut, and as many of the inverse route's as remain,
+    // smallest |mu| first. (A high mode whose tiny nu the inverse route gets with the wrong
+    // sign, possible once max|mu|/min|mu| nears 1/eps, would sort among the negative mu and
+    // shift every later index; by |mu| it is simply not taken.)
+    order.sort_by(|&a, &b| (1.0 / nu[a]).abs().total_cmp(&(1.0 / nu[b]).abs()));
+    let lo = (1.0 / nu[order[0]]).abs();
     let hi = direct.values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let cut = (lo * hi).sqrt();
+    let high: Vec<usize> = (0..n).filter(|&i| direct.values[i].abs() >= cut).collect();
     let mut vectors = DMatrix::zeros(n, n);
-    for (i, &j) in order.iter().enumerate() {
-        if (1.0 / nu[j]).abs() < cut {
-            vectors.set_column(i, &xs.column(j));
-        } else {
-            vectors.set_column(i, &direct.vectors.column(i));
-        }
+    for (c, &j) in order.iter().take(n - high.len()).enumerate() {
+        vectors.set_column(c, &xs.column(j));
+    }
+    for (c, &i) in high.iter().enumerate() {
+        vectors.set_column(n - high.len() + c, &direct.vectors.column(i));
     }
     // Rayleigh quotients and M-normalization; the quotient's error is quadratic in the
     // vector's.
@@ -469,11 +471,18 @@ pub fn refine_polynomial_eigenpair(
                     r[i].norm() / scale[i]
                 }
             })
-            .fold(0.0, f64::max)
+            // A NaN row is an infinite error, never a skipped one.
+            .fold(
+                0.0,
+                |m: f64, e: f64| if e.is_nan() { f64::INFINITY } else { m.max(e) },
+            )
     };
     // The normalization v^T z = 1 with v = e_i0, i0 the largest entry of the start.
     let i0 = z.icamax();
     if z[i0].norm() == 0.0 {
+        return (mu, z.clone(), f64::INFINITY);
+    }
+    if z.iter().any(|c| !(c.re.is_finite() && c.im.is_finite())) {
         return (mu, z.clone(), f64::INFINITY);
     }
     let (mut mu, mut z) = (mu, z / z[i0]);
@@ -490,7 +499,8 @@ pub fn refine_polynomial_eigenpair(
         }
         mu -= C::new(1.0, 0.0) / u[i0];
         z = &u / u[i0];
-        if !(mu.re.is_finite() && mu.im.is_finite()) {
+        let finite = |c: &C| c.re.is_finite() && c.im.is_finite();
+        if !finite(&mu) || !z.iter().all(finite) {
             break;
         }
         let eta = backward(mu, &z);

@@ -212,8 +212,10 @@ struct Output {
     class: Option<Parity>,
     beta: Option<f64>,
     amplitudes: Vec<f64>,
-    /// The spectrum's certificate: the principal mode's backward error (`residual`), the
-    /// largest over all modes, and the inertia count it was checked against.
+    /// The spectrum's certificate: the principal eigenvalue's relative error bound
+    /// (`residual`), the largest over all modes, and the inertia count it was checked against.
+    /// (With the extensions `residual` is instead the principal root's backward error on its
+    /// polynomial: see `ChannelOutput`.)
     #[serde(flatten)]
     certificate: fluttering_runtime::small::stability::Certificate,
     warnings: Vec<String>,
@@ -609,7 +611,8 @@ pub struct SweepArgs {
     /// Write only the i-th of k contiguous blocks (1 <= i <= k), e.g. 2/4.
     #[arg(long)]
     pub shard: Option<String>,
-    /// Run more than a million rows (refused without it, with an estimate of the time).
+    /// Run a sweep estimated at more than 10 minutes on one core (refused without it, with the
+    /// estimate, measured on its first row).
     #[arg(long)]
     pub yes: bool,
     #[command(flatten)]
@@ -678,18 +681,28 @@ pub fn sweep(args: &SweepArgs, format: Format) -> Result<(), (String, u8)> {
     };
     let stream = format == Format::Csv;
     let total = range.len();
-    if total > MAX_POINTS_UNASKED && !args.yes {
-        // Refused before any work, with the time it would take from one point measured.
+    if total > 10_000 && !args.yes {
+        // Long sweeps are refused before any work, with the time they would take from one row
+        // measured (a large sweep of fast rows runs).
         let start = std::time::Instant::now();
         let lambda = fluttering_runtime::sampling::logspace_point(lo, hi, args.points, range.start);
-        rates.at(lambda).map_err(|e| {
+        // The row's own path: the secular equation about the second mode, the whole spectrum
+        // about the first.
+        let timed = match about {
+            About::Second => rates.at(lambda).map(|_| ()),
+            About::First => args.model.chamber(lambda).and_then(|c| {
+                Spectrum::new(&ModalMatrices::from_added_mass(&added, c), about, delta).map(|_| ())
+            }),
+        };
+        timed.map_err(|e| {
             (
                 format!("lambda = {lambda}: {e}"),
                 crate::errors::exit_code(&e),
             )
         })?;
         let each = start.elapsed().as_secs_f64();
-        return Err((
+        if each * (total as f64) > MAX_SECONDS_UNASKED {
+            return Err((
             format!(
                 "--points: {total} rows would take about {} on one core (one measured: {:.2e} s); pass --yes to run them, or --shard to split them",
                 human_duration(each * total as f64),
@@ -697,6 +710,7 @@ pub fn sweep(args: &SweepArgs, format: Format) -> Result<(), (String, u8)> {
             ),
             2,
         ));
+        }
     }
     if stream && !crate::interrupt::write_stdout(&format!("lambda,{name}\n"))? {
         return Ok(());
@@ -784,9 +798,9 @@ pub fn sweep(args: &SweepArgs, format: Format) -> Result<(), (String, u8)> {
     finish(&rows)
 }
 
-/// The rows a sweep runs without `--yes`: about a minute at N = 8, more at larger N (the
-/// refusal measures one row and says how long the whole would take).
-pub const MAX_POINTS_UNASKED: usize = 1_000_000;
+/// The estimated time (seconds, one core) above which a sweep needs `--yes`: measured on its
+/// first row, for sweeps of more than 10 000 rows.
+pub const MAX_SECONDS_UNASKED: f64 = 600.0;
 
 /// Seconds for people: `42 s`, `17 min`, `3.2 h`, `4.1 days`.
 fn human_duration(s: f64) -> String {

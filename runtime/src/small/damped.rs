@@ -264,14 +264,13 @@ impl DampedSpectrum {
             residual: f64::NAN,
         };
         // The principal root refined on the polynomial itself and certified by its backward
-        // error; refused when that stays above the bound.
-        // The principal root refined on the polynomial itself and certified by its backward
         // error. Two starts: the companion solve's principal root, and the undamped mode of
-        // the same matrices (the certified stiffness-scaled solve), continued into the
-        // losses. The companion's error is absolute (its largest roots'), so at large N its
-        // low roots can be wrong (with Stokes layers at N = 256 its largest real root was
-        // s = 3.3e6, no root at all); the first start that converges to a certified root of
-        // the requested kind is kept, and none is refused.
+        // the same matrices (the certified stiffness-scaled solve) continued into the losses.
+        // The companion's error is absolute (its largest roots'), so at large N its low roots
+        // can be wrong (with Stokes layers at N = 256 its largest real root was s = 3.3e6, no
+        // root at all). Both starts are refined; among the certified roots of the requested
+        // kind the principal rule picks (the largest real root about the second mode, the
+        // smallest frequency about the first); none certified is refused.
         let undamped = Spectrum::new(m, about, delta)?;
         let plain = undamped
             .principal()
@@ -291,21 +290,36 @@ impl DampedSpectrum {
         }
         starts.push((v0, z0));
         let mut best_eta = f64::INFINITY;
-        let mut found = None;
+        let mut found: Option<(DampedMode, f64)> = None;
         for (start, z) in &starts {
             let (v, z, eta) = refine_polynomial_eigenpair(&coefficients, *start, z);
-            best_eta = best_eta.min(eta);
             let mode = mode_of(v, &z);
             let kind = match about {
                 About::Second => mode.s.im.abs() <= 1e-9 * mode.s.norm() && mode.s.re > 0.0,
                 About::First => mode.s.im > 1e-9 * mode.s.norm(),
             };
-            if eta <= ERROR_BOUND && kind {
+            if !kind {
+                continue;
+            }
+            best_eta = best_eta.min(eta);
+            if eta > ERROR_BOUND {
+                continue;
+            }
+            let better = match &found {
+                None => true,
+                Some((m, _)) => match about {
+                    About::Second => mode.s.re > m.s.re * (1.0 + 1e-9),
+                    About::First => mode.s.im < m.s.im * (1.0 - 1e-9),
+                },
+            };
+            if better {
                 found = Some((mode, eta));
-                break;
             }
         }
         let Some((mode, eta)) = found else {
+            if best_eta.is_infinite() {
+                return Err(Error::NoPrincipalMode { what, about });
+            }
             return Err(Error::CertificateFailed {
                 what,
                 quantity: "the principal root's backward error",
