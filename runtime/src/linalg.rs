@@ -424,11 +424,11 @@ pub fn polynomial_eigen(
 /// nonlinear inverse iteration: $P(\mu)u = P'(\mu)z$, $\mu \leftarrow \mu - 1/v^Tu$,
 /// $z \leftarrow u/v^Tu$ with $v$ the unit vector of the start's largest entry, quadratic
 /// convergence from a simple root), and return
-/// it with its backward error
-/// $\eta = \max_i |(P(\mu)z)_i| / \sum_k |\mu|^k(|A_k||z|)_i$: the smallest relative
-/// perturbation of each entry of the coefficients that makes the pair exact, row by row, so
-/// neither the largest stiffness nor a small entry of $z$ hides a wrong low root (the
-/// companion solve's error is absolute, $\epsilon$ times its largest root). At most 8 steps,
+/// it with its row-wise backward error
+/// $\eta = \max_i |(P(\mu)z)_i| / (\sum_k |\mu|^k(|A_k|\mathbf 1)_i\,\|z\|_\infty)$: the smallest
+/// relative perturbation of each row of the coefficients that makes the pair exact, so the
+/// largest stiffness does not hide a wrong low root (the companion solve's error is absolute,
+/// $\epsilon$ times its largest root). At most 8 steps,
 /// each one complex LU; the pair with the smallest $\eta$ met is returned.
 pub fn refine_polynomial_eigenpair(
     coefficients: &[DMatrix<f64>],
@@ -454,10 +454,14 @@ pub fn refine_polynomial_eigenpair(
     };
     let backward = |mu: C, z: &DVector<C>| -> f64 {
         let r = eval(mu, false) * z;
-        let az = z.map(|c| c.norm());
+        // Each row against its own coefficients' size times the vector's largest entry: not
+        // against |A||z| row by row, which a row whose true eigenvector entry is exactly zero
+        // (a decoupled block) makes O(1) for every computed vector.
+        let zmax = z.iter().fold(0.0f64, |m, c| m.max(c.norm()));
+        let ones = DVector::<f64>::from_element(n, zmax);
         let mut scale = DVector::<f64>::zeros(n);
         for (k, a) in coefficients.iter().enumerate() {
-            scale += a.abs() * &az * mu.norm().powi(k as i32);
+            scale += a.abs() * &ones * mu.norm().powi(k as i32);
         }
         (0..n)
             .map(|i| {
@@ -671,6 +675,68 @@ mod tests {
                     * z;
             assert!(res.camax() < 1e-13, "residual {}", res.camax());
         }
+    }
+
+    /// The error estimates see an eigenvalue error: on a constructed pencil (K = L diag(mu)
+    /// L^T, M = L L^T... as above) with exact vectors, the bound of a value moved by 1e-6 is at
+    /// least that move and of the exact values at round-off; a vector mixed with another mode
+    /// by 1e-4 has a Rayleigh quotient within its Kato-Temple estimate.
+    #[test]
+    fn error_bounds_see_the_error_they_bound() {
+        let n = 9;
+        let b = DMatrix::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f64 / 11.0 - 0.4);
+        let mass = &b * b.transpose() + DMatrix::identity(n, n);
+        let mu: Vec<f64> = (0..n).map(|i| i as f64 - 3.5).collect();
+        let l = mass.clone().cholesky().unwrap().l();
+        let k = &l * DMatrix::from_diagonal(&DVector::from_vec(mu.clone())) * l.transpose();
+        // The exact M-orthonormal vectors: x = L^-T e_i.
+        let x = l.transpose().try_inverse().unwrap();
+        let kx = &k * &x;
+        let exact = pencil_error_bounds(&kx, &mass, &mu, &x, "test").unwrap();
+        assert!(exact.iter().all(|&e| e < 1e-13), "{exact:?}");
+        let moved: Vec<f64> = mu.iter().map(|m| m * (1.0 + 1e-6)).collect();
+        let bounds = pencil_error_bounds(&kx, &mass, &moved, &x, "test").unwrap();
+        for (j, b) in bounds.iter().enumerate() {
+            let truth = (moved[j] - mu[j]).abs() / moved[j].abs();
+            assert!(
+                *b >= truth * (1.0 - 1e-6) && *b < 2.0 * truth,
+                "mode {j}: {b:e} vs {truth:e}"
+            );
+        }
+        // Mix mode 2 with mode 5 by 1e-4: its quotient moves by ~1e-8 (quadratic), and the
+        // estimate must hold it.
+        let mut mixed = x.clone();
+        let extra = x.column(5) * 1e-4;
+        mixed.column_mut(2).axpy(1.0, &extra, 1.0);
+        let kxm = &k * &mixed;
+        let q =
+            mixed.column(2).dot(&kxm.column(2)) / mixed.column(2).dot(&(&mass * mixed.column(2)));
+        let values: Vec<f64> = (0..n).map(|j| if j == 2 { q } else { mu[j] }).collect();
+        let est = pencil_error_bounds(&kxm, &mass, &values, &mixed, "test").unwrap()[2];
+        let truth = (q - mu[2]).abs() / q.abs();
+        assert!(
+            truth > 1e-10 && est >= truth,
+            "estimate {est:e} vs true {truth:e}"
+        );
+    }
+
+    /// Newton on a matrix polynomial converges to the root it starts near, with a round-off
+    /// backward error; a non-finite start is an infinite error, not a pass.
+    #[test]
+    fn refinement_converges_and_refuses_non_finite_starts() {
+        use num_complex::Complex64 as C;
+        let diag = |a: f64, b: f64| DMatrix::from_diagonal(&DVector::from_vec(vec![a, b]));
+        // mu^2 + 3 mu + 2 (roots -1, -2) and 2 mu^2 - 8 (roots +-2).
+        let coefficients = [diag(2.0, -8.0), diag(3.0, 0.0), diag(1.0, 2.0)];
+        let z = DVector::from_vec(vec![C::new(0.01, 0.0), C::new(1.0, 0.0)]);
+        let (mu, _, eta) = refine_polynomial_eigenpair(&coefficients, C::new(2.1, 0.0), &z);
+        assert!(
+            (mu - C::new(2.0, 0.0)).norm() < 1e-14 && eta < 1e-15,
+            "{mu} {eta:e}"
+        );
+        let bad = DVector::from_vec(vec![C::new(f64::NAN, 0.0), C::new(1.0, 0.0)]);
+        let (_, _, eta) = refine_polynomial_eigenpair(&coefficients, C::new(2.1, 0.0), &bad);
+        assert!(eta.is_infinite());
     }
 
     #[test]
