@@ -27,11 +27,11 @@ fn matrices(n: usize, m: usize, lambda: f64, ly: f64) -> ModalMatrices {
     )
 }
 
-/// The principal mu by shifted inverse iteration on the unscaled pencil restricted to the
-/// constraint's tangent space (about mode b, the coordinate b is removed): start vector and
-/// fixed shift from the N = 16 spectrum (accurate there by either route), one LU, Rayleigh
-/// quotients of the iterates. Shares with [`Spectrum`] at large N nothing but the matrices.
-fn inverse_iteration(m: &ModalMatrices, about: About) -> f64 {
+/// A mu by shifted inverse iteration on the unscaled pencil restricted to the constraint's
+/// tangent space (about mode b, the coordinate b is removed): start vector and fixed shift from
+/// the `start`-th mode after the principal of the N = 16 spectrum (accurate there by either
+/// route), one LU, Rayleigh quotients of the iterates. Shares with [`Spectrum`] at large N nothing but the matrices.
+fn inverse_iteration(m: &ModalMatrices, about: About, start: usize) -> f64 {
     let n = m.truncation().sheet_modes();
     let b = about.mode() - 1;
     let fx = about.fx();
@@ -48,7 +48,16 @@ fn inverse_iteration(m: &ModalMatrices, about: About) -> f64 {
             Excess::new(0.01).unwrap(),
         )
         .unwrap();
-        s.principal().unwrap().clone()
+        // The `start`-th mode from the principal (about the first mode the lowest positive ones).
+        let first = s
+            .modes()
+            .iter()
+            .position(|e| e == s.principal().unwrap())
+            .unwrap();
+        match s.modes().get(first + start) {
+            Some(mode) => mode.clone(),
+            None => return f64::INFINITY, // no such mode (N = 2): the other start decides
+        }
     };
     let mut x = DVector::zeros(keep.len());
     for (r, &i) in keep.iter().enumerate() {
@@ -105,7 +114,16 @@ fn check_routes(
         let p = s.principal().unwrap();
         // (Its certificate held: Spectrum::new refuses otherwise.)
         let spectrum = rate(p.mu);
-        let inverse = rate(inverse_iteration(&mm, about));
+        // About the first mode the two lowest frequencies can be an odd and an even mode within
+        // 1e-5 of each other whose order changes with N (N = 32, lambda = 0.02, L_y = 31.5:
+        // 6.66468 odd, 6.66477 even; at N = 16 the even one is lower): iterate from the two
+        // lowest of N = 16 and take the lower.
+        let inverse = match about {
+            About::Second => rate(inverse_iteration(&mm, about, 0)),
+            About::First => {
+                rate(inverse_iteration(&mm, about, 0).min(inverse_iteration(&mm, about, 1)))
+            }
+        };
         prop_assert!(
             (spectrum - inverse).abs() <= 1e-10 * spectrum,
             "N={} M={} lambda={:e} L_y={} about {:?}: Spectrum {} vs inverse iteration {}",
