@@ -141,11 +141,7 @@ impl Integration for Dop {
         };
         let rate = |t: f64| {
             let y = at(t);
-            let r = p.rates(y[0], y[1]);
-            match event {
-                Event::Peak => r.potential,
-                Event::FirstMax => r.midpoint,
-            }
+            rate_of(p.rates(y[0], y[1]), event)
         };
         let t = run::locate(solver.x_old(), solver.x(), rate)?;
         let y = at(t);
@@ -208,27 +204,11 @@ impl Integration for Gauss {
         (self.p.rates(self.now.1, self.now.2), self.p.rates(q1, v1))
     }
     fn locate(&mut self, event: Event) -> Result<Located<(f64, f64)>, Error> {
-        let (t0, t1) = (self.now.0, self.pending.unwrap_or(self.now).0);
-        let (p, now, end) = (self.p, self.now, self.pending.unwrap_or(self.now));
         // Bracketed on the quintic Hermite interpolant of the step, then the integrator's own
         // step from the step's start to that time.
-        let t = run::locate(t0, t1, |t| {
-            let (q, v) = hermite(&p, now, end, t);
-            let r = p.rates(q, v);
-            match event {
-                Event::Peak => r.potential,
-                Event::FirstMax => r.midpoint,
-            }
-        })?;
-        let trial = self.solver.trial_from_start(&mut self.p, t - t0)?;
-        let (q, v) = (trial.q[0], trial.v[0]);
-        Ok(Located {
-            t,
-            event,
-            potential: p.potential(q),
-            midpoint: q,
-            state: (q, v),
-        })
+        let t = event_time(&self.p, self.now, self.pending.unwrap_or(self.now), event)?;
+        let trial = self.solver.trial_from_start(&mut self.p, t - self.now.0)?;
+        Ok(located(&self.p, t, event, trial.q[0], trial.v[0]))
     }
     fn observe(
         &mut self,
@@ -246,6 +226,38 @@ impl Integration for Gauss {
             self.now = p;
         }
         Ok(())
+    }
+}
+
+/// The rate whose sign change brackets `event`.
+fn rate_of(r: Rates, event: Event) -> f64 {
+    match event {
+        Event::Peak => r.potential,
+        Event::FirstMax => r.midpoint,
+    }
+}
+
+/// The time of `event` in the step from `now` to `end`, on the quintic Hermite interpolant.
+fn event_time(
+    p: &Problem,
+    now: (f64, f64, f64),
+    end: (f64, f64, f64),
+    event: Event,
+) -> Result<f64, Error> {
+    run::locate(now.0, end.0, |t| {
+        let (q, v) = hermite(p, now, end, t);
+        rate_of(p.rates(q, v), event)
+    })
+}
+
+/// The located event at state `(q, v)`.
+fn located(p: &Problem, t: f64, event: Event, q: f64, v: f64) -> Located<(f64, f64)> {
+    Located {
+        t,
+        event,
+        potential: p.potential(q),
+        midpoint: q,
+        state: (q, v),
     }
 }
 
@@ -322,24 +334,10 @@ impl Integration for Rk4 {
         (self.p.rates(self.now.1, self.now.2), self.p.rates(q1, v1))
     }
     fn locate(&mut self, event: Event) -> Result<Located<(f64, f64)>, Error> {
-        let (t0, t1) = (self.now.0, self.pending.unwrap_or(self.now).0);
-        let (now, end) = (self.now, self.pending.unwrap_or(self.now));
-        let t = run::locate(t0, t1, |t| {
-            let (q, v) = hermite(&self.p, now, end, t);
-            let r = self.p.rates(q, v);
-            match event {
-                Event::Peak => r.potential,
-                Event::FirstMax => r.midpoint,
-            }
-        })?;
-        let (q, v) = hermite(&self.p, now, end, t);
-        Ok(Located {
-            t,
-            event,
-            potential: self.p.potential(q),
-            midpoint: q,
-            state: (q, v),
-        })
+        let end = self.pending.unwrap_or(self.now);
+        let t = event_time(&self.p, self.now, end, event)?;
+        let (q, v) = hermite(&self.p, self.now, end, t);
+        Ok(located(&self.p, t, event, q, v))
     }
     fn observe(
         &mut self,

@@ -330,6 +330,16 @@ pub fn pencil_error_bounds(
         .collect())
 }
 
+/// The larger of an error and the largest so far, a NaN counting as infinite (`f64::max` would
+/// skip it): the fold of every error estimate here, so a NaN can never pass a certificate.
+pub fn max_error(largest: f64, e: f64) -> f64 {
+    if e.is_nan() {
+        f64::INFINITY
+    } else {
+        largest.max(e)
+    }
+}
+
 /// The finite eigenpairs of the matrix polynomial $P(\mu) = \sum_{k=0}^{d}\mu^k A_k$, $d \ge 1$,
 /// with $A_d$ symmetric positive definite (so every eigenvalue is finite): $d\,n$ pairs
 /// $(\mu, z)$ with $P(\mu)z = 0$, $z$ of unit largest entry.
@@ -475,11 +485,7 @@ pub fn refine_polynomial_eigenpair(
                     r[i].norm() / scale[i]
                 }
             })
-            // A NaN row is an infinite error, never a skipped one.
-            .fold(
-                0.0,
-                |m: f64, e: f64| if e.is_nan() { f64::INFINITY } else { m.max(e) },
-            )
+            .fold(0.0, max_error)
     };
     // The normalization v^T z = 1 with v = e_i0, i0 the largest entry of the start.
     let i0 = z.icamax();
@@ -627,17 +633,23 @@ mod tests {
         assert_eq!((z.shape(), z.amax()), ((3, 2), 0.0));
     }
 
-    /// A pencil with known eigenvalues: K = M^(1/2) diag(mu) M^(1/2) built from a random-ish
-    /// definite M; the solve must return mu and M-orthonormal vectors, with residuals at the
-    /// size-scaled round-off eps sqrt(8 n).
-    #[test]
-    fn recovers_a_constructed_pencil() {
+    /// A pencil with known eigenvalues mu = -3.5 .. 4.5: K = L diag(mu) L^T with M = L L^T a
+    /// random-ish definite matrix (n = 9); returns (n, K, M, mu, L).
+    fn constructed_pencil() -> (usize, DMatrix<f64>, DMatrix<f64>, Vec<f64>, DMatrix<f64>) {
         let n = 9;
         let b = DMatrix::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f64 / 11.0 - 0.4);
         let mass = &b * b.transpose() + DMatrix::identity(n, n);
         let mu: Vec<f64> = (0..n).map(|i| i as f64 - 3.5).collect();
         let l = mass.clone().cholesky().unwrap().l();
         let k = &l * DMatrix::from_diagonal(&DVector::from_vec(mu.clone())) * l.transpose();
+        (n, k, mass, mu, l)
+    }
+
+    /// The constructed pencil: the solve must return mu and M-orthonormal vectors, with
+    /// residuals at the size-scaled round-off eps sqrt(8 n).
+    #[test]
+    fn recovers_a_constructed_pencil() {
+        let (n, k, mass, mu, _) = constructed_pencil();
         let p = symmetric_pencil(&k, &mass, "test").unwrap();
         let tol = f64::EPSILON * (8.0 * n as f64).sqrt() * 100.0;
         for (i, &mu_i) in mu.iter().enumerate() {
@@ -677,18 +689,12 @@ mod tests {
         }
     }
 
-    /// The error estimates see an eigenvalue error: on a constructed pencil (K = L diag(mu)
-    /// L^T, M = L L^T... as above) with exact vectors, the bound of a value moved by 1e-6 is at
+    /// The error estimates see an eigenvalue error: on the constructed pencil with exact vectors, the bound of a value moved by 1e-6 is at
     /// least that move and of the exact values at round-off; a vector mixed with another mode
     /// by 1e-4 has a Rayleigh quotient within its Kato-Temple estimate.
     #[test]
     fn error_bounds_see_the_error_they_bound() {
-        let n = 9;
-        let b = DMatrix::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f64 / 11.0 - 0.4);
-        let mass = &b * b.transpose() + DMatrix::identity(n, n);
-        let mu: Vec<f64> = (0..n).map(|i| i as f64 - 3.5).collect();
-        let l = mass.clone().cholesky().unwrap().l();
-        let k = &l * DMatrix::from_diagonal(&DVector::from_vec(mu.clone())) * l.transpose();
+        let (n, k, mass, mu, l) = constructed_pencil();
         // The exact M-orthonormal vectors: x = L^-T e_i.
         let x = l.transpose().try_inverse().unwrap();
         let kx = &k * &x;

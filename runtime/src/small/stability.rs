@@ -375,13 +375,10 @@ impl Spectrum {
         }
         modes.sort_by(|a, b| a.mu.total_cmp(&b.mu));
         certificate.negative_modes = modes.iter().filter(|m| m.mu < 0.0).count();
-        certificate.max_residual = modes.iter().map(|m| m.error_bound).fold(0.0f64, |m, e| {
-            if e.is_nan() {
-                f64::INFINITY
-            } else {
-                m.max(e)
-            }
-        });
+        certificate.max_residual = modes
+            .iter()
+            .map(|m| m.error_bound)
+            .fold(0.0, crate::linalg::max_error);
         let mut spectrum = Spectrum {
             about,
             modes,
